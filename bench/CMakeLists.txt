@@ -1,0 +1,13 @@
+add_library(save_bench_proto STATIC per_point_cloud.proto)
+target_link_libraries(save_bench_proto PUBLIC protobuf::libprotobuf)
+set(bench_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${bench_gen})
+target_include_directories(save_bench_proto PUBLIC ${bench_gen})
+protobuf_generate(TARGET save_bench_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${bench_gen})
+
+# Benchmarks are compiled into the executable itself so that their static registrars
+# are never dropped by the linker.
+add_executable(save-bench main.cc bench_registry.cc api_cloud_bench.cc)
+target_include_directories(save-bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(save-bench PRIVATE save_common save_planner_service save_bench_proto)
+save_warnings(save-bench)

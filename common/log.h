@@ -1,0 +1,46 @@
+// Process-wide logging to stderr: one line per call, with a UTC timestamp and a level.
+//
+// Thread-safe: a mutex serialises the writes so lines from gRPC worker threads never
+// interleave. Messages below the threshold set with SetLogLevel are dropped.
+//
+//   SAVE_LOG(kInfo) << "listening on " << address;
+#pragma once
+
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace save {
+
+enum class LogLevel { kDebug = 0, kInfo = 1, kWarning = 2, kError = 3 };
+
+void SetLogLevel(LogLevel level);
+LogLevel GetLogLevel();
+/* Parses "debug", "info", "warning" or "error"; false if the name is none of them. */
+bool ParseLogLevel(std::string_view name, LogLevel* level);
+void WriteLogLine(LogLevel level, const std::string& message);
+
+/* Collects one line and writes it when destroyed. */
+class LogLine {
+ public:
+  explicit LogLine(LogLevel level) : level_(level) {}
+  LogLine(const LogLine&) = delete;
+  LogLine& operator=(const LogLine&) = delete;
+  ~LogLine() { WriteLogLine(level_, stream_.str()); }
+  template <typename T>
+  LogLine& operator<<(const T& value) {
+    stream_ << value;
+    return *this;
+  }
+
+ private:
+  LogLevel level_;
+  std::ostringstream stream_;
+};
+
+}  // namespace save
+
+#define SAVE_LOG(level)                                          \
+  if (::save::LogLevel::level < ::save::GetLogLevel()) {         \
+  } else                                                         \
+    ::save::LogLine(::save::LogLevel::level)

@@ -1,0 +1,15 @@
+# save_planner_core: the planner's logic, with no gRPC in it.
+add_library(save_planner_core STATIC core/session_store.cc)
+target_include_directories(save_planner_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen)
+save_warnings(save_planner_core)
+
+# save_planner_service: the thin gRPC layer over the core.
+add_library(save_planner_service STATIC service/planner_service.cc service/planner_requests.cc
+            service/cloud_assembler.cc)
+target_link_libraries(save_planner_service PUBLIC save_planner_core save_rpc)
+save_warnings(save_planner_service)
+
+add_executable(save-planner main.cc)
+target_link_libraries(save-planner PRIVATE save_planner_service)
+save_warnings(save-planner)

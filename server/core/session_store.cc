@@ -1,0 +1,37 @@
+#include "server/core/session_store.h"
+
+namespace save::planner {
+
+SessionStore::CreateResult SessionStore::Create(const std::string& id, SessionConfig config) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (static_cast<int>(sessions_.size()) >= max_sessions_) return {nullptr, CreateError::kFull};
+  std::string chosen = id;
+  if (chosen.empty()) {
+    do {
+      chosen = "s" + std::to_string(next_number_++);
+    } while (sessions_.count(chosen) > 0);
+  } else if (sessions_.count(chosen) > 0) {
+    return {nullptr, CreateError::kAlreadyExists};
+  }
+  auto session = std::make_shared<Session>(chosen, std::move(config));
+  sessions_.emplace(chosen, session);
+  return {session, CreateError::kNone};
+}
+
+std::shared_ptr<Session> SessionStore::Find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = sessions_.find(id);
+  return it == sessions_.end() ? nullptr : it->second;
+}
+
+bool SessionStore::Erase(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sessions_.erase(id) > 0;
+}
+
+size_t SessionStore::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sessions_.size();
+}
+
+}  // namespace save::planner

@@ -1,0 +1,47 @@
+// The save.v1.Planner service: validates each request, calls the planner core, and maps
+// its results and errors to gRPC statuses. It holds no planning logic of its own.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include "save/v1/planner.grpc.pb.h"
+#include "server/core/session_store.h"
+
+namespace save::planner {
+
+/* Limits of one planner process; the `planner:` section of its --config file. */
+struct PlannerLimits {
+  int max_sessions = 16;
+  size_t max_scan_points = 2'000'000;   // points per IntegrateScan cloud
+};
+
+class PlannerService final : public v1::Planner::Service {
+ public:
+  explicit PlannerService(PlannerLimits limits);
+
+  grpc::Status CreateSession(grpc::ServerContext* context, const v1::CreateSessionRequest* request,
+                             v1::CreateSessionResponse* response) override;
+  grpc::Status DeleteSession(grpc::ServerContext* context, const v1::DeleteSessionRequest* request,
+                             v1::DeleteSessionResponse* response) override;
+  grpc::Status IntegrateScan(grpc::ServerContext* context, grpc::ServerReader<v1::IntegrateScanRequest>* reader,
+                             v1::IntegrateScanResponse* response) override;
+  grpc::Status NextBestView(grpc::ServerContext* context, const v1::NextBestViewRequest* request,
+                            v1::NextBestViewResponse* response) override;
+  grpc::Status ReportOutcome(grpc::ServerContext* context, const v1::ReportOutcomeRequest* request,
+                             v1::ReportOutcomeResponse* response) override;
+  grpc::Status ListObjects(grpc::ServerContext* context, const v1::ListObjectsRequest* request,
+                           v1::ListObjectsResponse* response) override;
+  grpc::Status ExportMap(grpc::ServerContext* context, const v1::ExportMapRequest* request,
+                         grpc::ServerWriter<v1::ExportMapChunk>* writer) override;
+  grpc::Status GetSessionStats(grpc::ServerContext* context, const v1::GetSessionStatsRequest* request,
+                               v1::SessionStats* response) override;
+
+ private:
+  /* The session named by `id`, or NOT_FOUND naming `field`. */
+  grpc::Status FindSession(const std::string& field, const std::string& id, std::shared_ptr<Session>* session) const;
+
+  const PlannerLimits limits_;
+  SessionStore sessions_;
+};
+
+}  // namespace save::planner

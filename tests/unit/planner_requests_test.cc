@@ -1,0 +1,78 @@
+#include "server/service/planner_requests.h"
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace save::planner {
+namespace {
+
+TEST(PlannerRequestsTest, EmptyCreateSessionGivesTheDocumentedDefaults) {
+  SessionConfig config;
+  ASSERT_TRUE(ResolveSessionConfig(v1::CreateSessionRequest(), &config).ok());
+  EXPECT_EQ(config.resolution_m, 0.05);
+  EXPECT_EQ(config.sensor_model.prob_hit, 0.7);
+  EXPECT_EQ(config.sensor_model.prob_miss, 0.4);
+  EXPECT_EQ(config.sensor_model.clamp_min, 0.12);
+  EXPECT_EQ(config.sensor_model.clamp_max, 0.97);
+  EXPECT_EQ(config.sensor_model.max_range_m, 5.0);  // from the camera's range_max_m
+  EXPECT_EQ(config.camera.height_m, 0.6);
+}
+
+TEST(PlannerRequestsTest, CreateSessionRejectsBadFieldsByName) {
+  SessionConfig config;
+  v1::CreateSessionRequest r1;
+  r1.set_resolution_m(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(ResolveSessionConfig(r1, &config).error_message(), "field 'resolution_m': must be finite (got nan)");
+  v1::CreateSessionRequest r2;
+  r2.set_resolution_m(0.001);
+  EXPECT_EQ(ResolveSessionConfig(r2, &config).error_message(), "field 'resolution_m': must be in [0.01, 1] (got 0.001)");
+  v1::CreateSessionRequest r3;
+  r3.mutable_sensor_model()->set_prob_hit(0.3);
+  EXPECT_NE(ResolveSessionConfig(r3, &config).error_message().find("sensor_model.prob_hit"), std::string::npos);
+  v1::CreateSessionRequest r4;
+  r4.set_session_id("bad id!");
+  EXPECT_NE(ResolveSessionConfig(r4, &config).error_message().find("session_id"), std::string::npos);
+  v1::CreateSessionRequest r5;
+  r5.mutable_resume()->set_octree("x");
+  EXPECT_EQ(ResolveSessionConfig(r5, &config).error_message(),
+            "field 'resume': needs both octree and semantic_layer, or neither");
+  v1::CreateSessionRequest r6;
+  r6.mutable_camera()->set_width_px(5);
+  EXPECT_NE(ResolveSessionConfig(r6, &config).error_message().find("camera.width_px"), std::string::npos);
+}
+
+TEST(PlannerRequestsTest, NextBestViewChecks) {
+  v1::NextBestViewRequest r;
+  r.set_session_id("s1");
+  EXPECT_EQ(CheckNextBestView(r).error_message(), "field 'robot_pose': is required");
+  r.mutable_robot_pose()->set_x(1.0);
+  EXPECT_TRUE(CheckNextBestView(r).ok());
+  r.set_strategy("greedy");
+  EXPECT_EQ(CheckNextBestView(r).error_message(),
+            "field 'strategy': unknown name 'greedy' (known: s-ave, ave, frontier)");
+  r.set_strategy("ave");
+  r.set_gain_metric("volume");
+  EXPECT_NE(CheckNextBestView(r).error_message().find("gain_metric"), std::string::npos);
+  r.clear_gain_metric();
+  r.mutable_parameters()->set_layout(static_cast<v1::CandidateLayout>(9));
+  EXPECT_EQ(CheckNextBestView(r).error_message(), "field 'parameters.layout': unknown enum value 9");
+  r.mutable_parameters()->set_layout(v1::CANDIDATE_LAYOUT_SPHERE);
+  r.mutable_parameters()->set_offset_m(-1.0);
+  EXPECT_NE(CheckNextBestView(r).error_message().find("parameters.offset_m"), std::string::npos);
+}
+
+TEST(PlannerRequestsTest, ReportOutcomeChecks) {
+  v1::ReportOutcomeRequest r;
+  r.set_session_id("s1");
+  EXPECT_EQ(CheckReportOutcome(r).error_message(), "field 'decision_id': is required");
+  r.set_decision_id(3);
+  EXPECT_EQ(CheckReportOutcome(r).error_message(), "field 'outcome': is required (got the UNSPECIFIED value)");
+  r.set_outcome(v1::OUTCOME_REACHED);
+  EXPECT_TRUE(CheckReportOutcome(r).ok());
+  r.set_travelled_m(-1.0);
+  EXPECT_NE(CheckReportOutcome(r).error_message().find("travelled_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace save::planner
