@@ -40,7 +40,8 @@ class LogLine {
 
 }  // namespace save
 
-#define SAVE_LOG(level)                                          \
-  if (::save::LogLevel::level < ::save::GetLogLevel()) {         \
-  } else                                                         \
-    ::save::LogLine(::save::LogLevel::level)
+// A one-pass loop rather than if/else, so the macro is safe inside an unbraced if.
+#define SAVE_LOG(level)                                                              \
+  for (bool save_log_on_ = ::save::LogLevel::level >= ::save::GetLogLevel(); save_log_on_; \
+       save_log_on_ = false)                                                         \
+  ::save::LogLine(::save::LogLevel::level)

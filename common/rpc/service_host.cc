@@ -3,7 +3,9 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cstdio>
 #include <fstream>
 
@@ -39,11 +41,15 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
-/* Writes "METHOD STATUS DURATIONms" when a call sends its status. One per call. */
+/* Writes "METHOD STATUS DURATIONms" when a call sends its status, and counts the call
+   as in flight for as long as it exists (gRPC destroys it when the call is over). */
 class RequestLogInterceptor final : public grpc::experimental::Interceptor {
  public:
-  explicit RequestLogInterceptor(grpc::experimental::ServerRpcInfo* info)
-      : method_(info->method()), start_(std::chrono::steady_clock::now()) {}
+  RequestLogInterceptor(grpc::experimental::ServerRpcInfo* info, std::atomic<int>* in_flight)
+      : method_(info->method()), start_(std::chrono::steady_clock::now()), in_flight_(in_flight) {
+    in_flight_->fetch_add(1);
+  }
+  ~RequestLogInterceptor() override { in_flight_->fetch_sub(1); }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(grpc::experimental::InterceptionHookPoints::PRE_SEND_STATUS)) {
@@ -60,15 +66,20 @@ class RequestLogInterceptor final : public grpc::experimental::Interceptor {
  private:
   std::string method_;
   std::chrono::steady_clock::time_point start_;
+  std::atomic<int>* in_flight_;
 };
 
 class RequestLogFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
  public:
+  explicit RequestLogFactory(std::atomic<int>* in_flight) : in_flight_(in_flight) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(grpc::experimental::ServerRpcInfo* info) override {
     // Health checks from probes would drown the log; everything else is logged.
     if (std::string(info->method()).rfind("/grpc.health.", 0) == 0) return nullptr;
-    return new RequestLogInterceptor(info);
+    return new RequestLogInterceptor(info, in_flight_);
   }
+
+ private:
+  std::atomic<int>* in_flight_;
 };
 
 }  // namespace
@@ -128,7 +139,7 @@ bool ServiceHost::Start(std::string* error) {
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 60000);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
-  interceptors.push_back(std::make_unique<RequestLogFactory>());
+  interceptors.push_back(std::make_unique<RequestLogFactory>(in_flight_.get()));
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
   for (auto& [service, name] : services_) builder.RegisterService(service);
 
@@ -159,9 +170,16 @@ void ServiceHost::Shutdown() {
   SAVE_LOG(kInfo) << program_ << " shutting down: health NOT_SERVING, draining for at most "
                   << options_.shutdown_grace_s << " s";
   server_->GetHealthCheckService()->Shutdown();
-  const auto deadline = std::chrono::system_clock::now() +
+  // gRPC's own drain also waits for idle client connections to close, which a client
+  // that keeps its channel open never does; so wait for our in-flight calls instead and
+  // then shut down at once, cancelling whatever is still running at the deadline.
+  const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<int64_t>(options_.shutdown_grace_s * 1000));
-  server_->Shutdown(deadline);
+  while (in_flight_->load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (in_flight_->load() > 0) SAVE_LOG(kWarning) << program_ << " cancelling " << in_flight_->load() << " calls still running";
+  server_->Shutdown(std::chrono::system_clock::now());
   server_->Wait();
   SAVE_LOG(kInfo) << program_ << " stopped";
 }

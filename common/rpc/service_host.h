@@ -17,6 +17,7 @@
 //   return host.ServeUntilSignal();
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,6 +71,9 @@ class ServiceHost {
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool shut_down_ = false;
+  // Calls other than health checks that have started and not finished; counted by the
+  // request-log interceptor. Heap-allocated so interceptors never outlive it.
+  std::unique_ptr<std::atomic<int>> in_flight_ = std::make_unique<std::atomic<int>>(0);
 };
 
 }  // namespace save::rpc

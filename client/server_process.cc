@@ -1,0 +1,109 @@
+#include "client/server_process.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+namespace save::client {
+namespace {
+
+int DecodeStatus(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+}  // namespace
+
+ServerProcess::ServerProcess(std::string binary, std::vector<std::string> args, std::string log_path)
+    : binary_(std::move(binary)), args_(std::move(args)), log_path_(std::move(log_path)) {}
+
+ServerProcess::~ServerProcess() {
+  if (running()) Stop();
+}
+
+bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error) {
+  port_file_ = log_path_ + ".port";
+  ::unlink(port_file_.c_str());
+  std::vector<std::string> argv_strings = {binary_, "--listen", "127.0.0.1:0", "--port-file", port_file_};
+  argv_strings.insert(argv_strings.end(), args_.begin(), args_.end());
+  std::vector<char*> argv;
+  for (auto& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+
+  const int log_fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd < 0) {
+    *error = "cannot write " + log_path_ + ": " + std::strerror(errno);
+    return false;
+  }
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    // Child: the parent may have blocked SIGINT/SIGTERM for its own sigwait; the server
+    // blocks them itself, so start from an empty mask.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    ::execv(binary_.c_str(), argv.data());
+    std::fprintf(stderr, "cannot execute %s: %s\n", binary_.c_str(), std::strerror(errno));
+    ::_exit(127);
+  }
+  ::close(log_fd);
+  if (pid_ < 0) {
+    *error = std::string("fork failed: ") + std::strerror(errno);
+    return false;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      *error = binary_ + " exited with status " + std::to_string(DecodeStatus(status)) + " before serving (see " +
+               log_path_ + ")";
+      return false;
+    }
+    std::ifstream in(port_file_);
+    if (in >> port_ && port_ > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  *error = binary_ + " did not report a port within " + std::to_string(timeout.count()) + " ms (see " + log_path_ + ")";
+  Stop();
+  return false;
+}
+
+int ServerProcess::Stop(std::chrono::milliseconds timeout) {
+  if (pid_ <= 0) return -1;
+  ::kill(pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (::waitpid(pid_, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  pid_ = -1;
+  ::unlink(port_file_.c_str());
+  return DecodeStatus(status);
+}
+
+std::string ExecutableDir() {
+  char buffer[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) return ".";
+  std::string path(buffer, static_cast<size_t>(n));
+  return path.substr(0, path.rfind('/'));
+}
+
+}  // namespace save::client
