@@ -109,7 +109,7 @@ grpc::Status CheckPayloadSize(const std::string& field, size_t bytes, size_t max
 }
 
 grpc::Status ResolveCamera(const std::string& field, const v1::CameraModel& in, CameraModel* out) {
-  CameraModel m;
+  CameraModel m = *out;
   SAVE_RETURN_IF_ERROR(OptionalCount(field + ".width_px", in.width_px(), 8, 4096, &m.width_px));
   SAVE_RETURN_IF_ERROR(OptionalCount(field + ".height_px", in.height_px(), 8, 4096, &m.height_px));
   SAVE_RETURN_IF_ERROR(Optional(field + ".fov_h_rad", in.fov_h_rad(), 0.01, 3.0, &m.fov_h_rad));
@@ -117,9 +117,9 @@ grpc::Status ResolveCamera(const std::string& field, const v1::CameraModel& in, 
   SAVE_RETURN_IF_ERROR(Optional(field + ".range_max_m", in.range_max_m(), 0.01, 100.0, &m.range_max_m));
   SAVE_RETURN_IF_ERROR(Optional(field + ".height_m", in.height_m(), 0.01, 5.0, &m.height_m));
   SAVE_RETURN_IF_ERROR(CheckInRange(field + ".pitch_rad", in.pitch_rad(), -kPi / 2, kPi / 2));
-  m.pitch_rad = in.pitch_rad();
+  if (in.pitch_rad() != 0.0) m.pitch_rad = in.pitch_rad();
   SAVE_RETURN_IF_ERROR(CheckInRange(field + ".depth_noise_stddev_m", in.depth_noise_stddev_m(), 0.0, 1.0));
-  m.depth_noise_stddev_m = in.depth_noise_stddev_m();
+  if (in.depth_noise_stddev_m() != 0.0) m.depth_noise_stddev_m = in.depth_noise_stddev_m();
   if (m.range_min_m >= m.range_max_m) {
     return InvalidField(field + ".range_max_m", "must exceed range_min_m (" + Number(m.range_min_m) + ", got " +
                                                     Number(m.range_max_m) + ")");
@@ -129,7 +129,7 @@ grpc::Status ResolveCamera(const std::string& field, const v1::CameraModel& in, 
 }
 
 grpc::Status ResolveLaser(const std::string& field, const v1::LaserModel& in, LaserModel* out) {
-  LaserModel m;
+  LaserModel m = *out;
   SAVE_RETURN_IF_ERROR(OptionalCount(field + ".num_beams", in.num_beams(), 1, 8192, &m.num_beams));
   SAVE_RETURN_IF_ERROR(CheckInRange(field + ".angle_min_rad", in.angle_min_rad(), -kPi, kPi));
   SAVE_RETURN_IF_ERROR(CheckInRange(field + ".angle_max_rad", in.angle_max_rad(), -kPi, kPi));
@@ -149,7 +149,7 @@ grpc::Status ResolveLaser(const std::string& field, const v1::LaserModel& in, La
 }
 
 grpc::Status ResolveRobot(const std::string& field, const v1::RobotModel& in, RobotModel* out) {
-  RobotModel m;
+  RobotModel m = *out;
   if (in.has_footprint()) {
     const v1::Footprint& fp = in.footprint();
     if (fp.has_circle()) {

@@ -6,7 +6,8 @@
 //   field 'robot_pose.yaw': must be finite (got nan)
 // Handlers run all their checks before touching any state, so a rejected request changes
 // nothing. The Resolve* functions also turn a save.v1 model message into the plain core
-// struct, filling the documented defaults for fields left at 0.
+// struct: `*out` holds the base values (the defaults, or a world's own models), each field
+// the message sets (non-zero) replaces its base value, and `*out` changes only on success.
 #pragma once
 
 #include <string>

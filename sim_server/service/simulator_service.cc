@@ -1,17 +1,60 @@
 #include "sim_server/service/simulator_service.h"
 
+#include <map>
+
+#include "common/log.h"
+#include "common/yaml_file.h"
+#include "common/rpc/cloud_chunks.h"
 #include "common/rpc/validate.h"
+#include "sim_server/world/world_loader.h"
 
 namespace save::sim {
 namespace {
 
 using rpc::CheckInRange;
+using rpc::FieldError;
 using rpc::InvalidField;
 
 constexpr size_t kMaxPathPoses = 100'000;
 
-grpc::Status NotYet(const std::string& what) {
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, what + " is not implemented yet");
+void ToProto(const Pose2D& in, v1::Pose2D* out) {
+  out->set_x(in.x);
+  out->set_y(in.y);
+  out->set_yaw(in.yaw);
+}
+
+void ToProto(const Eigen::Vector3d& in, v1::Vec3* out) {
+  out->set_x(in.x());
+  out->set_y(in.y());
+  out->set_z(in.z());
+}
+
+void ToProto(const Aabb3& in, v1::Aabb* out) {
+  ToProto(in.min, out->mutable_min());
+  ToProto(in.max, out->mutable_max());
+}
+
+v1::Pose ToProto(const Eigen::Isometry3d& X) {
+  v1::Pose pose;
+  ToProto(Eigen::Vector3d(X.translation()), pose.mutable_position());
+  const Eigen::Quaterniond q(X.linear());
+  pose.mutable_orientation()->set_w(q.w());
+  pose.mutable_orientation()->set_x(q.x());
+  pose.mutable_orientation()->set_y(q.y());
+  pose.mutable_orientation()->set_z(q.z());
+  return pose;
+}
+
+void ToProto(const MotionReport& in, v1::MotionResult* out) {
+  switch (in.end) {
+    case MotionEnd::kReached: out->set_outcome(v1::MOTION_OUTCOME_REACHED); break;
+    case MotionEnd::kCollision: out->set_outcome(v1::MOTION_OUTCOME_COLLISION); break;
+    case MotionEnd::kAborted: out->set_outcome(v1::MOTION_OUTCOME_ABORTED); break;
+  }
+  ToProto(in.final_pose, out->mutable_final_pose());
+  out->set_travelled_m(in.travelled_m);
+  out->set_sim_time_s(in.sim_time_s);
+  out->set_detail(in.detail);
 }
 
 }  // namespace
@@ -29,9 +72,8 @@ grpc::Status CheckLoadWorld(const v1::LoadWorldRequest& request) {
 grpc::Status CheckExecutePath(const v1::ExecutePathRequest& request) {
   if (request.path().empty()) return InvalidField("path", "needs at least one pose");
   if (static_cast<size_t>(request.path_size()) > kMaxPathPoses) {
-    return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "path",
-                           std::to_string(request.path_size()) + " poses exceed the limit of " +
-                               std::to_string(kMaxPathPoses));
+    return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "path",
+                      std::to_string(request.path_size()) + " poses exceed the limit of " + std::to_string(kMaxPathPoses));
   }
   for (int i = 0; i < request.path_size(); ++i) {
     SAVE_RETURN_IF_ERROR(rpc::CheckPose2D("path[" + std::to_string(i) + "]", true, request.path(i), true));
@@ -59,43 +101,198 @@ grpc::Status CheckGetGroundTruth(const v1::GetGroundTruthRequest& request) {
   return grpc::Status::OK;
 }
 
+std::vector<v1::CaptureResponse> CaptureMessages(const CaptureData& capture, const Simulator& sim) {
+  const WorldSpec& world = sim.world();
+  std::map<uint32_t, std::string> classes;
+  for (const uint32_t id : capture.image.point_ids) {
+    if (id == 0 || classes.count(id)) continue;
+    if (const ObjectSpec* object = world.FindObject(id)) classes[id] = object->class_name;
+  }
+  const v1::Pose sensor_pose = ToProto(sim.camera().CameraPose(capture.robot_pose));
+  const auto chunks = rpc::SplitCloud(world.name + "/capture-" + std::to_string(capture.sequence), sensor_pose,
+                                      capture.sim_time_s, capture.image.xyz_W.data(), capture.image.point_ids.data(),
+                                      capture.image.point_ids.size(), classes);
+  std::vector<v1::CaptureResponse> messages(chunks.size());
+  for (size_t i = 0; i < chunks.size(); ++i) *messages[i].mutable_chunk() = chunks[i];
+  v1::CaptureResponse& first = messages.front();
+  ToProto(capture.robot_pose, first.mutable_robot_pose());
+  first.set_sim_time_s(capture.sim_time_s);
+  if (!capture.laser_ranges.empty()) {
+    const LaserModel& laser = world.laser;
+    v1::LaserScan* scan = first.mutable_laser();
+    scan->set_angle_min_rad(laser.angle_min_rad);
+    scan->set_angle_step_rad(laser.AngleStepRad());
+    scan->set_range_min_m(laser.range_min_m);
+    scan->set_range_max_m(laser.range_max_m);
+    scan->mutable_ranges()->Add(capture.laser_ranges.begin(), capture.laser_ranges.end());
+    Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+    X_WL.translation() = Eigen::Vector3d(capture.robot_pose.x, capture.robot_pose.y, laser.height_m);
+    X_WL.linear() = Eigen::AngleAxisd(capture.robot_pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    *scan->mutable_sensor_pose() = ToProto(X_WL);
+  }
+  return messages;
+}
+
 SimulatorService::SimulatorService(SimulatorSettings settings) : settings_(std::move(settings)) {}
 
+grpc::Status SimulatorService::RequireWorld() const {
+  if (sim_.loaded()) return grpc::Status::OK;
+  return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, "no world is loaded: call LoadWorld first");
+}
+
 grpc::Status SimulatorService::ListWorlds(grpc::ServerContext*, const v1::ListWorldsRequest*,
-                                          v1::ListWorldsResponse*) {
-  return NotYet("listing worlds");
+                                          v1::ListWorldsResponse* response) {
+  std::vector<std::string> errors;
+  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
+    v1::WorldSummary* world = response->add_worlds();
+    world->set_name(entry.name);
+    world->set_description(entry.description);
+    world->set_num_objects(entry.num_objects);
+  }
+  for (const std::string& e : errors) SAVE_LOG(kWarning) << "ListWorlds: skipping " << e;
+  return grpc::Status::OK;
 }
 
 grpc::Status SimulatorService::LoadWorld(grpc::ServerContext*, const v1::LoadWorldRequest* request,
-                                         v1::LoadWorldResponse*) {
+                                         v1::LoadWorldResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckLoadWorld(*request));
-  return NotYet("loading worlds");
+  std::vector<std::string> errors;
+  std::string path, known;
+  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
+    if (entry.name == request->world()) path = entry.path;
+    known += (known.empty() ? "" : ", ") + entry.name;
+  }
+  if (path.empty()) {
+    return FieldError(grpc::StatusCode::NOT_FOUND, "world",
+                      "no world '" + request->world() + "' in " + settings_.worlds_dir + " (known: " + known + ")");
+  }
+  WorldSpec world;
+  try {
+    world = LoadWorldFile(path);
+  } catch (const YamlError& e) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, std::string("the world file is malformed: ") + e.what());
+  }
+  SAVE_RETURN_IF_ERROR(rpc::ResolveRobot("robot", request->robot(), &world.robot));
+  SAVE_RETURN_IF_ERROR(rpc::ResolveCamera("camera", request->camera(), &world.camera));
+  SAVE_RETURN_IF_ERROR(rpc::ResolveLaser("laser", request->laser(), &world.laser));
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string error;
+  if (!sim_.LoadWorld(std::move(world), &error)) return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, error);
+  sim_.set_seed(request->seed());
+  sim_.Reset();
+  const WorldSpec& loaded = sim_.world();
+  response->set_world(loaded.name);
+  for (const ObjectSpec& object : loaded.objects) {
+    v1::WorldObject* o = response->add_objects();
+    o->set_instance_id(object.id);
+    o->set_name(object.name);
+    o->set_class_name(object.class_name);
+    ToProto(Pose2D{object.pose.x, object.pose.y, object.pose.yaw}, o->mutable_pose());
+    o->set_z(object.pose.z);
+    ToProto(ObjectBoundsW(object), o->mutable_box());
+  }
+  ToProto(loaded.spawn, response->mutable_spawn());
+  ToProto(loaded.Bounds(), response->mutable_bounds());
+  rpc::ToProto(loaded.robot, response->mutable_robot());
+  rpc::ToProto(loaded.camera, response->mutable_camera());
+  rpc::ToProto(loaded.laser, response->mutable_laser());
+  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::Reset(grpc::ServerContext*, const v1::ResetRequest*, v1::ResetResponse*) {
-  return NotYet("Reset");
+grpc::Status SimulatorService::Reset(grpc::ServerContext*, const v1::ResetRequest*, v1::ResetResponse* response) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SAVE_RETURN_IF_ERROR(RequireWorld());
+  sim_.Reset();
+  ToProto(sim_.pose(), response->mutable_robot_pose());
+  response->set_sim_time_s(sim_.sim_time_s());
+  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::Capture(grpc::ServerContext*, const v1::CaptureRequest*,
-                                       grpc::ServerWriter<v1::CaptureResponse>*) {
-  return NotYet("Capture");
+grpc::Status SimulatorService::Capture(grpc::ServerContext*, const v1::CaptureRequest* request,
+                                       grpc::ServerWriter<v1::CaptureResponse>* writer) {
+  std::vector<v1::CaptureResponse> messages;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SAVE_RETURN_IF_ERROR(RequireWorld());
+    messages = CaptureMessages(sim_.Capture(!request->skip_laser()), sim_);
+  }
+  for (const auto& message : messages) {
+    if (!writer->Write(message)) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
+  }
+  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::ExecutePath(grpc::ServerContext*, const v1::ExecutePathRequest* request,
-                                           grpc::ServerWriter<v1::ExecutePathProgress>*) {
+grpc::Status SimulatorService::ExecutePath(grpc::ServerContext* context, const v1::ExecutePathRequest* request,
+                                           grpc::ServerWriter<v1::ExecutePathProgress>* writer) {
   SAVE_RETURN_IF_ERROR(CheckExecutePath(*request));
-  return NotYet("ExecutePath");
+  std::lock_guard<std::mutex> lock(mutex_);
+  SAVE_RETURN_IF_ERROR(RequireWorld());
+  std::vector<Pose2D> path;
+  for (const v1::Pose2D& p : request->path()) path.push_back({p.x(), p.y(), p.yaw()});
+  PathOptions options;
+  options.capture_rate_hz = request->no_captures() ? 0.0 : request->capture_rate_hz() > 0 ? request->capture_rate_hz() : 1.0;
+  options.pose_rate_hz = request->pose_rate_hz() > 0 ? request->pose_rate_hz() : 5.0;
+  options.timeout_sim_s = request->timeout_sim_s();
+  const MotionReport report = sim_.ExecutePath(path, options, [&](const MotionEvent& event) {
+    if (context->IsCancelled()) return false;
+    if (event.kind == MotionEvent::Kind::kPose) {
+      v1::ExecutePathProgress progress;
+      ToProto(event.pose, progress.mutable_pose());
+      progress.set_sim_time_s(event.sim_time_s);
+      return writer->Write(progress);
+    }
+    for (auto& message : CaptureMessages(*event.capture, sim_)) {
+      v1::ExecutePathProgress progress;
+      *progress.mutable_capture() = std::move(message);
+      progress.set_sim_time_s(event.sim_time_s);
+      if (!writer->Write(progress)) return false;
+    }
+    return true;
+  });
+  v1::ExecutePathProgress last;
+  ToProto(report, last.mutable_result());
+  last.set_sim_time_s(report.sim_time_s);
+  writer->Write(last);
+  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::Drive(grpc::ServerContext*, const v1::DriveRequest* request, v1::DriveResponse*) {
+grpc::Status SimulatorService::Drive(grpc::ServerContext*, const v1::DriveRequest* request, v1::DriveResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckDrive(*request));
-  return NotYet("Drive");
+  std::lock_guard<std::mutex> lock(mutex_);
+  SAVE_RETURN_IF_ERROR(RequireWorld());
+  ToProto(sim_.Drive(request->linear_mps(), request->angular_radps(), request->duration_s()), response->mutable_result());
+  return grpc::Status::OK;
 }
 
 grpc::Status SimulatorService::GetGroundTruth(grpc::ServerContext*, const v1::GetGroundTruthRequest* request,
-                                              v1::GetGroundTruthResponse*) {
+                                              v1::GetGroundTruthResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckGetGroundTruth(*request));
-  return NotYet("GetGroundTruth");
+  std::lock_guard<std::mutex> lock(mutex_);
+  SAVE_RETURN_IF_ERROR(RequireWorld());
+  const WorldSpec& world = sim_.world();
+  std::vector<uint32_t> ids(request->instance_ids().begin(), request->instance_ids().end());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (world.FindObject(ids[i]) == nullptr) {
+      return FieldError(grpc::StatusCode::NOT_FOUND, "instance_ids[" + std::to_string(i) + "]",
+                        "no object " + std::to_string(ids[i]) + " in world '" + world.name + "'");
+    }
+  }
+  response->set_resolution_m(request->resolution_m());
+  for (const ObjectSurface& surface : SurfaceVoxels(world, request->resolution_m(), ids)) {
+    const ObjectSpec& object = *world.FindObject(surface.instance_id);
+    v1::ObjectTruth* truth = response->add_objects();
+    truth->set_instance_id(object.id);
+    truth->set_name(object.name);
+    truth->set_class_name(object.class_name);
+    truth->set_voxel_count(surface.keys.size());
+    ToProto(ObjectBoundsW(object), truth->mutable_box());
+    if (request->include_keys()) {
+      static_assert(sizeof(VoxelKey) == 6, "keys are sent as three packed uint16");
+      truth->set_keys(reinterpret_cast<const char*>(surface.keys.data()), 6 * surface.keys.size());
+    }
+  }
+  return grpc::Status::OK;
 }
 
 }  // namespace save::sim

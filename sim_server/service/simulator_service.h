@@ -1,12 +1,15 @@
-// The save.v1.Simulator service: validates each request, calls the simulator core, and
-// maps its results and errors to gRPC statuses.
+// The save.v1.Simulator service: validates each request, calls the Simulator core, and
+// maps its results and errors to gRPC statuses. One world at a time; a mutex serialises
+// every call that touches the simulation.
 #pragma once
 
+#include <mutex>
 #include <string>
 
 #include <grpcpp/grpcpp.h>
 
 #include "save/v1/simulator.grpc.pb.h"
+#include "sim_server/simulator.h"
 
 namespace save::sim {
 
@@ -35,7 +38,12 @@ class SimulatorService final : public v1::Simulator::Service {
                               v1::GetGroundTruthResponse* response) override;
 
  private:
+  /* FAILED_PRECONDITION unless a world is loaded; call with mutex_ held. */
+  grpc::Status RequireWorld() const;
+
   const SimulatorSettings settings_;
+  std::mutex mutex_;   // guards sim_: one call at a time drives the simulation
+  Simulator sim_;
 };
 
 /* Field checks of the requests, exposed for the unit tests. */
@@ -43,5 +51,9 @@ grpc::Status CheckLoadWorld(const v1::LoadWorldRequest& request);
 grpc::Status CheckExecutePath(const v1::ExecutePathRequest& request);
 grpc::Status CheckDrive(const v1::DriveRequest& request);
 grpc::Status CheckGetGroundTruth(const v1::GetGroundTruthRequest& request);
+
+/* The messages of one capture: a chunk each, the first also carrying the laser scan,
+   pose and time. Shared by Capture and ExecutePath. */
+std::vector<v1::CaptureResponse> CaptureMessages(const CaptureData& capture, const Simulator& sim);
 
 }  // namespace save::sim

@@ -1,0 +1,59 @@
+// sim.capture_640x480: one 640x480 labelled capture in prof_office from the spawn pose,
+// rendered through the simulator's Scene (a BVH over the world's primitives with exact
+// ray-primitive tests) and through Bullet, the same rays cast one by one with
+// btCollisionWorld::rayTest and a ClosestRayResultCallback, in the same process.
+// They agree when >= 99.99 % of pixels have the same instance id and depths within 1 mm.
+#include <cmath>
+#include <sstream>
+
+#include "bench/bench_registry.h"
+#include "sim_server/sensors/depth_camera.h"
+#include "sim_server/world/bullet_world.h"
+#include "sim_server/world/world_loader.h"
+
+namespace save::sim {
+namespace {
+
+using bench::BenchOptions;
+using bench::BenchResult;
+
+/* Fraction of pixels with the same id and depth (within 1 mm, or both invalid). */
+double Agreement(const DepthImage& a, const DepthImage& b) {
+  size_t same = 0;
+  for (size_t i = 0; i < a.depth_m.size(); ++i) {
+    const bool both_invalid = std::isnan(a.depth_m[i]) && std::isnan(b.depth_m[i]);
+    const bool depth_ok = both_invalid || std::abs(a.depth_m[i] - b.depth_m[i]) <= 1e-3f;
+    if (a.instance_ids[i] == b.instance_ids[i] && depth_ok) ++same;
+  }
+  return double(same) / double(a.depth_m.size());
+}
+
+BenchResult Run(const BenchOptions& options) {
+  const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml");
+  const Scene scene(world);
+  const BulletWorld bullet(world, world.robot);
+  const DepthCamera camera(world.camera);
+  const Pose2D pose = world.spawn;
+  DepthImage ours, theirs;
+  BenchResult result;
+  // Both sides render into buffers kept from their previous run, as the simulator does.
+  result.ours_ms = bench::MedianMs(options.repeats, [&] { camera.Render(scene, pose, nullptr, &ours); });
+  result.baseline_ms = bench::MedianMs(std::min(options.repeats, 3), [&] { camera.Render(bullet, pose, nullptr, &theirs); });
+  const double agreement = Agreement(ours, theirs);
+  result.agree = agreement >= 0.9999;
+  size_t labelled = 0;
+  for (const uint32_t id : ours.instance_ids) labelled += id != 0;
+  std::ostringstream detail;
+  detail.precision(4);
+  detail << std::fixed << 100.0 * agreement << " % of pixels agree; " << scene.num_primitives() << " primitives; "
+         << labelled << " object pixels; " << ours.no_return << " no-return; "
+         << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s";
+  result.detail = detail.str();
+  return result;
+}
+
+}  // namespace
+
+SAVE_BENCHMARK("sim.capture_640x480", "a 640x480 labelled capture in prof_office: Scene BVH vs Bullet rayTest per ray", Run);
+
+}  // namespace save::sim

@@ -1,0 +1,173 @@
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "sim_server/sensors/depth_camera.h"
+#include "sim_server/sensors/laser_scanner.h"
+#include "sim_server/truth/ground_truth.h"
+#include "sim_server/world/bullet_world.h"
+#include "sim_server/world/world_loader.h"
+#include "sim_test_world.h"
+
+namespace save::sim {
+namespace {
+
+class CubeRoomTest : public ::testing::Test {
+ protected:
+  CubeRoomTest() : dir_("sensors"), world_(LoadWorldFile(testing::WriteCubeRoom(dir_))), scene_(world_) {}
+  testing::TempWorldDir dir_;
+  WorldSpec world_;
+  Scene scene_;
+};
+
+TEST_F(CubeRoomTest, ACubeTwoMetresAheadGivesDepthTwoAndItsLabel) {
+  const DepthCamera camera(CameraModel{});
+  const DepthImage image = camera.Render(scene_, Pose2D{0, 0, 0}, nullptr);
+  ASSERT_EQ(image.width, 640);
+  // Pixel (319, 239) looks 0.5 px left and up of the axis, at the cube's face x = 2: the
+  // depth along the optical axis is exactly 2.
+  const size_t centre = 239 * 640 + 319;
+  EXPECT_NEAR(image.depth_m[centre], 2.0, 1e-4);
+  EXPECT_EQ(image.instance_ids[centre], 7u);
+  // The bottom row looks down by atan(239.5 / f) with f = 320 / tan(30 deg) = 554.256 and
+  // meets the floor, 0.6 m below, at a depth of 0.6 * f / 239.5 = 1.38854 m: label 0.
+  const size_t bottom = 479 * 640 + 319;
+  EXPECT_NEAR(image.depth_m[bottom], 0.6 * 554.2562 / 239.5, 1e-4);
+  EXPECT_EQ(image.instance_ids[bottom], 0u);
+  // The top row passes over the cube (top at z = 1) and meets the far wall's face at
+  // x = 4.0: depth 4.0.
+  const size_t top = 0 * 640 + 319;
+  EXPECT_NEAR(image.depth_m[top], 4.0, 1e-4);
+  EXPECT_EQ(image.instance_ids[top], 0u);
+  EXPECT_EQ(image.no_return, 0u);   // a closed room: every ray hits something
+  EXPECT_EQ(image.point_ids.size(), 640u * 480u);
+}
+
+TEST_F(CubeRoomTest, PointsLieOnTheSurfacesAndRaysBeyondRangeAreNoReturns) {
+  CameraModel model;
+  model.range_max_m = 3.0;   // the far wall (4 m) is out of range now
+  const DepthCamera camera(model);
+  const DepthImage image = camera.Render(scene_, Pose2D{0, 0, 0}, nullptr);
+  EXPECT_GT(image.no_return, 0u);
+  EXPECT_TRUE(std::isnan(image.depth_m[0 * 640 + 319]));
+  size_t cube_points = 0;
+  for (size_t i = 0; i < image.point_ids.size(); ++i) {
+    const Eigen::Vector3f p(image.xyz_W[3 * i], image.xyz_W[3 * i + 1], image.xyz_W[3 * i + 2]);
+    const float range = (p - Eigen::Vector3f(0, 0, 0.6f)).norm();
+    if (image.point_ids[i] == 7) {
+      ++cube_points;
+      EXPECT_NEAR(p.x(), 2.0f, 1e-4f);   // on the cube's near face
+    }
+    if (range > 3.0f / std::cos(0.6f)) {
+      EXPECT_NEAR(range, 6.0f, 1e-3f);   // no-return: 2 x range_max
+    }
+  }
+  EXPECT_GT(cube_points, 10000u);
+}
+
+TEST_F(CubeRoomTest, DepthNoiseIsSeededAndMovesPointsAlongTheirRays) {
+  CameraModel model;
+  model.depth_noise_stddev_m = 0.01;
+  const DepthCamera camera(model);
+  std::mt19937_64 rng_a(5), rng_b(5);
+  const DepthImage a = camera.Render(scene_, Pose2D{0, 0, 0}, &rng_a);
+  const DepthImage b = camera.Render(scene_, Pose2D{0, 0, 0}, &rng_b);
+  EXPECT_EQ(a.xyz_W, b.xyz_W);   // same seed, same noise
+  const DepthImage clean = DepthCamera(CameraModel{}).Render(scene_, Pose2D{0, 0, 0}, nullptr);
+  double sum_sq = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < a.point_ids.size(); ++i) {
+    if (a.point_ids[i] != 7) continue;
+    const double dx = a.xyz_W[3 * i] - clean.xyz_W[3 * i];
+    sum_sq += dx * dx;
+    ++n;
+  }
+  // Along the centre rays x is almost the depth, so the spread of x is close to 0.01 m.
+  EXPECT_NEAR(std::sqrt(sum_sq / n), 0.01, 0.002);
+}
+
+TEST_F(CubeRoomTest, SceneAndBulletAgreeOnEveryPixel) {
+  const BulletWorld bullet(world_, RobotModel{});
+  const DepthCamera camera(CameraModel{});
+  const Pose2D pose{0.3, -0.4, 0.35};
+  const DepthImage ours = camera.Render(scene_, pose, nullptr);
+  const DepthImage theirs = camera.Render(bullet, pose, nullptr);
+  size_t same = 0;
+  for (size_t i = 0; i < ours.instance_ids.size(); ++i) {
+    const bool both_nan = std::isnan(ours.depth_m[i]) && std::isnan(theirs.depth_m[i]);
+    if (ours.instance_ids[i] == theirs.instance_ids[i] && (both_nan || std::abs(ours.depth_m[i] - theirs.depth_m[i]) < 1e-3f)) ++same;
+  }
+  EXPECT_GE(same, ours.instance_ids.size() * 9999 / 10000);
+}
+
+TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
+  const std::vector<float> ranges = ScanLaser(LaserModel{}, scene_, Pose2D{0, 0, 0});
+  ASSERT_EQ(ranges.size(), 512u);
+  // Beam 255 points 0.5 steps right of straight ahead: the cube's face x = 2 at
+  // 2 / cos(pi / 511 / 2) = 2.000009 m.
+  EXPECT_NEAR(ranges[255], 2.0, 1e-3);
+  // Beam 0 points 90 degrees right: the south wall's inner face at y = -2.0.
+  EXPECT_NEAR(ranges[0], 2.0, 1e-3);
+}
+
+TEST_F(CubeRoomTest, FootprintContactsAreFoundAndTheFloorIgnored) {
+  const BulletWorld bullet(world_, RobotModel{});
+  EXPECT_EQ(bullet.FootprintContact(Pose2D{0, 0, 0}), -1);
+  EXPECT_EQ(bullet.FootprintContact(Pose2D{1.70, 0, 0}), -1);   // the 0.25 m radius reaches x = 1.95 < 2
+  EXPECT_EQ(bullet.FootprintContact(Pose2D{1.80, 0, 0}), 7);    // reaches 2.05: into the cube
+  EXPECT_EQ(bullet.FootprintContact(Pose2D{-1.9, 0, 0}), 0);    // into the west wall (face at -2.0)
+}
+
+TEST(GroundTruthTest, KeysAreOctomapsAndCoverTheSurface) {
+  testing::TempWorldDir dir("truth");
+  dir.Write("models/small.yaml", "model: small\nclass: c\nbox: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}\n"
+                                 "parts:\n  - {box: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}}\n");
+  const WorldSpec world = LoadWorldFile(
+      dir.Write("small_world.yaml", "name: small_world\nobjects:\n  - {id: 3, name: s, model: small, pose: [0, 0, 0, 0]}\n"));
+  const auto surfaces = SurfaceVoxels(world, 0.05, {});
+  ASSERT_EQ(surfaces.size(), 1u);
+  // The cube [0, 0.1]^3 at 5 cm touches keys 32768..32770 on each axis (0.1 * 20 = 2):
+  // the 3 x 3 x 3 block minus its centre voxel, which no face passes through: 26 keys.
+  EXPECT_EQ(surfaces[0].keys.size(), 26u);
+  const std::set<VoxelKey> keys(surfaces[0].keys.begin(), surfaces[0].keys.end());
+  EXPECT_EQ(keys.count({32769, 32769, 32769}), 0u);
+  octomap::OcTree tree(0.05);
+  for (const double x : {0.0, 0.05, 0.1}) {
+    for (const double y : {0.0, 0.1}) {
+      const octomap::OcTreeKey k = tree.coordToKey(octomap::point3d(float(x), float(y), 0.0f));
+      EXPECT_EQ(keys.count({k[0], k[1], k[2]}), 1u) << x << " " << y;
+    }
+  }
+  // Negative coordinates and another resolution, against octomap's own computation.
+  for (const double c : {-1.234, -0.05, -0.0001, 0.0499, 3.7}) {
+    for (const double res : {0.05, 0.1, 0.02}) {
+      octomap::OcTree t(res);
+      EXPECT_EQ(CoordToKey(c, 1.0 / res), t.coordToKey(c)) << c << " at " << res;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace save::sim
+
+namespace save::sim {
+namespace {
+
+TEST(PenetrationTest, OverlappingObjectsAreReportedAndTouchingOnesNot) {
+  testing::TempWorldDir dir("penetration");
+  testing::WriteCubeRoom(dir);
+  const WorldSpec world = LoadWorldFile(dir.Write(
+      "overlap.yaml", "name: overlap\nobjects:\n"
+                      "  - {id: 1, name: a, model: cube, pose: [2.0, 0.0, 0.0, 0.0]}\n"
+                      "  - {id: 2, name: b, model: cube, pose: [2.9, 0.0, 0.0, 0.0]}\n"     // 10 cm into a
+                      "  - {id: 3, name: c, model: cube, pose: [2.0, 1.0, 0.0, 0.0]}\n"));  // touches a
+  const BulletWorld bullet(world, RobotModel{});
+  const auto pairs = bullet.Penetrations(1e-3);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0], std::make_pair(int64_t{1}, int64_t{2}));
+}
+
+}  // namespace
+}  // namespace save::sim
