@@ -77,5 +77,5 @@ int main(int argc, char** argv) {
     std::cerr << "save-planner: " << error << "\n";
     return 1;
   }
-  return host.ServeUntilSignal();
+  save::rpc::ExitProcess(host.ServeUntilSignal());
 }

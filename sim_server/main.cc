@@ -67,5 +67,5 @@ int main(int argc, char** argv) {
     std::cerr << "save-sim: " << error << "\n";
     return 1;
   }
-  return host.ServeUntilSignal();
+  save::rpc::ExitProcess(host.ServeUntilSignal());
 }

@@ -101,6 +101,11 @@ void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   }
 }
 
+void ExitProcess(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
 void BlockShutdownSignals() {
   sigset_t set;
   sigemptyset(&set);

@@ -41,6 +41,12 @@ struct ServerOptions {
    their value. Throws YamlError naming file, line and key. */
 void ReadServerOptions(const YamlFile& file, ServerOptions* options);
 
+/* Ends the process with `code` once the server has shut down, without running
+   destructors: gRPC 1.51's library shutdown (run by ~grpc::Server) can wait ~10 s for an
+   executor thread's poll timeout after a client streamed through it. The server has
+   already drained and closed its port by then, so nothing is lost. */
+[[noreturn]] void ExitProcess(int code);
+
 /* Blocks SIGINT and SIGTERM in the calling thread so every thread created afterwards
    inherits the mask and ServeUntilSignal() can take them with sigwait. */
 void BlockShutdownSignals();

@@ -4,3 +4,8 @@ target_compile_definitions(servers_test PRIVATE
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>"
   SAVE_CLI_BIN="$<TARGET_FILE:save>")
 add_dependencies(servers_test save-planner save-sim save)
+
+save_test(sim_service_integration_test SOURCES sim_service_test.cc LIBS save_client save_sim_core LABELS integration)
+target_compile_definitions(sim_service_integration_test PRIVATE
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(sim_service_integration_test save-sim)

@@ -1,6 +1,8 @@
 // Both real servers on free loopback ports: health and readiness, bad requests get their
 // documented codes and change nothing, the servers keep serving, `save health` works, and
 // SIGTERM shuts them down cleanly.
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -19,8 +21,9 @@ namespace {
 using client::ServerProcess;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/* A path of this test process's own: ctest runs the tests of this binary in parallel. */
 std::string TempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "/servers_test_" + name;
+  return std::string(::testing::TempDir()) + "/servers_test_" + std::to_string(::getpid()) + "_" + name;
 }
 
 std::string ReadFile(const std::string& path) {
