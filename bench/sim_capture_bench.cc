@@ -45,7 +45,8 @@ BenchResult Run(const BenchOptions& options) {
   for (const uint32_t id : ours.instance_ids) labelled += id != 0;
   std::ostringstream detail;
   detail.precision(4);
-  detail << std::fixed << 100.0 * agreement << " % of pixels agree; " << scene.num_primitives() << " primitives; "
+  detail << std::fixed << 100.0 * agreement << " % of pixels agree; ours on " << camera.threads()
+         << " threads, Bullet on 1 (not thread-safe); " << scene.num_primitives() << " primitives; "
          << labelled << " object pixels; " << ours.no_return << " no-return; "
          << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s";
   result.detail = detail.str();

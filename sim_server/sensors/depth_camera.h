@@ -13,8 +13,11 @@
 // pixel whose ray meets nothing within range_max_m, a no-return point at twice
 // range_max_m along the ray with id 0. Pixels closer than range_min_m give no point.
 //
-// Thread-safety: Render() is const; it may run concurrently on one camera when each call
-// has its own random generator (or none, without noise).
+// Rows are rendered by up to `threads` threads when the caster allows it
+// (RayCaster::thread_safe); the result does not depend on the split: each row draws its
+// noise from its own generator, seeded from one draw of the caller's.
+//
+// Thread-safety: one Render() at a time per camera (it keeps a scratch buffer).
 #pragma once
 
 #include <cstdint>
@@ -42,8 +45,11 @@ struct DepthImage {
 
 class DepthCamera {
  public:
-  explicit DepthCamera(const CameraModel& model);
+  /* @param threads rows are split between this many threads; 0 = as many as the machine
+     has cores, at most 2. */
+  explicit DepthCamera(const CameraModel& model, int threads = 0);
   const CameraModel& model() const { return model_; }
+  int threads() const { return threads_; }
 
   /* X_WC: the camera's pose in W for the base at `base`. */
   Eigen::Isometry3d CameraPose(const Pose2D& base) const;
@@ -55,7 +61,9 @@ class DepthCamera {
 
  private:
   CameraModel model_;
+  int threads_ = 1;
   std::vector<Eigen::Vector3f> directions_C_;   // unit pixel rays in C, row-major
+  mutable std::vector<uint8_t> pixel_kind_scratch_;   // per pixel: 0 no point, 1 hit, 2 no return
 };
 
 }  // namespace save::sim

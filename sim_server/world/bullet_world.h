@@ -32,6 +32,7 @@ class BulletWorld final : public RayCaster {
   static constexpr double kFloorClearance = 0.01;
 
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
+  bool thread_safe() const override { return false; }   // BT_THREADSAFE=0: one world, one thread
 
   /* What the robot would touch standing at `pose`: -1 when nothing, else the instance id
      of an object it penetrates by more than 1 mm (0 = a wall). */

@@ -31,6 +31,8 @@ class RayCaster {
   virtual ~RayCaster() = default;
   /* The first surface along origin + t * direction for t in (0, t_max]; `direction` unit. */
   virtual RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const = 0;
+  /* Whether Cast() may be called from several threads at once. */
+  virtual bool thread_safe() const = 0;
 };
 
 /* One primitive of the world in W. */
@@ -56,6 +58,7 @@ class Scene final : public RayCaster {
  public:
   explicit Scene(const WorldSpec& world);
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
+  bool thread_safe() const override { return true; }
   size_t num_primitives() const;
 
  private:
