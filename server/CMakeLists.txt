@@ -1,12 +1,13 @@
 # save_planner_core: the planner's logic, with no gRPC in it.
-add_library(save_planner_core STATIC core/session_store.cc)
+add_library(save_planner_core STATIC core/session_store.cc
+  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc)
 target_include_directories(save_planner_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen)
+target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen PRIVATE save::octomap)
 save_warnings(save_planner_core)
 
 # save_planner_service: the thin gRPC layer over the core.
 add_library(save_planner_service STATIC service/planner_service.cc service/planner_requests.cc
-            service/cloud_assembler.cc)
+            service/cloud_assembler.cc service/map_messages.cc)
 target_link_libraries(save_planner_service PUBLIC save_planner_core save_rpc)
 save_warnings(save_planner_service)
 

@@ -2,7 +2,21 @@
 
 namespace save::planner {
 
+NavGridConfig NavGridFor(const RobotModel& robot) {
+  NavGridConfig nav;
+  nav.band_max_m = robot.height_m;
+  nav.inflation_radius_m = robot.footprint.CircumscribedRadiusM();
+  return nav;
+}
+
+Session::Session(SessionConfig config)
+    : config_(std::move(config)), map_(config_.resolution_m, config_.sensor_model, NavGridFor(config_.robot)) {}
+
 SessionStore::CreateResult SessionStore::Create(const std::string& id, SessionConfig config) {
+  return Add(id, std::make_shared<Session>(std::move(config)));
+}
+
+SessionStore::CreateResult SessionStore::Add(const std::string& id, std::shared_ptr<Session> session) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (static_cast<int>(sessions_.size()) >= max_sessions_) return {nullptr, CreateError::kFull};
   std::string chosen = id;
@@ -13,7 +27,7 @@ SessionStore::CreateResult SessionStore::Create(const std::string& id, SessionCo
   } else if (sessions_.count(chosen) > 0) {
     return {nullptr, CreateError::kAlreadyExists};
   }
-  auto session = std::make_shared<Session>(chosen, std::move(config));
+  session->id_ = chosen;
   sessions_.emplace(chosen, session);
   return {session, CreateError::kNone};
 }

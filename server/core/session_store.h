@@ -18,6 +18,7 @@
 
 #include "common/robot_models.h"
 #include "server/core/sensor_model.h"
+#include "server/map/semantic_map.h"
 
 namespace save::planner {
 
@@ -41,21 +42,27 @@ struct SessionCounters {
   double last_sim_time_s = 0.0;
 };
 
+/* The navigation grid's band and inflation for a robot. */
+NavGridConfig NavGridFor(const RobotModel& robot);
+
 class Session {
  public:
-  Session(std::string id, SessionConfig config) : id_(std::move(id)), config_(std::move(config)) {}
+  explicit Session(SessionConfig config);
   const std::string& id() const { return id_; }
   const SessionConfig& config() const { return config_; }
 
   /* Guards everything below; hold it for the whole of a read or an update. */
   std::mutex& mutex() { return mutex_; }
   SessionCounters& counters() { return counters_; }
+  SemanticMap& map() { return map_; }
 
  private:
-  const std::string id_;
+  friend class SessionStore;   // sets the id when the session is added
+  std::string id_;
   const SessionConfig config_;
   std::mutex mutex_;
   SessionCounters counters_;
+  SemanticMap map_;
 };
 
 class SessionStore {
@@ -71,6 +78,8 @@ class SessionStore {
 
   /* Creates a session; an empty id makes the store choose "s1", "s2", ... */
   CreateResult Create(const std::string& id, SessionConfig config);
+  /* Adds a session built by the caller (e.g. resumed from a saved map) under `id`. */
+  CreateResult Add(const std::string& id, std::shared_ptr<Session> session);
   /* The session, or null when the id is unknown. */
   std::shared_ptr<Session> Find(const std::string& id) const;
   /* false when the id is unknown. In-flight calls holding the session finish on it. */

@@ -1,7 +1,11 @@
 #include "server/service/planner_service.h"
 
+#include <chrono>
+
 #include "common/rpc/validate.h"
+#include "server/map/octree_io.h"
 #include "server/service/cloud_assembler.h"
+#include "server/service/map_messages.h"
 #include "server/service/planner_requests.h"
 
 namespace save::planner {
@@ -23,10 +27,21 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*, const v1::Creat
                                            v1::CreateSessionResponse* response) {
   SessionConfig config;
   SAVE_RETURN_IF_ERROR(ResolveSessionConfig(*request, &config));
+  auto session = std::make_shared<Session>(config);
   if (request->has_resume() && !request->resume().octree().empty()) {
-    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "resuming a session from an exported map is not implemented yet");
+    // Built completely before the session becomes visible: a bad file creates nothing.
+    std::string error;
+    if (!ImportOctree(request->resume().octree(), &session->map(), &error)) {
+      return rpc::InvalidField("resume.octree", error);
+    }
+    v1::SemanticLayer layer;
+    if (!layer.ParseFromString(request->resume().semantic_layer())) {
+      return rpc::InvalidField("resume.semantic_layer", "is not a serialized save.v1.SemanticLayer");
+    }
+    if (!RestoreSemanticLayer(layer, &session->map(), &error)) return rpc::InvalidField("resume.semantic_layer", error);
+    session->counters().scans_integrated = layer.scans_integrated();
   }
-  const SessionStore::CreateResult created = sessions_.Create(request->session_id(), config);
+  const SessionStore::CreateResult created = sessions_.Add(request->session_id(), session);
   switch (created.error) {
     case SessionStore::CreateError::kAlreadyExists:
       return FieldError(grpc::StatusCode::ALREADY_EXISTS, "session_id", "'" + request->session_id() + "' exists");
@@ -53,7 +68,7 @@ grpc::Status PlannerService::DeleteSession(grpc::ServerContext*, const v1::Delet
 
 grpc::Status PlannerService::IntegrateScan(grpc::ServerContext* context,
                                            grpc::ServerReader<v1::IntegrateScanRequest>* reader,
-                                           v1::IntegrateScanResponse*) {
+                                           v1::IntegrateScanResponse* response) {
   CloudAssembler assembler(limits_.max_scan_points);
   v1::IntegrateScanRequest request;
   std::shared_ptr<Session> session;
@@ -64,8 +79,27 @@ grpc::Status PlannerService::IntegrateScan(grpc::ServerContext* context,
   }
   LabelledCloud cloud;
   SAVE_RETURN_IF_ERROR(assembler.Finish(&cloud));
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                      "the cloud is valid, but map integration is not implemented yet; nothing was changed");
+  std::lock_guard<std::mutex> lock(session->mutex());
+  const auto start = std::chrono::steady_clock::now();
+  IntegrationResult result;
+  std::string error;
+  size_t bad_point = 0;
+  if (!session->map().Integrate(cloud, &result, &error, &bad_point)) {
+    return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE,
+                           bad_point == static_cast<size_t>(-1) ? "chunk.sensor_pose" : "chunk.xyz",
+                           error + "; nothing was integrated");
+  }
+  SessionCounters& counters = session->counters();
+  ++counters.scans_integrated;
+  counters.points_integrated += result.points_integrated;
+  counters.points_skipped += result.points_skipped;
+  counters.last_sim_time_s = std::max(counters.last_sim_time_s, cloud.sim_time_s);
+  response->set_points_integrated(result.points_integrated);
+  response->set_points_skipped(result.points_skipped);
+  response->set_voxels_changed(result.voxels_changed);
+  for (const uint32_t id : result.new_objects) response->add_new_object_ids(id);
+  response->set_integrate_ms(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  return grpc::Status::OK;
 }
 
 grpc::Status PlannerService::NextBestView(grpc::ServerContext*, const v1::NextBestViewRequest* request,
@@ -89,19 +123,37 @@ grpc::Status PlannerService::ReportOutcome(grpc::ServerContext*, const v1::Repor
 }
 
 grpc::Status PlannerService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
-                                         v1::ListObjectsResponse*) {
+                                         v1::ListObjectsResponse* response) {
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  // The registry fills as scans are integrated; until then a session knows no object.
+  std::lock_guard<std::mutex> lock(session->mutex());
+  for (const auto& [id, record] : session->map().objects()) ToProto(record, response->add_objects());
   return grpc::Status::OK;
 }
 
 grpc::Status PlannerService::ExportMap(grpc::ServerContext*, const v1::ExportMapRequest* request,
-                                       grpc::ServerWriter<v1::ExportMapChunk>*) {
+                                       grpc::ServerWriter<v1::ExportMapChunk>* writer) {
   SAVE_RETURN_IF_ERROR(rpc::CheckEnum("format", request->format(), v1::MapFormat_IsValid, true));
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "map export is not implemented yet");
+  std::string bytes;
+  {
+    std::lock_guard<std::mutex> lock(session->mutex());
+    switch (request->format()) {
+      case v1::MAP_FORMAT_BT: bytes = ExportOctree(session->map(), OctreeFormat::kBinary); break;
+      case v1::MAP_FORMAT_OT: bytes = ExportOctree(session->map(), OctreeFormat::kFull); break;
+      default: bytes = ToSemanticLayer(session->map()).SerializeAsString(); break;
+    }
+  }
+  constexpr size_t kPiece = 1 << 20;
+  for (size_t offset = 0; offset < bytes.size() || offset == 0; offset += kPiece) {
+    v1::ExportMapChunk chunk;
+    chunk.set_data(bytes.substr(offset, kPiece));
+    chunk.set_total_bytes(bytes.size());
+    if (!writer->Write(chunk)) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
+    if (bytes.empty()) break;
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status PlannerService::GetSessionStats(grpc::ServerContext*, const v1::GetSessionStatsRequest* request,
@@ -120,6 +172,15 @@ grpc::Status PlannerService::GetSessionStats(grpc::ServerContext*, const v1::Get
   response->set_path_length_m(c.path_length_m);
   response->set_last_sim_time_s(c.last_sim_time_s);
   response->set_decisions(c.decisions);
+  const SemanticMap& map = session->map();
+  uint64_t occupied = 0, free = 0;
+  map.CountStates(&occupied, &free);
+  response->set_occupied_voxels(occupied);
+  response->set_free_voxels(free);
+  response->set_storage_blocks(map.store().num_blocks());
+  response->set_memory_bytes(map.memory_bytes());
+  response->set_objects_known(static_cast<uint32_t>(map.objects().size()));
+  response->set_map_checksum(map.Checksum());
   return grpc::Status::OK;
 }
 

@@ -1,0 +1,68 @@
+// KeySet: a set of packed voxel keys for per-cloud bookkeeping, numbering each distinct
+// key in the order it was first inserted — open addressing with linear probing in a flat
+// array that is cleared in O(1) by bumping a generation, so a cloud of 300,000 points
+// deduplicates without a single allocation.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace save::planner {
+
+class KeySet {
+ public:
+  /* Empties the set, sizing it for up to `expected` keys. */
+  void Reset(size_t expected) {
+    size_t capacity = 1024;
+    while (capacity < 2 * expected) capacity *= 2;
+    if (capacity > slots_.size()) {
+      slots_.assign(capacity, Slot{});
+      generation_ = 0;
+    }
+    mask_ = slots_.size() - 1;
+    if (++generation_ == 0) {   // wrapped: clear for real
+      slots_.assign(slots_.size(), Slot{});
+      generation_ = 1;
+    }
+  }
+  /* The key's number: `next` (and the key is added) when it was not in the set yet. */
+  uint32_t Insert(uint64_t key, uint32_t next) {
+    size_t i = Hash(key) & mask_;
+    while (true) {
+      Slot& s = slots_[i];
+      if (s.generation != generation_) {
+        s.generation = generation_;
+        s.key = key;
+        s.index = next;
+        return next;
+      }
+      if (s.key == key) return s.index;
+      i = (i + 1) & mask_;
+    }
+  }
+  bool Contains(uint64_t key) const {
+    size_t i = Hash(key) & mask_;
+    while (true) {
+      const Slot& s = slots_[i];
+      if (s.generation != generation_) return false;
+      if (s.key == key) return true;
+      i = (i + 1) & mask_;
+    }
+  }
+
+ private:
+  struct Slot {
+    uint64_t key = 0;
+    uint32_t generation = 0;
+    uint32_t index = 0;
+  };
+  static size_t Hash(uint64_t k) {
+    k *= 0x9E3779B97F4A7C15ull;
+    return static_cast<size_t>(k ^ (k >> 32));
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  uint32_t generation_ = 0;
+};
+
+}  // namespace save::planner

@@ -1,0 +1,115 @@
+#include "server/map/nav_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace save::planner {
+
+NavGrid::NavGrid(const KeyMath& math, const NavGridConfig& config) : math_(math), config_(config) {
+  math_.ToKey(0.0, &floor_key_);   // the voxel [0, res): where floor points land
+  math_.ToKey(std::max(config.band_min_m, math.resolution()), &band_lo_);
+  math_.ToKey(config.band_max_m, &band_hi_);
+  band_lo_ = std::max<uint16_t>(band_lo_, floor_key_ + 1);
+  band_hi_ = std::max(band_hi_, band_lo_);
+  const int r = static_cast<int>(std::ceil(config.inflation_radius_m / math.resolution()));
+  for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = -r; dy <= r; ++dy) {
+      if (std::hypot(dx, dy) * math.resolution() <= config.inflation_radius_m + 1e-9) disk_.emplace_back(dx, dy);
+    }
+  }
+}
+
+void NavGrid::Grow(uint16_t kx, uint16_t ky) {
+  if (width_ > 0 && kx >= x0_ && kx < x0_ + width_ && ky >= y0_ && ky < y0_ + height_) return;
+  // Grow by at least 64 cells (3.2 m at 5 cm) beyond the new cell, keeping the old data.
+  const int margin = 64;
+  const int nx0 = width_ ? std::min<int>(x0_, kx - margin) : kx - margin;
+  const int ny0 = height_ ? std::min<int>(y0_, ky - margin) : ky - margin;
+  const int nx1 = width_ ? std::max<int>(x0_ + width_, kx + margin) : kx + margin;
+  const int ny1 = height_ ? std::max<int>(y0_ + height_, ky + margin) : ky + margin;
+  std::vector<Cell> grown(static_cast<size_t>(nx1 - nx0) * (ny1 - ny0));
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      grown[static_cast<size_t>(y + y0_ - ny0) * (nx1 - nx0) + (x + x0_ - nx0)] = cells_[static_cast<size_t>(y) * width_ + x];
+    }
+  }
+  cells_.swap(grown);
+  x0_ = nx0;
+  y0_ = ny0;
+  width_ = nx1 - nx0;
+  height_ = ny1 - ny0;
+}
+
+NavGrid::Cell* NavGrid::At(uint16_t kx, uint16_t ky) {
+  Grow(kx, ky);
+  return &cells_[static_cast<size_t>(ky - y0_) * width_ + (kx - x0_)];
+}
+
+const NavGrid::Cell* NavGrid::Find(uint16_t kx, uint16_t ky) const {
+  if (width_ == 0 || kx < x0_ || kx >= x0_ + width_ || ky < y0_ || ky >= y0_ + height_) return nullptr;
+  return &cells_[static_cast<size_t>(ky - y0_) * width_ + (kx - x0_)];
+}
+
+void NavGrid::MarkDirty(uint16_t kx, uint16_t ky) { dirty_.insert(PackCell(kx, ky)); }
+
+std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
+  std::unordered_set<uint32_t> changed;
+  for (const uint32_t packed : dirty_) {
+    const uint16_t kx = static_cast<uint16_t>(packed >> 16), ky = static_cast<uint16_t>(packed & 0xFFFF);
+    bool any_occupied = false;
+    for (uint16_t kz = band_lo_; kz <= band_hi_ && !any_occupied; ++kz) any_occupied = state({kx, ky, kz}) == 2;
+    CellState next = CellState::kUnknown;
+    if (any_occupied) {
+      next = CellState::kOccupied;
+    } else if (state({kx, ky, floor_key_}) == 2 || state({kx, ky, static_cast<uint16_t>(floor_key_ - 1)}) == 2 ||
+               state({kx, ky, band_lo_}) == 1) {
+      // Floor points at z = 0 land in the voxel above or, by a float's rounding, below 0.
+      next = CellState::kFree;
+    }
+    Cell* cell = At(kx, ky);
+    const CellState before = cell->state;
+    if (before == next) continue;
+    if (before == CellState::kUnknown) ++known_;
+    if (next == CellState::kUnknown) --known_;
+    cell->state = next;
+    changed.insert(packed);
+    if ((before == CellState::kOccupied) != (next == CellState::kOccupied)) {
+      const int delta = next == CellState::kOccupied ? 1 : -1;
+      for (const auto& [dx, dy] : disk_) {
+        const uint16_t nx = static_cast<uint16_t>(kx + dx), ny = static_cast<uint16_t>(ky + dy);
+        Cell* n = At(nx, ny);
+        const bool was_blocked = n->inflation > 0;
+        n->inflation = static_cast<uint16_t>(n->inflation + delta);
+        if (was_blocked != (n->inflation > 0)) changed.insert(PackCell(nx, ny));
+      }
+    }
+  }
+  dirty_.clear();
+  return {changed.begin(), changed.end()};
+}
+
+CellState NavGrid::State(uint16_t kx, uint16_t ky) const {
+  const Cell* c = Find(kx, ky);
+  return c ? c->state : CellState::kUnknown;
+}
+
+bool NavGrid::Blocked(uint16_t kx, uint16_t ky) const {
+  const Cell* c = Find(kx, ky);
+  return c != nullptr && c->inflation > 0;
+}
+
+void NavGrid::Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const {
+  *x_min = *y_min = 65535;
+  *x_max = *y_max = 0;
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      if (cells_[static_cast<size_t>(y) * width_ + x].state == CellState::kUnknown) continue;
+      *x_min = std::min<uint16_t>(*x_min, static_cast<uint16_t>(x + x0_));
+      *x_max = std::max<uint16_t>(*x_max, static_cast<uint16_t>(x + x0_));
+      *y_min = std::min<uint16_t>(*y_min, static_cast<uint16_t>(y + y0_));
+      *y_max = std::max<uint16_t>(*y_max, static_cast<uint16_t>(y + y0_));
+    }
+  }
+}
+
+}  // namespace save::planner

@@ -1,0 +1,77 @@
+// NavGrid: the 2-D navigation grid a diff-drive base plans on, projected from the 3-D
+// map. Its cells are the map's voxel columns (same x/y keys and resolution).
+//
+// A column's state, over the robot's height band (band_min_m to band_max_m above the
+// floor): occupied when any voxel of the band is occupied; free when none is and the
+// floor under it was seen (the floor voxel is occupied) or the band's lowest voxel is
+// free; unknown otherwise. A cell is blocked when an occupied cell lies within the
+// inflation radius of its centre (the robot's circumscribed radius): the robot's centre
+// may stand only on cells that are not blocked.
+//
+// Updates are incremental: the map marks the columns whose voxels changed state and
+// Refresh() recomputes only those, adjusting the inflation counts around each cell whose
+// occupancy flipped.
+//
+// Not thread-safe; owned by a SemanticMap.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <unordered_set>
+#include <vector>
+
+#include "server/map/voxel_key.h"
+
+namespace save::planner {
+
+struct NavGridConfig {
+  double band_min_m = 0.05;          // lowest height that can block the robot
+  double band_max_m = 0.7;           // the robot's height
+  double inflation_radius_m = 0.25;  // the robot's circumscribed radius
+};
+
+enum class CellState : uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+class NavGrid {
+ public:
+  /* Voxel state lookups the grid needs: 0 unknown, 1 free, 2 occupied. */
+  using StateFn = std::function<uint8_t(const VoxelKey&)>;
+
+  NavGrid(const KeyMath& math, const NavGridConfig& config);
+
+  /* A voxel in column (kx, ky) changed state. */
+  void MarkDirty(uint16_t kx, uint16_t ky);
+  /* Recomputes the dirty columns. Returns the cells whose state or blocked flag changed. */
+  std::vector<uint32_t> Refresh(const StateFn& state);
+
+  CellState State(uint16_t kx, uint16_t ky) const;
+  /* Within the inflation radius of an occupied cell (or occupied itself). */
+  bool Blocked(uint16_t kx, uint16_t ky) const;
+  /* The key range that holds every known cell: [x_min, x_max] x [y_min, y_max]; empty
+     (x_min > x_max) before anything was seen. */
+  void Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const;
+  size_t num_known() const { return known_; }
+  const NavGridConfig& config() const { return config_; }
+  uint16_t floor_key() const { return floor_key_; }
+  static uint32_t PackCell(uint16_t kx, uint16_t ky) { return (uint32_t{kx} << 16) | ky; }
+
+ private:
+  struct Cell {
+    CellState state = CellState::kUnknown;
+    uint16_t inflation = 0;   // occupied cells within the radius, itself included
+  };
+  Cell* At(uint16_t kx, uint16_t ky);
+  const Cell* Find(uint16_t kx, uint16_t ky) const;
+  void Grow(uint16_t kx, uint16_t ky);
+
+  KeyMath math_;
+  NavGridConfig config_;
+  uint16_t floor_key_, band_lo_, band_hi_;   // z keys: the floor voxel and the band
+  std::vector<std::pair<int, int>> disk_;    // cell offsets within the inflation radius
+  int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;   // dense storage over [x0, x0 + width) x ...
+  std::vector<Cell> cells_;
+  std::unordered_set<uint32_t> dirty_;
+  size_t known_ = 0;
+};
+
+}  // namespace save::planner

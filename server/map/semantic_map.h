@@ -1,0 +1,128 @@
+// SemanticMap: what one robot has seen. Occupancy per voxel (log-odds, OctoMap's update
+// rule), a label per occupied voxel from the instance ids of the points that hit it
+// (majority of the evidence), an object registry, and a 2-D navigation grid projected
+// from the 3-D map — each updated incrementally by every integrated cloud.
+//
+// Integration follows octomap::OcTree::insertPointCloud(cloud, origin, max_range,
+// lazy_eval=false, discretize=true): the points are deduplicated per voxel, a ray is cast
+// from the sensor origin to the centre of each endpoint voxel, the voxels before it are
+// updated as free and the endpoint voxel as occupied (occupied wins over free within one
+// cloud); points farther than max_range clear their ray up to max_range and mark no
+// endpoint. Labels are voted by every point, not by the deduplicated ones.
+//
+// NaN or infinite points are skipped and counted. A point within max_range outside the
+// key range rejects the whole cloud before anything changes.
+//
+// Thread-safety: none; a session holds its map under its own mutex.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "server/core/labelled_cloud.h"
+#include "server/core/sensor_model.h"
+#include "server/map/nav_grid.h"
+#include "server/map/voxel_store.h"
+
+namespace save::planner {
+
+enum class VoxelState { kUnknown, kFree, kOccupied };
+
+/* What the planner knows of one object. */
+struct ObjectRecord {
+  uint32_t instance_id = 0;
+  std::string class_name;
+  uint64_t occupied_voxels = 0;          // voxels it owns: occupied with it as majority label
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero();   // box of those voxels, voxel extents included
+  Eigen::Vector3d box_max = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point_sum = Eigen::Vector3d::Zero(); // sum of every point labelled with it
+  uint64_t point_count = 0;
+  uint32_t captures_seen = 0;
+  double first_seen_s = 0.0;
+  double last_seen_s = 0.0;
+
+  Eigen::Vector3d Centroid() const { return point_count ? Eigen::Vector3d(point_sum / double(point_count)) : Eigen::Vector3d::Zero(); }
+};
+
+/* Label evidence of one voxel: the hits of up to kSlots instance ids (0 = background). A
+   fifth id replaces the weakest when it outnumbers it. */
+struct LabelVotes {
+  static constexpr int kSlots = 4;
+  uint32_t ids[kSlots] = {};
+  uint32_t counts[kSlots] = {};
+  uint32_t total = 0;
+  void Add(uint32_t id, uint32_t n);
+  /* The id with most hits (ties: the smaller id); 0 when none. */
+  uint32_t Majority(uint32_t* votes = nullptr) const;
+};
+
+struct IntegrationResult {
+  uint64_t points_integrated = 0;
+  uint64_t points_skipped = 0;
+  uint64_t voxels_changed = 0;           // state (unknown/free/occupied) changes
+  std::vector<uint32_t> new_objects;
+};
+
+class SemanticMap {
+ public:
+  /* @param nav the band and footprint of the navigation grid. */
+  SemanticMap(double resolution_m, const SensorModel& sensor, const NavGridConfig& nav);
+
+  /* Integrates one cloud. Returns false with `error` set, and changes nothing, when a point
+     within range (or the origin) lies outside the key range; `bad_point` is its index. */
+  bool Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point);
+
+  const KeyMath& keys() const { return math_; }
+  double resolution() const { return math_.resolution(); }
+  const SensorModel& sensor() const { return sensor_; }
+  VoxelState State(const VoxelKey& key) const;
+  /* NaN when unknown. */
+  float LogOdds(const VoxelKey& key) const { return store_.Get(key); }
+  const VoxelStore& store() const { return store_; }
+  const std::map<uint32_t, ObjectRecord>& objects() const;
+  /* The voxels an object owns (empty for an unknown id). */
+  std::vector<VoxelKey> ObjectVoxels(uint32_t instance_id) const;
+  uint32_t Label(const VoxelKey& key) const;
+  const std::unordered_map<uint64_t, LabelVotes>& labels() const { return votes_; }
+  const NavGrid& nav_grid() const { return nav_; }
+
+  uint64_t scans_integrated() const { return scans_; }
+  /* Order-independent hash of every voxel's key and log-odds bits, every label vote and
+     every object record: equal maps give equal checksums. */
+  uint64_t Checksum() const;
+  void CountStates(uint64_t* occupied, uint64_t* free) const;
+  size_t memory_bytes() const;
+
+  /* Restoring a saved map: voxels and log-odds, label votes, objects. The map must be
+     empty; the registry's voxel ownership and the navigation grid are rebuilt. */
+  void RestoreVoxel(const VoxelKey& key, float log_odds) { store_.Slot(key) = log_odds; }
+  void RestoreVotes(const VoxelKey& key, const LabelVotes& votes) { votes_[key.Pack()] = votes; }
+  void RestoreObject(const ObjectRecord& record) { objects_[record.instance_id] = record; }
+  void FinishRestore(uint64_t scans_integrated);
+
+ private:
+  void UpdateOwner(const VoxelKey& key);
+  void OnStateChange(const VoxelKey& key, VoxelState before, VoxelState after);
+
+  KeyMath math_;
+  SensorModel sensor_;
+  float hit_, miss_, clamp_min_, clamp_max_, occupied_thres_, free_thres_;
+  VoxelStore store_;
+  std::unordered_map<uint64_t, LabelVotes> votes_;
+  std::unordered_map<uint64_t, uint32_t> owner_;                     // voxel -> owning object
+  std::unordered_map<uint32_t, std::unordered_set<uint64_t>> owned_;  // object -> its voxels
+  mutable std::map<uint32_t, ObjectRecord> objects_;
+  mutable std::unordered_set<uint32_t> stale_boxes_;                  // objects whose box must be recomputed
+  NavGrid nav_;
+  uint64_t scans_ = 0;
+  // Per-cloud scratch, kept to avoid reallocating.
+  std::vector<uint64_t> touched_;
+};
+
+}  // namespace save::planner

@@ -1,0 +1,101 @@
+// VoxelStore: the occupancy of the planner's map as log-odds per leaf voxel, in blocks of
+// 16 x 16 x 16 voxels allocated where something was observed. A voxel never observed is
+// unknown (NaN). This flat layout is what the hot paths (scan integration, information
+// gain) read and write; an octomap::OcTree is built from it only to export the map.
+//
+// Not thread-safe; the owning session serialises access.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <unordered_map>
+
+#include "server/map/voxel_key.h"
+
+namespace save::planner {
+
+class VoxelStore {
+ public:
+  static constexpr int kBlockBits = 4;
+  static constexpr int kBlockSize = 1 << kBlockBits;           // voxels per block edge
+  static constexpr int kBlockVoxels = kBlockSize * kBlockSize * kBlockSize;
+
+  /* The voxel's log-odds, NaN when unknown. */
+  float Get(const VoxelKey& key) const {
+    const Block* block = FindBlock(BlockId(key));
+    return block ? block->log_odds[Offset(key)] : std::numeric_limits<float>::quiet_NaN();
+  }
+  /* The voxel's slot, creating its block (all unknown) if needed. */
+  float& Slot(const VoxelKey& key) {
+    const uint64_t id = BlockId(key);
+    if (id != last_id_ || last_block_ == nullptr) {
+      auto& block = blocks_[id];
+      if (!block) {
+        block = std::make_unique<Block>();
+        std::fill(std::begin(block->log_odds), std::end(block->log_odds), std::numeric_limits<float>::quiet_NaN());
+      }
+      last_id_ = id;
+      last_block_ = block.get();
+    }
+    return last_block_->log_odds[Offset(key)];
+  }
+  /* Calls f(key, log_odds) for every known voxel, block by block. */
+  template <typename F>
+  void ForEachKnown(F&& f) const {
+    for (const auto& [id, block] : blocks_) {
+      const VoxelKey base = BlockBase(id);
+      for (int i = 0; i < kBlockVoxels; ++i) {
+        const float v = block->log_odds[i];
+        if (std::isnan(v)) continue;
+        f(VoxelKey{static_cast<uint16_t>(base.x + (i & (kBlockSize - 1))),
+                   static_cast<uint16_t>(base.y + ((i >> kBlockBits) & (kBlockSize - 1))),
+                   static_cast<uint16_t>(base.z + (i >> (2 * kBlockBits)))},
+          v);
+      }
+    }
+  }
+  size_t num_blocks() const { return blocks_.size(); }
+  size_t memory_bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
+  void Clear() {
+    blocks_.clear();
+    last_block_ = nullptr;
+  }
+
+ private:
+  struct Block {
+    float log_odds[kBlockVoxels];
+  };
+  static uint64_t BlockId(const VoxelKey& k) {
+    return (static_cast<uint64_t>(k.x >> kBlockBits) << 32) | (static_cast<uint64_t>(k.y >> kBlockBits) << 16) |
+           static_cast<uint64_t>(k.z >> kBlockBits);
+  }
+  static VoxelKey BlockBase(uint64_t id) {
+    return {static_cast<uint16_t>((id >> 32) << kBlockBits), static_cast<uint16_t>(((id >> 16) & 0xFFFF) << kBlockBits),
+            static_cast<uint16_t>((id & 0xFFFF) << kBlockBits)};
+  }
+  static int Offset(const VoxelKey& k) {
+    constexpr int m = kBlockSize - 1;
+    return (k.x & m) | ((k.y & m) << kBlockBits) | ((k.z & m) << (2 * kBlockBits));
+  }
+  const Block* FindBlock(uint64_t id) const {
+    if (id == last_id_ && last_block_ != nullptr) return last_block_;
+    const auto it = blocks_.find(id);
+    if (it == blocks_.end()) return nullptr;
+    last_id_ = id;
+    last_block_ = it->second.get();
+    return last_block_;
+  }
+
+  struct IdHash {
+    size_t operator()(uint64_t id) const { return static_cast<size_t>((id * 0x9E3779B97F4A7C15ull) >> 17); }
+  };
+  std::unordered_map<uint64_t, std::unique_ptr<Block>, IdHash> blocks_;
+  // The block of the latest access: rays visit neighbouring voxels in turn.
+  mutable uint64_t last_id_ = ~uint64_t{0};
+  mutable Block* last_block_ = nullptr;
+};
+
+}  // namespace save::planner

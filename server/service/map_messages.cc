@@ -1,0 +1,95 @@
+#include "server/service/map_messages.h"
+
+#include <cmath>
+
+namespace save::planner {
+namespace {
+
+void ToProto(const Eigen::Vector3d& v, v1::Vec3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+Eigen::Vector3d FromProto(const v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void ToProto(const ObjectRecord& r, v1::ObjectInfo* info) {
+  info->set_instance_id(r.instance_id);
+  info->set_class_name(r.class_name);
+  ToProto(r.box_min, info->mutable_box()->mutable_min());
+  ToProto(r.box_max, info->mutable_box()->mutable_max());
+  ToProto(r.Centroid(), info->mutable_centroid());
+  info->set_occupied_voxels(r.occupied_voxels);
+  info->set_captures_seen(r.captures_seen);
+  info->set_first_seen_s(r.first_seen_s);
+  info->set_last_seen_s(r.last_seen_s);
+  info->set_state(v1::OBJECT_STATE_UNPROCESSED);
+  info->set_points_seen(r.point_count);
+}
+
+v1::SemanticLayer ToSemanticLayer(const SemanticMap& map) {
+  v1::SemanticLayer layer;
+  layer.set_resolution_m(map.resolution());
+  layer.set_scans_integrated(map.scans_integrated());
+  for (const auto& [packed, votes] : map.labels()) {
+    const VoxelKey k = VoxelKey::Unpack(packed);
+    v1::SemanticLayer::VoxelLabel* label = layer.add_voxels();
+    label->set_key_x(k.x);
+    label->set_key_y(k.y);
+    label->set_key_z(k.z);
+    label->set_total_hits(votes.total);
+    for (int i = 0; i < LabelVotes::kSlots; ++i) {
+      if (votes.counts[i] == 0) continue;
+      v1::SemanticLayer::Vote* vote = label->add_votes();
+      vote->set_instance_id(votes.ids[i]);
+      vote->set_hits(votes.counts[i]);
+    }
+  }
+  for (const auto& [id, record] : map.objects()) {
+    v1::SemanticLayer::ObjectRecord* out = layer.add_objects();
+    ToProto(record, out->mutable_info());
+    ToProto(record.point_sum, out->mutable_point_sum());
+  }
+  return layer;
+}
+
+bool RestoreSemanticLayer(const v1::SemanticLayer& layer, SemanticMap* map, std::string* error) {
+  if (std::abs(layer.resolution_m() - map->resolution()) > 1e-9) {
+    *error = "its resolution is " + std::to_string(layer.resolution_m()) + " m, the session's " +
+             std::to_string(map->resolution()) + " m";
+    return false;
+  }
+  for (const auto& label : layer.voxels()) {
+    if (label.key_x() > 65535 || label.key_y() > 65535 || label.key_z() > 65535 || label.votes_size() > LabelVotes::kSlots) {
+      *error = "a voxel label has a key beyond 65535 or more than 4 votes";
+      return false;
+    }
+    LabelVotes votes;
+    for (int i = 0; i < label.votes_size(); ++i) {
+      votes.ids[i] = label.votes(i).instance_id();
+      votes.counts[i] = label.votes(i).hits();
+    }
+    votes.total = label.total_hits();
+    map->RestoreVotes({static_cast<uint16_t>(label.key_x()), static_cast<uint16_t>(label.key_y()),
+                       static_cast<uint16_t>(label.key_z())},
+                      votes);
+  }
+  for (const auto& object : layer.objects()) {
+    const v1::ObjectInfo& info = object.info();
+    ObjectRecord r;
+    r.instance_id = info.instance_id();
+    r.class_name = info.class_name();
+    r.point_sum = FromProto(object.point_sum());
+    r.point_count = info.points_seen();
+    r.captures_seen = info.captures_seen();
+    r.first_seen_s = info.first_seen_s();
+    r.last_seen_s = info.last_seen_s();
+    map->RestoreObject(r);
+  }
+  map->FinishRestore(layer.scans_integrated());
+  return true;
+}
+
+}  // namespace save::planner
