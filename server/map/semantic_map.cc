@@ -292,7 +292,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     } else {
       s.extra_votes.emplace_back(slot, id);
       if (id != 0) {
-        auto& [sum, count] = seen[id];
+        auto& [sum, count] = seen.try_emplace(id, Eigen::Vector3d::Zero(), 0).first->second;
         sum += p;
         ++count;
       }
@@ -302,7 +302,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     if (s.slot_hits[j] == 0) continue;
     votes_[s.unique_endpoints[j].Pack()].Add(s.slot_id[j], s.slot_hits[j]);
     if (s.slot_id[j] != 0) {
-      auto& [sum, count] = seen[s.slot_id[j]];
+      auto& [sum, count] = seen.try_emplace(s.slot_id[j], Eigen::Vector3d::Zero(), 0).first->second;
       sum += s.slot_sum[j];
       count += s.slot_hits[j];
     }

@@ -16,6 +16,10 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
   const v1::LabelledCloudChunk& chunk = request.chunk();
   if (received_ == 0) {
     SAVE_RETURN_IF_ERROR(CheckIdentifier("session_id", request.session_id(), false));
+    if (chunk.chunk_index() != 0) {
+      return InvalidField("chunk.chunk_index", "expected 0, got " + std::to_string(chunk.chunk_index()) +
+                                                   " (out of order or missing)");
+    }
     if (chunk.frame_id().empty()) return InvalidField("chunk.frame_id", "is required");
     if (chunk.frame_id().size() > 256) return InvalidField("chunk.frame_id", "must be at most 256 characters");
     if (chunk.num_chunks() == 0 || chunk.num_chunks() > kMaxChunks) {

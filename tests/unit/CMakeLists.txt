@@ -7,3 +7,6 @@ save_test(sim_core_test SOURCES sim_world_test.cc sim_sensors_test.cc sim_motion
           LIBS save_sim_core save::octomap LABELS unit)
 target_compile_definitions(sim_core_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
                                                  SAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+save_test(semantic_map_test SOURCES semantic_map_test.cc LIBS save_planner_service save_sim_core save::octomap LABELS unit)
+target_compile_definitions(semantic_map_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")

@@ -1,0 +1,213 @@
+// A capture from save-sim integrated through save-planner: the objects it saw appear in
+// ListObjects with their classes and boxes; bad streams change nothing; an exported map
+// resumes into an identical session; sessions integrate concurrently.
+#include <cstring>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "client/channel.h"
+#include "client/relay.h"
+#include "client/server_process.h"
+
+namespace save {
+namespace {
+
+class PlannerMapTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string dir = ::testing::TempDir();
+    planner_ = std::make_unique<client::ServerProcess>(SAVE_PLANNER_BIN, std::vector<std::string>{},
+                                                       dir + "/planner_map_" + name + "_planner.log");
+    sim_ = std::make_unique<client::ServerProcess>(SAVE_SIM_BIN, std::vector<std::string>{"--worlds", SAVE_WORLDS_DIR},
+                                                   dir + "/planner_map_" + name + "_sim.log");
+    std::string error;
+    ASSERT_TRUE(planner_->Start(std::chrono::seconds(30), &error)) << error;
+    ASSERT_TRUE(sim_->Start(std::chrono::seconds(30), &error)) << error;
+    planner_stub_ = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
+    sim_stub_ = v1::Simulator::NewStub(client::MakeChannel(sim_->address()));
+  }
+
+  static std::unique_ptr<grpc::ClientContext> Context() {
+    auto c = std::make_unique<grpc::ClientContext>();
+    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    return c;
+  }
+  void CreateSession(const std::string& id) {
+    v1::CreateSessionRequest request;
+    request.set_session_id(id);
+    v1::CreateSessionResponse response;
+    ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), request, &response).ok());
+  }
+  v1::SessionStats Stats(const std::string& id) {
+    v1::GetSessionStatsRequest request;
+    request.set_session_id(id);
+    v1::SessionStats stats;
+    EXPECT_TRUE(planner_stub_->GetSessionStats(Context().get(), request, &stats).ok());
+    return stats;
+  }
+  v1::LoadWorldResponse LoadWorld(const std::string& world) {
+    v1::LoadWorldRequest request;
+    request.set_world(world);
+    v1::LoadWorldResponse response;
+    EXPECT_TRUE(sim_stub_->LoadWorld(Context().get(), request, &response).ok());
+    return response;
+  }
+  std::string Export(const std::string& id, v1::MapFormat format) {
+    v1::ExportMapRequest request;
+    request.set_session_id(id);
+    request.set_format(format);
+    auto context = Context();
+    auto reader = planner_stub_->ExportMap(context.get(), request);
+    std::string bytes;
+    v1::ExportMapChunk chunk;
+    while (reader->Read(&chunk)) bytes += chunk.data();
+    EXPECT_TRUE(reader->Finish().ok());
+    return bytes;
+  }
+
+  std::unique_ptr<client::ServerProcess> planner_, sim_;
+  std::unique_ptr<v1::Planner::Stub> planner_stub_;
+  std::unique_ptr<v1::Simulator::Stub> sim_stub_;
+};
+
+TEST_F(PlannerMapTest, ACaptureShowsItsObjectsWithClassesAndBoxes) {
+  const v1::LoadWorldResponse world = LoadWorld("prof_office");
+  CreateSession("robot");
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  v1::IntegrateScanResponse integrated;
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &integrated).ok());
+  EXPECT_EQ(integrated.points_integrated(), 640u * 480u);
+  EXPECT_GT(integrated.voxels_changed(), 10000u);
+  EXPECT_GE(integrated.new_object_ids_size(), 3);
+
+  v1::ListObjectsRequest list;
+  list.set_session_id("robot");
+  v1::ListObjectsResponse objects;
+  ASSERT_TRUE(planner_stub_->ListObjects(Context().get(), list, &objects).ok());
+  ASSERT_EQ(objects.objects_size(), integrated.new_object_ids_size());
+  for (const v1::ObjectInfo& o : objects.objects()) {
+    const v1::WorldObject* truth = nullptr;
+    for (const auto& w : world.objects()) {
+      if (w.instance_id() == o.instance_id()) truth = &w;
+    }
+    ASSERT_NE(truth, nullptr) << o.instance_id();
+    EXPECT_EQ(o.class_name(), truth->class_name());
+    EXPECT_EQ(o.captures_seen(), 1u);
+    if (o.occupied_voxels() == 0) continue;
+    // What was seen lies within the object's true box, give or take a voxel.
+    const double tol = 0.05 + 1e-6;
+    EXPECT_GE(o.box().min().x(), truth->box().min().x() - tol) << truth->name();
+    EXPECT_GE(o.box().min().y(), truth->box().min().y() - tol) << truth->name();
+    EXPECT_GE(o.box().min().z(), truth->box().min().z() - tol) << truth->name();
+    EXPECT_LE(o.box().max().x(), truth->box().max().x() + tol) << truth->name();
+    EXPECT_LE(o.box().max().y(), truth->box().max().y() + tol) << truth->name();
+    EXPECT_LE(o.box().max().z(), truth->box().max().z() + tol) << truth->name();
+  }
+  const v1::SessionStats stats = Stats("robot");
+  EXPECT_EQ(stats.scans_integrated(), 1u);
+  EXPECT_GT(stats.occupied_voxels(), 1000u);
+  EXPECT_EQ(stats.objects_known(), static_cast<uint32_t>(objects.objects_size()));
+}
+
+TEST_F(PlannerMapTest, BadStreamsChangeNothing) {
+  LoadWorld("unit_room");
+  CreateSession("robot");
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  v1::IntegrateScanResponse integrated;
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &integrated).ok());
+  const uint64_t checksum = Stats("robot").map_checksum();
+  ASSERT_GE(capture.size(), 2u);
+
+  const auto expect_rejected = [&](std::vector<v1::CaptureResponse> messages, grpc::StatusCode code, const std::string& field) {
+    v1::IntegrateScanResponse r;
+    const grpc::Status s = client::IntegrateCapture(*planner_stub_, "robot", messages, &r);
+    EXPECT_EQ(s.error_code(), code) << s.error_message();
+    EXPECT_NE(s.error_message().find(field), std::string::npos) << s.error_message();
+    EXPECT_EQ(Stats("robot").map_checksum(), checksum);
+    EXPECT_EQ(Stats("robot").scans_integrated(), 1u);
+  };
+  auto missing = capture;
+  missing.pop_back();
+  expect_rejected(missing, grpc::StatusCode::INVALID_ARGUMENT, "chunk.num_chunks");
+  auto swapped = capture;
+  std::swap(swapped[0], swapped[1]);
+  expect_rejected(swapped, grpc::StatusCode::INVALID_ARGUMENT, "chunk.chunk_index");
+  auto duplicated = capture;
+  duplicated.insert(duplicated.begin() + 1, capture[0]);
+  expect_rejected(duplicated, grpc::StatusCode::INVALID_ARGUMENT, "chunk.chunk_index");
+  auto short_labels = capture;
+  short_labels[1].mutable_chunk()->mutable_instance_ids()->resize(short_labels[1].chunk().instance_ids().size() - 4);
+  expect_rejected(short_labels, grpc::StatusCode::INVALID_ARGUMENT, "chunk.instance_ids");
+  auto nan_pose = capture;
+  nan_pose[0].mutable_chunk()->mutable_sensor_pose()->mutable_position()->set_x(std::nan(""));
+  expect_rejected(nan_pose, grpc::StatusCode::INVALID_ARGUMENT, "chunk.sensor_pose.position.x");
+  // The key range ends at 1638.4 m (5 cm voxels): a sensor moved to x = 1638 with a point
+  // 1 m in front of it.
+  auto off_map = capture;
+  const float beyond = 1639.0f;
+  off_map[0].mutable_chunk()->mutable_sensor_pose()->mutable_position()->set_x(1638.0);
+  std::memcpy(off_map[1].mutable_chunk()->mutable_xyz()->data(), &beyond, 4);
+  expect_rejected(off_map, grpc::StatusCode::OUT_OF_RANGE, "chunk.xyz");
+}
+
+TEST_F(PlannerMapTest, AnExportedMapResumesIntoAnIdenticalSession) {
+  LoadWorld("prof_office");
+  CreateSession("robot");
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  v1::IntegrateScanResponse integrated;
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &integrated).ok());
+  v1::CreateSessionRequest resume;
+  resume.set_session_id("resumed");
+  resume.mutable_resume()->set_octree(Export("robot", v1::MAP_FORMAT_OT));
+  resume.mutable_resume()->set_semantic_layer(Export("robot", v1::MAP_FORMAT_SEMANTIC_LAYER));
+  v1::CreateSessionResponse created;
+  ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), resume, &created).ok());
+  EXPECT_EQ(Stats("resumed").map_checksum(), Stats("robot").map_checksum());
+  EXPECT_EQ(Stats("resumed").scans_integrated(), 1u);
+  // A broken file creates no session.
+  resume.set_session_id("broken");
+  resume.mutable_resume()->set_octree("# Octomap OcTree file\ngarbage");
+  const grpc::Status s = planner_stub_->CreateSession(Context().get(), resume, &created);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("resume.octree"), std::string::npos);
+  v1::GetSessionStatsRequest stats;
+  stats.set_session_id("broken");
+  v1::SessionStats answer;
+  EXPECT_EQ(planner_stub_->GetSessionStats(Context().get(), stats, &answer).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_FALSE(Export("robot", v1::MAP_FORMAT_BT).empty());
+}
+
+TEST_F(PlannerMapTest, SessionsIntegrateConcurrentlyAndEachEndsAsIfAlone) {
+  LoadWorld("unit_room");
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  for (const char* id : {"a", "b", "alone"}) CreateSession(id);
+  v1::IntegrateScanResponse r;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "alone", capture, &r).ok());
+  // Two threads on session a, one on b, at once: a gets 2 clouds + 1, b 3.
+  std::vector<std::thread> threads;
+  std::atomic<int> failures{0};
+  const auto feed = [&](const std::string& id, int times) {
+    auto stub = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
+    for (int i = 0; i < times; ++i) {
+      v1::IntegrateScanResponse response;
+      if (!client::IntegrateCapture(*stub, id, capture, &response).ok()) ++failures;
+    }
+  };
+  threads.emplace_back(feed, "a", 2);
+  threads.emplace_back(feed, "a", 1);
+  threads.emplace_back(feed, "b", 3);
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(Stats("a").scans_integrated(), 3u);
+  EXPECT_EQ(Stats("a").map_checksum(), Stats("alone").map_checksum());
+  EXPECT_EQ(Stats("b").map_checksum(), Stats("alone").map_checksum());
+}
+
+}  // namespace
+}  // namespace save

@@ -1,0 +1,303 @@
+#include "server/map/semantic_map.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include "server/map/octree_io.h"
+#include "server/service/map_messages.h"
+#include "sim_server/simulator.h"
+#include "sim_server/world/world_loader.h"
+
+namespace save::planner {
+namespace {
+
+constexpr uint16_t k0 = 32768;   // the key of [0, 0.05) at 5 cm
+
+LabelledCloud Cloud(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& points,
+                    const std::vector<uint32_t>& ids, double sim_time = 0.0) {
+  LabelledCloud c;
+  c.p_WS = origin;
+  c.sim_time_s = sim_time;
+  for (size_t i = 0; i < points.size(); ++i) {
+    c.xyz_W.insert(c.xyz_W.end(), {points[i].x(), points[i].y(), points[i].z()});
+    c.instance_ids.push_back(ids[i]);
+  }
+  return c;
+}
+
+void Integrate(SemanticMap& map, const LabelledCloud& cloud, IntegrationResult* result = nullptr) {
+  IntegrationResult r;
+  std::string error;
+  size_t bad = 0;
+  ASSERT_TRUE(map.Integrate(cloud, &r, &error, &bad)) << error;
+  if (result) *result = r;
+}
+
+TEST(SemanticMapTest, OneRayFreesTheVoxelsBeforeItsEndAndOccupiesTheEnd) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  // From the centre of voxel (k0, k0, k0) to the centre of the voxel 10 steps along +x.
+  IntegrationResult r;
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{0.525f, 0.025f, 0.025f}}, {3}), &r);
+  EXPECT_EQ(r.points_integrated, 1u);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(map.State({uint16_t(k0 + i), k0, k0}), VoxelState::kFree) << i;
+    // One miss: log(0.4 / 0.6) = -0.405465.
+    EXPECT_NEAR(map.LogOdds({uint16_t(k0 + i), k0, k0}), -0.405465, 1e-5);
+  }
+  EXPECT_EQ(map.State({uint16_t(k0 + 10), k0, k0}), VoxelState::kOccupied);
+  EXPECT_NEAR(map.LogOdds({uint16_t(k0 + 10), k0, k0}), 0.847298, 1e-5);   // log(0.7 / 0.3)
+  EXPECT_EQ(map.State({uint16_t(k0 + 11), k0, k0}), VoxelState::kUnknown);
+  EXPECT_EQ(map.State({k0, uint16_t(k0 + 1), k0}), VoxelState::kUnknown);
+  EXPECT_EQ(r.voxels_changed, 11u);
+  uint64_t occupied, free;
+  map.CountStates(&occupied, &free);
+  EXPECT_EQ(occupied, 1u);
+  EXPECT_EQ(free, 10u);
+  EXPECT_EQ(map.Label({uint16_t(k0 + 10), k0, k0}), 3u);
+}
+
+TEST(SemanticMapTest, RaysBeyondMaxRangeClearUpToItAndMarkNoEndpoint) {
+  SensorModel sensor;
+  sensor.max_range_m = 1.0;
+  SemanticMap map(0.05, sensor, NavGridConfig{});
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{3.025f, 0.025f, 0.025f}}, {3}));
+  uint64_t occupied, free;
+  map.CountStates(&occupied, &free);
+  EXPECT_EQ(occupied, 0u);
+  // The ray ends at 1.025 m, inside voxel k0 + 20: the 20 voxels before it are free.
+  EXPECT_EQ(free, 20u);
+  EXPECT_EQ(map.State({uint16_t(k0 + 19), k0, k0}), VoxelState::kFree);
+  EXPECT_EQ(map.State({uint16_t(k0 + 20), k0, k0}), VoxelState::kUnknown);
+  EXPECT_TRUE(map.objects().empty());   // no endpoint, no label
+}
+
+TEST(SemanticMapTest, RepeatedHitsClampAndOccupiedWinsWithinOneCloud) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  // Two rays: one ends in voxel k0 + 5, the other passes through it to k0 + 10.
+  const auto cloud = Cloud({0.025, 0.025, 0.025}, {{0.275f, 0.025f, 0.025f}, {0.525f, 0.025f, 0.025f}}, {1, 2});
+  Integrate(map, cloud);
+  EXPECT_EQ(map.State({uint16_t(k0 + 5), k0, k0}), VoxelState::kOccupied);
+  for (int i = 0; i < 10; ++i) Integrate(map, cloud);
+  // Clamped at log(0.97 / 0.03) = 3.476099.
+  EXPECT_NEAR(map.LogOdds({uint16_t(k0 + 10), k0, k0}), 3.476099, 1e-5);
+  // The origin's voxel, missed 11 times: clamped at log(0.12 / 0.88) = -1.992430.
+  EXPECT_NEAR(map.LogOdds({k0, k0, k0}), -1.992430, 1e-5);
+}
+
+TEST(SemanticMapTest, AVoxelHitByTwoObjectsTakesTheMajority) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const Eigen::Vector3f p(0.51f, 0.01f, 0.01f), q(0.52f, 0.02f, 0.03f);   // both in voxel (k0 + 10, k0, k0)
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {p, p, p, q, q}, {5, 5, 5, 7, 7}));
+  EXPECT_EQ(map.Label({uint16_t(k0 + 10), k0, k0}), 5u);
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {q, q, q, q}, {7, 7, 7, 7}));
+  EXPECT_EQ(map.Label({uint16_t(k0 + 10), k0, k0}), 7u);   // 6 votes against 3
+  const auto& objects = map.objects();
+  ASSERT_EQ(objects.size(), 2u);
+  EXPECT_EQ(objects.at(7).occupied_voxels, 1u);
+  EXPECT_EQ(objects.at(5).occupied_voxels, 0u);   // seen, but it owns no voxel now
+  EXPECT_EQ(objects.at(7).captures_seen, 2u);
+  EXPECT_EQ(objects.at(5).captures_seen, 1u);
+}
+
+TEST(SemanticMapTest, RegistryBoxesCentroidsAndTimes) {
+  SemanticMap map(0.1, SensorModel{}, NavGridConfig{});
+  // Object 4: points in voxels x 1.0-1.1 and 1.2-1.3 (at 10 cm), y and z in [0, 0.1).
+  LabelledCloud first = Cloud({0.05, 0.05, 0.05}, {{1.05f, 0.05f, 0.05f}, {1.25f, 0.05f, 0.05f}}, {4, 4}, 2.0);
+  first.classes[4] = "chair";
+  IntegrationResult r;
+  Integrate(map, first, &r);
+  ASSERT_EQ(r.new_objects, std::vector<uint32_t>{4});
+  Integrate(map, Cloud({0.05, 0.05, 0.05}, {{1.05f, 0.05f, 0.05f}}, {4}, 5.0));
+  const ObjectRecord& o = map.objects().at(4);
+  EXPECT_EQ(o.class_name, "chair");
+  EXPECT_EQ(o.occupied_voxels, 2u);
+  EXPECT_NEAR(o.box_min.x(), 1.0, 1e-9);
+  EXPECT_NEAR(o.box_max.x(), 1.3, 1e-9);
+  EXPECT_NEAR(o.box_min.y(), 0.0, 1e-9);
+  EXPECT_NEAR(o.box_max.z(), 0.1, 1e-9);
+  EXPECT_NEAR(o.Centroid().x(), (1.05 + 1.25 + 1.05) / 3, 1e-6);
+  EXPECT_EQ(o.point_count, 3u);
+  EXPECT_EQ(o.captures_seen, 2u);
+  EXPECT_EQ(o.first_seen_s, 2.0);
+  EXPECT_EQ(o.last_seen_s, 5.0);
+  const auto voxels = map.ObjectVoxels(4);
+  ASSERT_EQ(voxels.size(), 2u);
+  EXPECT_EQ(voxels[0].x, 32768 + 10);
+}
+
+TEST(SemanticMapTest, NanPointsAreSkippedAndOffMapPointsRejectTheCloudUnchanged) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  IntegrationResult r;
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{0.525f, 0.025f, 0.025f}, {nan, 0.0f, 0.0f}}, {1, 1}), &r);
+  EXPECT_EQ(r.points_skipped, 1u);
+  EXPECT_EQ(r.points_integrated, 1u);
+  const uint64_t before = map.Checksum();
+  // 3 m from a sensor placed near the key range's edge (1638.4 m at 5 cm): off the map.
+  SensorModel sensor;
+  std::string error;
+  size_t bad = 0;
+  LabelledCloud off = Cloud({1637.0, 0.0, 0.0}, {{1.0f, 0.0f, 0.0f}, {1640.0f, 0.0f, 0.0f}}, {0, 0});
+  EXPECT_FALSE(map.Integrate(off, &r, &error, &bad));
+  EXPECT_EQ(bad, 1u);
+  EXPECT_NE(error.find("point 1"), std::string::npos);
+  EXPECT_EQ(map.Checksum(), before);
+  EXPECT_EQ(map.scans_integrated(), 1u);
+}
+
+/* A capture of unit_room from the simulator library. */
+LabelledCloud SimCapture(const std::string& world, const Pose2D& pose) {
+  sim::Simulator simulator;
+  std::string error;
+  EXPECT_TRUE(simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/" + world + ".yaml"), &error));
+  sim::PathOptions quiet;
+  quiet.capture_rate_hz = 0;
+  quiet.pose_rate_hz = 0;
+  if (pose.x != 0 || pose.y != 0 || pose.yaw != 0) simulator.ExecutePath({pose}, quiet, [](const sim::MotionEvent&) { return true; });
+  const sim::CaptureData& capture = simulator.Capture(false);
+  LabelledCloud cloud;
+  cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
+  cloud.xyz_W = capture.image.xyz_W;
+  cloud.instance_ids = capture.image.point_ids;
+  for (const auto& o : simulator.world().objects) cloud.classes[o.id] = o.class_name;
+  return cloud;
+}
+
+TEST(SemanticMapTest, MatchesOctomapsDiscretizedInsertionVoxelForVoxel) {
+  const LabelledCloud cloud = SimCapture("unit_room", {0.3, -0.2, 0.4});
+  SemanticMap ours(0.05, SensorModel{}, NavGridConfig{});
+  Integrate(ours, cloud);
+  octomap::OcTree tree(0.05);
+  tree.setClampingThresMin(0.12);
+  tree.setClampingThresMax(0.97);
+  octomap::Pointcloud points;
+  for (size_t i = 0; i < cloud.size(); ++i) points.push_back(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
+  tree.insertPointCloud(points, octomap::point3d(float(cloud.p_WS.x()), float(cloud.p_WS.y()), float(cloud.p_WS.z())), 5.0,
+                        false, true);
+  size_t theirs = 0, mismatches = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey base = it.getIndexKey();
+    const int span = 1 << (16 - it.getDepth());
+    for (int dz = 0; dz < span; ++dz)
+      for (int dy = 0; dy < span; ++dy)
+        for (int dx = 0; dx < span; ++dx) {
+          ++theirs;
+          const VoxelKey k{uint16_t(base[0] + dx), uint16_t(base[1] + dy), uint16_t(base[2] + dz)};
+          const float v = ours.LogOdds(k);
+          if (std::isnan(v) || std::abs(v - it->getLogOdds()) > 1e-6f) ++mismatches;
+        }
+  }
+  uint64_t occupied, free;
+  ours.CountStates(&occupied, &free);
+  EXPECT_GT(theirs, 10000u);
+  EXPECT_EQ(occupied + free, theirs);   // the same voxels are known...
+  EXPECT_EQ(mismatches, 0u);            // ...with the same log-odds
+}
+
+TEST(SemanticMapTest, ExportsOctomapFilesThatOctomapAndItsToolsRead) {
+  const LabelledCloud cloud = SimCapture("unit_room", {});
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  Integrate(map, cloud);
+  const std::string ot = ExportOctree(map, OctreeFormat::kFull);
+  std::istringstream in(ot);
+  std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
+  auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+  ASSERT_NE(tree, nullptr);
+  EXPECT_DOUBLE_EQ(tree->getResolution(), 0.05);
+  size_t checked = 0;
+  map.store().ForEachKnown([&](const VoxelKey& k, float v) {
+    const octomap::OcTreeNode* node = tree->search(octomap::OcTreeKey(k.x, k.y, k.z));
+    ASSERT_NE(node, nullptr);
+    EXPECT_FLOAT_EQ(node->getLogOdds(), v);
+    ++checked;
+  });
+  EXPECT_GT(checked, 1000u);
+
+  const std::string bt = ExportOctree(map, OctreeFormat::kBinary);
+  octomap::OcTree binary(0.05);
+  std::istringstream bt_in(bt);
+  ASSERT_TRUE(binary.readBinary(bt_in));
+  uint64_t occupied, free;
+  map.CountStates(&occupied, &free);
+  size_t occupied_leaves = 0;
+  for (auto it = binary.begin_leafs(), end = binary.end_leafs(); it != end; ++it) {
+    if (binary.isNodeOccupied(*it)) occupied_leaves += size_t{1} << (3 * (16 - it.getDepth()));
+  }
+  EXPECT_EQ(occupied_leaves, occupied);
+
+  // Debian's octomap-tools read them too: convert_octree turns the .bt into a .ot.
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/export_test.bt", std::ios::binary) << bt;
+  const std::string command = "convert_octree " + dir + "/export_test.bt " + dir + "/export_test_converted.ot > /dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+  std::ifstream converted(dir + "/export_test_converted.ot", std::ios::binary);
+  std::unique_ptr<octomap::AbstractOcTree> again(octomap::AbstractOcTree::read(converted));
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->getTreeType(), "OcTree");
+}
+
+TEST(SemanticMapTest, ExportThenImportGivesAnIdenticalMapAndRegistry) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  Integrate(map, SimCapture("prof_office", {}));
+  Integrate(map, SimCapture("prof_office", {0.5, -0.6, -0.8}));
+  ASSERT_GT(map.objects().size(), 2u);
+  const std::string ot = ExportOctree(map, OctreeFormat::kFull);
+  const std::string layer = ToSemanticLayer(map).SerializeAsString();
+
+  SemanticMap resumed(0.05, SensorModel{}, NavGridConfig{});
+  std::string error;
+  ASSERT_TRUE(ImportOctree(ot, &resumed, &error)) << error;
+  v1::SemanticLayer parsed;
+  ASSERT_TRUE(parsed.ParseFromString(layer));
+  ASSERT_TRUE(RestoreSemanticLayer(parsed, &resumed, &error)) << error;
+  EXPECT_EQ(resumed.Checksum(), map.Checksum());
+  ASSERT_EQ(resumed.objects().size(), map.objects().size());
+  for (const auto& [id, o] : map.objects()) {
+    const ObjectRecord& r = resumed.objects().at(id);
+    EXPECT_EQ(r.class_name, o.class_name);
+    EXPECT_EQ(r.occupied_voxels, o.occupied_voxels);
+    EXPECT_EQ(r.box_min, o.box_min);
+    EXPECT_EQ(r.box_max, o.box_max);
+    EXPECT_EQ(r.Centroid(), o.Centroid());
+  }
+  // A map of another resolution does not take it.
+  SemanticMap coarse(0.1, SensorModel{}, NavGridConfig{});
+  EXPECT_FALSE(ImportOctree(ot, &coarse, &error));
+  EXPECT_NE(error.find("resolution"), std::string::npos);
+  EXPECT_FALSE(ImportOctree("not a map", &coarse, &error));
+}
+
+TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
+  NavGridConfig nav;
+  nav.band_max_m = 0.7;
+  nav.inflation_radius_m = 0.2;
+  SemanticMap map(0.05, SensorModel{}, nav);
+  // From 0.6 m up: floor points at z = 0 along x (1.0 - 2.0 m) and one obstacle point
+  // at (1.5, 0.5, 0.3).
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> ids;
+  for (float x = 1.0f; x < 2.0f; x += 0.01f) {
+    points.emplace_back(x, 0.01f, 0.0f);
+    ids.push_back(0);
+  }
+  points.emplace_back(1.525f, 0.525f, 0.325f);
+  ids.push_back(9);
+  Integrate(map, Cloud({0.025, 0.025, 0.6}, points, ids));
+  const NavGrid& grid = map.nav_grid();
+  const uint16_t y0 = 32768;
+  EXPECT_EQ(grid.State(32768 + 30, y0), CellState::kFree);          // x 1.50-1.55: floor seen
+  EXPECT_EQ(grid.State(32768 + 30, y0 + 10), CellState::kOccupied);  // the obstacle's column
+  EXPECT_TRUE(grid.Blocked(32768 + 30, y0 + 10));
+  EXPECT_TRUE(grid.Blocked(32768 + 30, y0 + 6));    // 4 cells = 0.20 m from it: within the radius
+  EXPECT_FALSE(grid.Blocked(32768 + 30, y0 + 5));   // 5 cells = 0.25 m: outside
+  EXPECT_EQ(grid.State(32768 - 40, y0), CellState::kUnknown);
+}
+
+}  // namespace
+}  // namespace save::planner
