@@ -1,16 +1,19 @@
 # save_planner_core: the planner's logic, with no gRPC in it.
 add_library(save_planner_core STATIC core/session_store.cc
-  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc)
+  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc
+  ontology/ontology.cc nbv/view_geometry.cc nbv/info_gain.cc nbv/next_best_view.cc
+  reach/footprint_checker.cc reach/grid_reach.cc reach/path_planner.cc)
 target_include_directories(save_planner_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen PRIVATE save::octomap)
+target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen PRIVATE save::octomap save::fcl save::ompl)
 save_warnings(save_planner_core)
 
 # save_planner_service: the thin gRPC layer over the core.
 add_library(save_planner_service STATIC service/planner_service.cc service/planner_requests.cc
-            service/cloud_assembler.cc service/map_messages.cc)
+            service/cloud_assembler.cc service/map_messages.cc service/nbv_messages.cc)
 target_link_libraries(save_planner_service PUBLIC save_planner_core save_rpc)
 save_warnings(save_planner_service)
 
 add_executable(save-planner main.cc)
+target_compile_definitions(save-planner PRIVATE SAVE_DEFAULT_ONTOLOGY="${PROJECT_SOURCE_DIR}/ontology/typical_sizes.yaml")
 target_link_libraries(save-planner PRIVATE save_planner_service)
 save_warnings(save-planner)

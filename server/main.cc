@@ -11,11 +11,12 @@ namespace {
 
 constexpr const char* kDefaultListen = "127.0.0.1:50051";
 
-void ReadPlannerLimits(const save::YamlFile& file, save::planner::PlannerLimits* limits) {
+void ReadPlannerLimits(const save::YamlFile& file, save::planner::PlannerLimits* limits, std::string* ontology) {
   save::CheckKeys(file, file.root, {"server", "planner", "log_level"}, "top level");
   const YAML::Node planner = file.root["planner"];
   if (!planner) return;
-  save::CheckKeys(file, planner, {"max_sessions", "max_scan_points"}, "planner");
+  *ontology = save::ReadString(file, planner, "ontology", *ontology);
+  save::CheckKeys(file, planner, {"max_sessions", "max_scan_points", "ontology"}, "planner");
   const int64_t sessions = save::ReadInt(file, planner, "max_sessions", limits->max_sessions);
   if (sessions < 1 || sessions > 10000) {
     throw save::YamlError(save::Where(file, planner["max_sessions"]) + ": 'max_sessions': must be in [1, 10000]");
@@ -35,13 +36,14 @@ int main(int argc, char** argv) {
   save::rpc::ServerOptions options;
   options.listen = kDefaultListen;
   save::planner::PlannerLimits limits;
-  std::string config_path, listen, log_level = "info";
+  std::string config_path, listen, log_level = "info", ontology_path = SAVE_DEFAULT_ONTOLOGY, ontology_flag;
 
   save::FlagParser flags("save-planner",
                          "The S-AvE planning server: per-robot semantic maps and next-best-view decisions\n"
                          "(gRPC service save.v1.Planner, plus grpc.health.v1.Health and reflection).");
   flags.AddString("listen", &listen, "HOST:PORT", std::string("address to serve on; port 0 picks a free one (default: ") + kDefaultListen + ")");
   flags.AddString("config", &config_path, "FILE.yaml", "configuration file (see docs/configuration.md); flags override it");
+  flags.AddString("ontology", &ontology_flag, "FILE.yaml", std::string("typical object sizes for S-AvE (default: ") + SAVE_DEFAULT_ONTOLOGY + ")");
   flags.AddString("port-file", &options.port_file, "FILE", "write the bound port to FILE once serving");
   flags.AddString("log-level", &log_level, "LEVEL", "debug, info, warning or error");
   flags.SetEpilog(
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
   try {
     if (!config_path.empty()) {
       const save::YamlFile file = save::LoadYamlFile(config_path);
-      ReadPlannerLimits(file, &limits);
+      ReadPlannerLimits(file, &limits, &ontology_path);
       save::rpc::ReadServerOptions(file, &options);
       if (!flags.WasSet("log-level")) log_level = save::ReadString(file, file.root, "log_level", log_level);
     }
@@ -62,6 +64,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!listen.empty()) options.listen = listen;
+  if (!ontology_flag.empty()) ontology_path = ontology_flag;
+  save::planner::Ontology ontology;
+  try {
+    ontology = save::planner::Ontology::Load(ontology_path);
+  } catch (const save::YamlError& e) {
+    std::cerr << "save-planner: " << e.what() << "\n";
+    return 1;
+  }
   save::LogLevel level;
   if (!save::ParseLogLevel(log_level, &level)) {
     std::cerr << "save-planner: unknown log level '" << log_level << "'\n";
@@ -69,7 +79,7 @@ int main(int argc, char** argv) {
   }
   save::SetLogLevel(level);
 
-  save::planner::PlannerService service(limits);
+  save::planner::PlannerService service(limits, &ontology);
   save::rpc::ServiceHost host(options, "save-planner");
   host.AddService(&service, "save.v1.Planner");
   std::string error;

@@ -2,15 +2,17 @@
 
 namespace save::planner {
 
-NavGridConfig NavGridFor(const RobotModel& robot) {
+NavGridConfig NavGridFor(const RobotModel& robot, double resolution_m) {
   NavGridConfig nav;
   nav.band_max_m = robot.height_m;
-  nav.inflation_radius_m = robot.footprint.CircumscribedRadiusM();
+  // A voxel's extent of margin: obstacles are known as voxels, and the cell test measures
+  // to their centres, so the true surface can be up to half a voxel diagonal nearer.
+  nav.inflation_radius_m = robot.footprint.CircumscribedRadiusM() + resolution_m;
   return nav;
 }
 
 Session::Session(SessionConfig config)
-    : config_(std::move(config)), map_(config_.resolution_m, config_.sensor_model, NavGridFor(config_.robot)) {}
+    : config_(std::move(config)), map_(config_.resolution_m, config_.sensor_model, NavGridFor(config_.robot, config_.resolution_m)) {}
 
 SessionStore::CreateResult SessionStore::Create(const std::string& id, SessionConfig config) {
   return Add(id, std::make_shared<Session>(std::move(config)));

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "common/robot_models.h"
+#include "server/core/exploration_state.h"
 #include "server/core/sensor_model.h"
 #include "server/map/semantic_map.h"
 
@@ -42,8 +43,9 @@ struct SessionCounters {
   double last_sim_time_s = 0.0;
 };
 
-/* The navigation grid's band and inflation for a robot. */
-NavGridConfig NavGridFor(const RobotModel& robot);
+/* The navigation grid's band and inflation for a robot: its height, and its
+   circumscribed radius plus one voxel. */
+NavGridConfig NavGridFor(const RobotModel& robot, double resolution_m);
 
 class Session {
  public:
@@ -55,6 +57,7 @@ class Session {
   std::mutex& mutex() { return mutex_; }
   SessionCounters& counters() { return counters_; }
   SemanticMap& map() { return map_; }
+  ExplorationState& exploration() { return exploration_; }
 
  private:
   friend class SessionStore;   // sets the id when the session is added
@@ -63,6 +66,7 @@ class Session {
   std::mutex mutex_;
   SessionCounters counters_;
   SemanticMap map_;
+  ExplorationState exploration_;
 };
 
 class SessionStore {

@@ -7,19 +7,29 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "server/map/voxel_key.h"
 
 namespace save::planner {
 
-/* Calls visit(key) for every voxel strictly before the end voxel. Returns false (and
-   visits nothing) when origin or end lies outside the key range. */
+/* Calls visit(key) for every voxel strictly before the end voxel; a visit that returns
+   false (when it returns bool) ends the walk. Returns false (and visits nothing) when
+   origin or end lies outside the key range. */
 template <typename Visit>
 bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, float ey, float ez, Visit&& visit) {
   VoxelKey key_origin, key_end;
   if (!math.ToKey(ox, oy, oz, &key_origin) || !math.ToKey(ex, ey, ez, &key_end)) return false;
   if (key_origin == key_end) return true;
-  visit(key_origin);
+  const auto go_on = [&](const VoxelKey& k) {
+    if constexpr (std::is_same_v<decltype(visit(k)), bool>) {
+      return visit(k);
+    } else {
+      visit(k);
+      return true;
+    }
+  };
+  if (!go_on(key_origin)) return true;
   float dir[3] = {ex - ox, ey - oy, ez - oz};
   // As octomath's Vector3::norm(): the squares summed in float, the root taken in double.
   const float length = static_cast<float>(std::sqrt(static_cast<double>(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])));
@@ -63,7 +73,7 @@ bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, 
     if (cx == end[0] && cy == end[1] && cz == end[2]) break;
     // Past the ray's length without meeting the end voxel (rounding): stop as OctoMap does.
     if (std::min(std::min(tx, ty), tz) > length) break;
-    visit(VoxelKey{static_cast<uint16_t>(cx), static_cast<uint16_t>(cy), static_cast<uint16_t>(cz)});
+    if (!go_on(VoxelKey{static_cast<uint16_t>(cx), static_cast<uint16_t>(cy), static_cast<uint16_t>(cz)})) break;
   }
   return true;
 }

@@ -121,15 +121,6 @@ SemanticMap::SemanticMap(double resolution_m, const SensorModel& sensor, const N
   free_thres_ = LogOddsOf(sensor.free_threshold);
 }
 
-VoxelState SemanticMap::State(const VoxelKey& key) const {
-  const float v = store_.Get(key);
-  if (std::isnan(v)) return VoxelState::kUnknown;
-  // As octomap's isNodeOccupied: at or above the threshold's log-odds.
-  if (v >= occupied_thres_) return VoxelState::kOccupied;
-  if (v <= free_thres_) return VoxelState::kFree;
-  return VoxelState::kUnknown;
-}
-
 uint32_t SemanticMap::Label(const VoxelKey& key) const {
   const auto it = owner_.find(key.Pack());
   return it == owner_.end() ? 0 : it->second;

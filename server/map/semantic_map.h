@@ -16,6 +16,7 @@
 // Thread-safety: none; a session holds its map under its own mutex.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -81,7 +82,15 @@ class SemanticMap {
   const KeyMath& keys() const { return math_; }
   double resolution() const { return math_.resolution(); }
   const SensorModel& sensor() const { return sensor_; }
-  VoxelState State(const VoxelKey& key) const;
+  VoxelState State(const VoxelKey& key) const { return StateOf(store_.Get(key)); }
+  /* The state a log-odds value (NaN = unknown) stands for under this map's thresholds. */
+  VoxelState StateOf(float log_odds) const {
+    if (std::isnan(log_odds)) return VoxelState::kUnknown;
+    // As octomap's isNodeOccupied: at or above the threshold's log-odds.
+    if (log_odds >= occupied_thres_) return VoxelState::kOccupied;
+    if (log_odds <= free_thres_) return VoxelState::kFree;
+    return VoxelState::kUnknown;
+  }
   /* NaN when unknown. */
   float LogOdds(const VoxelKey& key) const { return store_.Get(key); }
   const VoxelStore& store() const { return store_; }

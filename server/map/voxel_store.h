@@ -3,7 +3,8 @@
 // unknown (NaN). This flat layout is what the hot paths (scan integration, information
 // gain) read and write; an octomap::OcTree is built from it only to export the map.
 //
-// Not thread-safe; the owning session serialises access.
+// Writing is not thread-safe; the owning session serialises it. Reading (Get, Cursor) is
+// const and may run on several threads at once while nothing writes.
 #pragma once
 
 #include <algorithm>
@@ -22,12 +23,36 @@ class VoxelStore {
   static constexpr int kBlockBits = 4;
   static constexpr int kBlockSize = 1 << kBlockBits;           // voxels per block edge
   static constexpr int kBlockVoxels = kBlockSize * kBlockSize * kBlockSize;
+  struct Block {
+    float log_odds[kBlockVoxels];
+  };
 
   /* The voxel's log-odds, NaN when unknown. */
   float Get(const VoxelKey& key) const {
-    const Block* block = FindBlock(BlockId(key));
-    return block ? block->log_odds[Offset(key)] : std::numeric_limits<float>::quiet_NaN();
+    const auto it = blocks_.find(BlockId(key));
+    return it == blocks_.end() ? std::numeric_limits<float>::quiet_NaN() : it->second->log_odds[Offset(key)];
   }
+
+  /* A reader that remembers the block of its last lookup: walks along a ray mostly stay
+     in one block. One per thread. */
+  class Cursor {
+   public:
+    explicit Cursor(const VoxelStore& store) : store_(store) {}
+    float Get(const VoxelKey& key) {
+      const uint64_t id = BlockId(key);
+      if (id != id_) {
+        id_ = id;
+        const auto it = store_.blocks_.find(id);
+        block_ = it == store_.blocks_.end() ? nullptr : it->second.get();
+      }
+      return block_ ? block_->log_odds[Offset(key)] : std::numeric_limits<float>::quiet_NaN();
+    }
+
+   private:
+    const VoxelStore& store_;
+    uint64_t id_ = ~uint64_t{0};
+    const Block* block_ = nullptr;
+  };
   /* The voxel's slot, creating its block (all unknown) if needed. */
   float& Slot(const VoxelKey& key) {
     const uint64_t id = BlockId(key);
@@ -65,9 +90,6 @@ class VoxelStore {
   }
 
  private:
-  struct Block {
-    float log_odds[kBlockVoxels];
-  };
   static uint64_t BlockId(const VoxelKey& k) {
     return (static_cast<uint64_t>(k.x >> kBlockBits) << 32) | (static_cast<uint64_t>(k.y >> kBlockBits) << 16) |
            static_cast<uint64_t>(k.z >> kBlockBits);
@@ -80,22 +102,14 @@ class VoxelStore {
     constexpr int m = kBlockSize - 1;
     return (k.x & m) | ((k.y & m) << kBlockBits) | ((k.z & m) << (2 * kBlockBits));
   }
-  const Block* FindBlock(uint64_t id) const {
-    if (id == last_id_ && last_block_ != nullptr) return last_block_;
-    const auto it = blocks_.find(id);
-    if (it == blocks_.end()) return nullptr;
-    last_id_ = id;
-    last_block_ = it->second.get();
-    return last_block_;
-  }
 
   struct IdHash {
     size_t operator()(uint64_t id) const { return static_cast<size_t>((id * 0x9E3779B97F4A7C15ull) >> 17); }
   };
   std::unordered_map<uint64_t, std::unique_ptr<Block>, IdHash> blocks_;
-  // The block of the latest access: rays visit neighbouring voxels in turn.
-  mutable uint64_t last_id_ = ~uint64_t{0};
-  mutable Block* last_block_ = nullptr;
+  // The block of the latest write: rays visit neighbouring voxels in turn.
+  uint64_t last_id_ = ~uint64_t{0};
+  Block* last_block_ = nullptr;
 };
 
 }  // namespace save::planner

@@ -6,6 +6,7 @@
 #include "server/map/octree_io.h"
 #include "server/service/cloud_assembler.h"
 #include "server/service/map_messages.h"
+#include "server/service/nbv_messages.h"
 #include "server/service/planner_requests.h"
 
 namespace save::planner {
@@ -13,7 +14,8 @@ namespace save::planner {
 using rpc::CheckIdentifier;
 using rpc::FieldError;
 
-PlannerService::PlannerService(PlannerLimits limits) : limits_(limits), sessions_(limits.max_sessions) {}
+PlannerService::PlannerService(PlannerLimits limits, const Ontology* ontology)
+    : limits_(limits), ontology_(ontology), sessions_(limits.max_sessions) {}
 
 grpc::Status PlannerService::FindSession(const std::string& field, const std::string& id,
                                          std::shared_ptr<Session>* session) const {
@@ -102,12 +104,42 @@ grpc::Status PlannerService::IntegrateScan(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::NextBestView(grpc::ServerContext*, const v1::NextBestViewRequest* request,
-                                          v1::NextBestViewResponse*) {
+grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1::NextBestViewRequest* request,
+                                          v1::NextBestViewResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckNextBestView(*request));
+  if (request->strategy() == "frontier") {
+    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "the frontier strategy is not implemented yet");
+  }
+  NbvRequest nbv;
+  SAVE_RETURN_IF_ERROR(ResolveNbvRequest(*request, &nbv));
+  // The planning budget: the request's limit, cut to the client's deadline less a margin
+  // for the answer's way back.
+  const double limit_s = request->planning_time_limit_s() > 0 ? request->planning_time_limit_s() : 1.0;
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<int64_t>(limit_s * 1e6));
+  const auto client_left = context->deadline() - std::chrono::system_clock::now();
+  if (context->deadline() != std::chrono::system_clock::time_point::max()) {
+    if (client_left < std::chrono::milliseconds(20)) {
+      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "the call's deadline leaves less than 20 ms to plan");
+    }
+    deadline = std::min(deadline, std::chrono::steady_clock::now() +
+                                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(client_left) -
+                                      std::chrono::milliseconds(10));
+  }
+  nbv.deadline = deadline;
+  nbv.cancelled = [context] { return context->IsCancelled(); };
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "next-best-view planning is not implemented yet");
+  std::lock_guard<std::mutex> lock(session->mutex());
+  if (nbv.target_id != 0 && session->map().objects().count(nbv.target_id) == 0) {
+    return rpc::FieldError(grpc::StatusCode::NOT_FOUND, "target_instance_id",
+                           "the session knows no object " + std::to_string(nbv.target_id));
+  }
+  const NbvDecision decision = DecideNextBestView(session->map(), session->config(), session->counters(), *ontology_,
+                                                  &session->exploration(), nbv);
+  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+  ++session->counters().decisions;
+  ToProto(decision, session->config().camera, request->strategy().empty() ? "s-ave" : request->strategy(), response);
+  return grpc::Status::OK;
 }
 
 grpc::Status PlannerService::ReportOutcome(grpc::ServerContext*, const v1::ReportOutcomeRequest* request,
@@ -115,11 +147,18 @@ grpc::Status PlannerService::ReportOutcome(grpc::ServerContext*, const v1::Repor
   SAVE_RETURN_IF_ERROR(CheckReportOutcome(*request));
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  // No decision has been handed out yet (NextBestView is not implemented), so every id
-  // is unknown.
-  return FieldError(grpc::StatusCode::NOT_FOUND, "decision_id",
-                    "no decision " + std::to_string(request->decision_id()) + " in session '" +
-                        request->session_id() + "'");
+  std::lock_guard<std::mutex> lock(session->mutex());
+  if (!RecordOutcome(&session->exploration(), request->decision_id(), request->outcome() == v1::OUTCOME_REACHED)) {
+    return FieldError(grpc::StatusCode::NOT_FOUND, "decision_id",
+                      "no open decision " + std::to_string(request->decision_id()) + " in session '" +
+                          request->session_id() + "' (unknown, or already reported)");
+  }
+  SessionCounters& c = session->counters();
+  if (request->outcome() == v1::OUTCOME_REACHED) ++c.views_reached;
+  else ++c.views_failed;
+  c.path_length_m += request->travelled_m();
+  c.last_sim_time_s = std::max(c.last_sim_time_s, request->sim_time_s());
+  return grpc::Status::OK;
 }
 
 grpc::Status PlannerService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
@@ -127,7 +166,12 @@ grpc::Status PlannerService::ListObjects(grpc::ServerContext*, const v1::ListObj
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
   std::lock_guard<std::mutex> lock(session->mutex());
-  for (const auto& [id, record] : session->map().objects()) ToProto(record, response->add_objects());
+  for (const auto& [id, record] : session->map().objects()) {
+    v1::ObjectInfo* info = response->add_objects();
+    ToProto(record, info);
+    const auto progress = session->exploration().objects.find(id);
+    if (progress != session->exploration().objects.end()) ToProto(progress->second, info);
+  }
   return grpc::Status::OK;
 }
 
@@ -180,6 +224,9 @@ grpc::Status PlannerService::GetSessionStats(grpc::ServerContext*, const v1::Get
   response->set_storage_blocks(map.store().num_blocks());
   response->set_memory_bytes(map.memory_bytes());
   response->set_objects_known(static_cast<uint32_t>(map.objects().size()));
+  uint32_t processed = 0;
+  for (const auto& [id, progress] : session->exploration().objects) processed += progress.processed;
+  response->set_objects_processed(processed);
   response->set_map_checksum(map.Checksum());
   return grpc::Status::OK;
 }

@@ -6,6 +6,7 @@
 
 #include "save/v1/planner.grpc.pb.h"
 #include "server/core/session_store.h"
+#include "server/ontology/ontology.h"
 
 namespace save::planner {
 
@@ -17,7 +18,8 @@ struct PlannerLimits {
 
 class PlannerService final : public v1::Planner::Service {
  public:
-  explicit PlannerService(PlannerLimits limits);
+  /* @param ontology typical object sizes for S-AvE (not owned; outlives the service). */
+  PlannerService(PlannerLimits limits, const Ontology* ontology);
 
   grpc::Status CreateSession(grpc::ServerContext* context, const v1::CreateSessionRequest* request,
                              v1::CreateSessionResponse* response) override;
@@ -41,6 +43,7 @@ class PlannerService final : public v1::Planner::Service {
   grpc::Status FindSession(const std::string& field, const std::string& id, std::shared_ptr<Session>* session) const;
 
   const PlannerLimits limits_;
+  const Ontology* ontology_;
   SessionStore sessions_;
 };
 

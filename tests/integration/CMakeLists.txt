@@ -14,3 +14,8 @@ save_test(planner_map_integration_test SOURCES planner_map_test.cc LIBS save_cli
 target_compile_definitions(planner_map_integration_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(planner_map_integration_test save-planner save-sim)
+
+save_test(nbv_integration_test SOURCES nbv_test.cc LIBS save_client LABELS integration)
+target_compile_definitions(nbv_integration_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(nbv_integration_test save-planner save-sim)

@@ -1,0 +1,36 @@
+// The bookkeeping of an exploration episode in a session: which objects are processed
+// and why, and the decisions whose outcome has not been reported yet.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/pose2d.h"
+
+namespace save::planner {
+
+/* Per-object progress of an episode. */
+struct ObjectProgress {
+  bool processed = false;
+  std::string reason;
+  uint32_t views_reached = 0;
+  uint32_t views_failed = 0;
+  std::vector<Pose2D> failed_goals;
+};
+
+/* What ReportOutcome needs of a decision. */
+struct DecisionRecord {
+  uint32_t target_id = 0;
+  Pose2D goal;
+  int views_per_object = 1;
+};
+
+struct ExplorationState {
+  std::map<uint32_t, ObjectProgress> objects;
+  std::map<uint64_t, DecisionRecord> decisions;
+  uint64_t next_decision_id = 1;
+};
+
+}  // namespace save::planner

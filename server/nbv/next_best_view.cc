@@ -1,0 +1,270 @@
+#include "server/nbv/next_best_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "server/reach/reachability.h"
+
+namespace save::planner {
+namespace {
+
+class SaveStrategy final : public ViewStrategy {
+ public:
+  const char* name() const override { return "s-ave"; }
+  ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& c) const override {
+    return SaveCircle(object, c.ontology->Find(object.class_name), c.camera, c.camera_xy, c.ave, c.dmax_m);
+  }
+};
+
+class AveStrategy final : public ViewStrategy {
+ public:
+  const char* name() const override { return "ave"; }
+  ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& c) const override {
+    return AveCircle(object, c.ave);
+  }
+};
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string Format(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+const ViewStrategy* FindViewStrategy(const std::string& name) {
+  static const SaveStrategy save;
+  static const AveStrategy ave;
+  if (name.empty() || name == save.name()) return &save;
+  if (name == ave.name()) return &ave;
+  return nullptr;
+}
+
+bool RecordOutcome(ExplorationState* state, uint64_t decision_id, bool reached) {
+  const auto it = state->decisions.find(decision_id);
+  if (it == state->decisions.end()) return false;
+  const DecisionRecord& d = it->second;
+  ObjectProgress& progress = state->objects[d.target_id];
+  if (reached) {
+    ++progress.views_reached;
+    if (!progress.processed && static_cast<int>(progress.views_reached) >= d.views_per_object) {
+      progress.processed = true;
+      progress.reason = "visited: " + std::to_string(progress.views_reached) + " view(s) reached";
+    }
+  } else {
+    ++progress.views_failed;
+    progress.failed_goals.push_back(d.goal);
+  }
+  state->decisions.erase(it);
+  return true;
+}
+
+NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters,
+                               const Ontology& ontology, ExplorationState* state, const NbvRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  const NbvParameters& p = request.parameters;
+  NbvDecision decision;
+  const auto finish = [&](DoneReason reason, const std::string& detail) {
+    decision.done = true;
+    decision.done_reason = reason;
+    decision.done_detail = detail;
+    decision.total_ms = MsSince(start);
+    return decision;
+  };
+  const Budget& budget = request.budget;
+  if (budget.max_sim_time_s > 0 && counters.last_sim_time_s >= budget.max_sim_time_s) {
+    return finish(DoneReason::kBudgetExhausted, "sim time " + Format(counters.last_sim_time_s) + " s reached the budget of " +
+                                                    Format(budget.max_sim_time_s) + " s");
+  }
+  if (budget.max_views > 0 && counters.views_reached >= budget.max_views) {
+    return finish(DoneReason::kBudgetExhausted, std::to_string(counters.views_reached) + " views reached the budget");
+  }
+  if (budget.max_path_length_m > 0 && counters.path_length_m >= budget.max_path_length_m) {
+    return finish(DoneReason::kBudgetExhausted, "path length " + Format(counters.path_length_m) + " m reached the budget");
+  }
+
+  const CameraModel& camera = config.camera;
+  const Eigen::Vector3d camera_W(request.robot.x, request.robot.y, camera.height_m);
+  StrategyContext context{&ontology, camera, camera_W.head<2>(), p.ave, p.dmax_m};
+  std::vector<double> pitches = {camera.pitch_rad};
+  if (p.sphere) {
+    pitches.clear();
+    for (int r = 0; r < p.sphere_rings; ++r) {
+      pitches.push_back(p.sphere_rings == 1 ? 0.0 : -p.sphere_max_pitch_rad + 2 * p.sphere_max_pitch_rad * r / (p.sphere_rings - 1));
+    }
+  }
+  const FootprintChecker footprint(config.robot);
+  // Built once, when the first candidate gets that far: over seen free cells only, and
+  // over unknown ones too.
+  std::unique_ptr<GridReach> known_grid, grid;
+  bool tried_requested = false;
+
+  while (true) {
+    if (request.cancelled && request.cancelled()) return finish(DoneReason::kNone, "cancelled");
+    // 1. The target: the nearest object not processed yet.
+    const ObjectRecord* target = nullptr;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (const auto& [id, o] : map.objects()) {
+      if (request.target_id != 0) {   // the caller chose: that object, processed or not, once
+        if (id == request.target_id && decision.candidates.empty() && !tried_requested) target = &o;
+        continue;
+      }
+      if (o.occupied_voxels == 0 || state->objects[id].processed) continue;
+      const double d = (0.5 * (o.box_min + o.box_max) - camera_W).norm();
+      if (d < best_distance) {
+        best_distance = d;
+        target = &o;
+      }
+    }
+    if (request.target_id != 0) {
+      if (target == nullptr) {
+        return finish(DoneReason::kAllObjectsProcessed, "no view of object " + std::to_string(request.target_id) +
+                                                            " passed the gain and reachability checks");
+      }
+      tried_requested = true;
+    }
+    if (target == nullptr) {
+      return finish(DoneReason::kAllObjectsProcessed,
+                    "every known object is processed (frontier exploration of unseen space is not implemented yet)");
+    }
+    ObjectProgress& progress = state->objects[target->instance_id];
+    const auto t_candidates = std::chrono::steady_clock::now();
+    ObservedObject observed{target->box_min, target->box_max, target->Centroid(), target->class_name};
+    const ViewCircle circle = request.strategy->ViewsOf(observed, context);
+    std::vector<ScoredCandidate> scored;
+    for (const CandidateView& v : CandidatesOnCircle(circle, p.num_candidates, camera, pitches)) {
+      ScoredCandidate c;
+      c.view = v;
+      scored.push_back(c);
+    }
+    decision.candidates_ms += MsSince(t_candidates);
+
+    // 2. Information gain, the candidates split between two threads.
+    const auto t_gain = std::chrono::steady_clock::now();
+    const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
+    const auto score = [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        GainQuery q;
+        q.X_WC = scored[i].view.X_WC;
+        q.rays_h = p.gain_rays_h;
+        q.rays_v = p.gain_rays_v;
+        q.camera = camera;
+        q.box_min = circle.box_min - inflate;
+        q.box_max = circle.box_max + inflate;
+        scored[i].gain = ComputeGain(map, q, request.metric);
+      }
+    };
+    if (scored.size() >= 2 && std::thread::hardware_concurrency() >= 2) {
+      std::thread helper(score, scored.size() / 2, scored.size());
+      score(0, scored.size() / 2);
+      helper.join();
+    } else {
+      score(0, scored.size());
+    }
+    std::stable_sort(scored.begin(), scored.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) { return a.gain > b.gain; });
+    decision.gain_ms += MsSince(t_gain);
+    if (scored.empty() || scored.front().gain < p.gain_threshold) {
+      progress.processed = true;
+      progress.reason = "reconstructed: best gain " + Format(scored.empty() ? 0.0 : scored.front().gain) +
+                        " below the threshold " + Format(p.gain_threshold);
+      continue;
+    }
+
+    // 3. Reachability, in ranked order; the first reachable candidate is the answer.
+    const auto t_reach = std::chrono::steady_clock::now();
+    const ScoredCandidate* answer = nullptr;
+    PlannedPath path;
+    for (ScoredCandidate& c : scored) {
+      const Pose2D goal{c.view.x, c.view.y, c.view.yaw};
+      uint16_t kx, ky;
+      if (!map.keys().ToKey(goal.x, &kx) || !map.keys().ToKey(goal.y, &ky)) {
+        c.reach = Reach::kOutsideMap;
+        c.detail = "outside the map's key range";
+        continue;
+      }
+      bool failed_before = false;
+      for (const Pose2D& f : progress.failed_goals) failed_before = failed_before || Distance(f, goal) < 0.1;
+      if (failed_before) {
+        c.reach = Reach::kNoPath;
+        c.detail = "the robot failed to reach it before";
+        continue;
+      }
+      std::string what;
+      if (footprint.Collides(map, goal, p.unknown_is_obstacle, &what)) {
+        c.reach = what.find("unknown") != std::string::npos ? Reach::kGoalInUnknown : Reach::kGoalInCollision;
+        c.detail = "the footprint at the goal touches " + what;
+        continue;
+      }
+      // Goals must stand where the robot has seen free floor: paths may cross unknown space
+      // (optimistically, unless unknown_is_obstacle), but a goal beyond an unseen wall costs
+      // a whole drive to find out.
+      if (map.nav_grid().State(kx, ky) != CellState::kFree) {
+        c.reach = Reach::kGoalInUnknown;
+        c.detail = "the goal's cell has not been seen free";
+        continue;
+      }
+      // Paths through seen free space first; through unknown space only when there is no
+      // other way (and unknown_is_obstacle allows it).
+      if (!known_grid) {
+        known_grid = std::make_unique<GridReach>(map, request.robot, /*unknown_is_obstacle=*/true);
+        grid = p.unknown_is_obstacle ? nullptr : std::make_unique<GridReach>(map, request.robot, false);
+      }
+      const GridReach* route = known_grid->Reachable(goal.x, goal.y) ? known_grid.get() : grid.get();
+      if (!known_grid->Traversable(goal.x, goal.y)) {
+        c.reach = Reach::kGoalInCollision;
+        c.detail = "too close to an obstacle on the navigation grid";
+        continue;
+      }
+      if (route == nullptr || !route->Reachable(goal.x, goal.y)) {
+        c.reach = Reach::kNoPath;
+        c.detail = "not connected to the robot on the navigation grid";
+        continue;
+      }
+      // OMPL plans the path; the grid search already proved one exists, so when RRT-Connect
+      // does not find it within its share of the time, the grid's own path is used.
+      path = PlanPath(*route, map, request.robot, goal,
+                      std::min(request.deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)),
+                      request.cancelled);
+      if (!path.found) {
+        path.waypoints = route->GridPath(goal);
+        path.found = !path.waypoints.empty();
+        c.detail = "grid path (" + path.detail + ")";
+      }
+      if (!path.found) {
+        c.reach = Reach::kNoPath;
+        c.detail = path.detail;
+        continue;
+      }
+      c.reach = Reach::kReachable;
+      answer = &c;
+      break;
+    }
+    decision.reachability_ms += MsSince(t_reach);
+    if (answer == nullptr) {
+      progress.processed = true;
+      progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";
+      continue;
+    }
+    decision.goal = answer->view;
+    decision.path = path.waypoints;
+    decision.target_id = target->instance_id;
+    decision.target_class = target->class_name;
+    decision.circle = circle;
+    decision.candidates = scored;
+    decision.decision_id = state->next_decision_id++;
+    state->decisions[decision.decision_id] = {target->instance_id, {answer->view.x, answer->view.y, answer->view.yaw},
+                                              p.views_per_object};
+    decision.total_ms = MsSince(start);
+    return decision;
+  }
+}
+
+}  // namespace save::planner

@@ -1,0 +1,117 @@
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include "server/reach/reachability.h"
+
+namespace save::planner {
+
+GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_is_obstacle, double margin_m)
+    : map_(map), unknown_is_obstacle_(unknown_is_obstacle), start_(start) {
+  const KeyMath& keys = map.keys();
+  const NavGrid& grid = map.nav_grid();
+  free_radius_m_ = grid.config().inflation_radius_m;
+  uint16_t xmin, ymin, xmax, ymax;
+  grid.Extent(&xmin, &ymin, &xmax, &ymax);
+  keys.ToKey(start.x, &start_x_);
+  keys.ToKey(start.y, &start_y_);
+  const int margin = static_cast<int>(std::ceil(margin_m / map.resolution()));
+  int lo_x = start_x_ - margin, hi_x = start_x_ + margin, lo_y = start_y_ - margin, hi_y = start_y_ + margin;
+  if (xmin <= xmax) {
+    lo_x = std::min(lo_x, xmin - margin);
+    hi_x = std::max(hi_x, xmax + margin);
+    lo_y = std::min(lo_y, ymin - margin);
+    hi_y = std::max(hi_y, ymax + margin);
+  }
+  x0_ = std::max(0, lo_x);
+  y0_ = std::max(0, lo_y);
+  width_ = std::min(65535, hi_x) - x0_ + 1;
+  height_ = std::min(65535, hi_y) - y0_ + 1;
+  reached_.assign(static_cast<size_t>(width_) * height_, 0);
+  parent_.assign(reached_.size(), -1);
+  std::deque<std::pair<int, int>> queue;
+  const auto cell_ok = [&](int x, int y) {
+    if (x < x0_ || y < y0_ || x >= x0_ + width_ || y >= y0_ + height_) return false;
+    return Traversable(keys.ToCoord(uint16_t(x)), keys.ToCoord(uint16_t(y)));
+  };
+  reached_[static_cast<size_t>(start_y_ - y0_) * width_ + (start_x_ - x0_)] = 1;
+  queue.emplace_back(start_x_, start_y_);
+  while (!queue.empty()) {
+    const auto [x, y] = queue.front();
+    queue.pop_front();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || !cell_ok(nx, ny)) continue;
+        const size_t index = static_cast<size_t>(ny - y0_) * width_ + (nx - x0_);
+        if (reached_[index]) continue;
+        reached_[index] = 1;
+        parent_[index] = (y - y0_) * width_ + (x - x0_);
+        queue.emplace_back(nx, ny);
+      }
+    }
+  }
+}
+
+int GridReach::Index(double x, double y) const {
+  uint16_t kx, ky;
+  if (!map_.keys().ToKey(x, &kx) || !map_.keys().ToKey(y, &ky)) return -1;
+  if (kx < x0_ || ky < y0_ || kx >= x0_ + width_ || ky >= y0_ + height_) return -1;
+  return (ky - y0_) * width_ + (kx - x0_);
+}
+
+bool GridReach::Reachable(double x, double y) const {
+  const int i = Index(x, y);
+  return i >= 0 && reached_[static_cast<size_t>(i)] != 0;
+}
+
+bool GridReach::Traversable(double x, double y) const {
+  // Where the robot stands now is free whatever the map says: it is there.
+  if (std::hypot(x - start_.x, y - start_.y) <= free_radius_m_) return true;
+  uint16_t kx, ky;
+  if (!map_.keys().ToKey(x, &kx) || !map_.keys().ToKey(y, &ky)) return false;
+  const NavGrid& grid = map_.nav_grid();
+  if (grid.Blocked(kx, ky)) return false;
+  return !(unknown_is_obstacle_ && grid.State(kx, ky) == CellState::kUnknown);
+}
+
+bool GridReach::SegmentTraversable(double x0, double y0, double x1, double y1) const {
+  const double length = std::hypot(x1 - x0, y1 - y0);
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / (0.5 * map_.resolution()))));
+  for (int i = 0; i <= steps; ++i) {
+    const double t = double(i) / steps;
+    if (!Traversable(x0 + t * (x1 - x0), y0 + t * (y1 - y0))) return false;
+  }
+  return true;
+}
+
+std::vector<Pose2D> GridReach::GridPath(const Pose2D& goal) const {
+  const int end = Index(goal.x, goal.y);
+  if (end < 0 || !reached_[static_cast<size_t>(end)]) return {};
+  std::vector<Pose2D> cells;
+  for (int i = end; i >= 0; i = parent_[static_cast<size_t>(i)]) {
+    const uint16_t kx = static_cast<uint16_t>(x0_ + i % width_), ky = static_cast<uint16_t>(y0_ + i / width_);
+    cells.push_back({map_.keys().ToCoord(kx), map_.keys().ToCoord(ky), 0.0});
+  }
+  std::reverse(cells.begin(), cells.end());
+  cells.front() = {start_.x, start_.y, start_.yaw};
+  cells.back() = goal;
+  // Shortcut: from each kept point, jump to the farthest point still in straight sight.
+  std::vector<Pose2D> path = {cells.front()};
+  size_t at = 0;
+  while (at + 1 < cells.size()) {
+    size_t next = at + 1;
+    for (size_t j = cells.size() - 1; j > at + 1; --j) {
+      if (SegmentTraversable(cells[at].x, cells[at].y, cells[j].x, cells[j].y)) {
+        next = j;
+        break;
+      }
+    }
+    path.push_back(cells[next]);
+    at = next;
+  }
+  path.back() = goal;
+  return path;
+}
+
+}  // namespace save::planner

@@ -1,0 +1,81 @@
+// Whether the robot can reach a candidate view, and how: the checks NextBestView walks the
+// ranked candidates through until one passes.
+//
+//  1. FootprintChecker (FCL): the robot's body — a cylinder, or a box for a rectangular
+//     footprint, over its height band — against the map's occupied voxels in that band
+//     around the goal (and its unknown ones when unknown space counts as an obstacle).
+//  2. GridReach: one breadth-first search over the navigation grid from the robot's cell
+//     through cells that are not blocked (nor unknown, when unknown is an obstacle),
+//     answering for every candidate at once; cells the robot stands on count as free.
+//  3. PathPlanner (OMPL): RRT-Connect in SE(2) from the robot's pose to the goal over the
+//     same cells, motions checked every voxel, within a time limit; the simplified path is
+//     the answer's path.
+//
+// FCL's and OMPL's headers stay in their .cc files.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/pose2d.h"
+#include "common/robot_models.h"
+#include "server/map/semantic_map.h"
+
+namespace save::planner {
+
+class FootprintChecker {
+ public:
+  explicit FootprintChecker(const RobotModel& robot);
+  ~FootprintChecker();
+  /* true when the robot at `pose` would touch an occupied voxel (or an unknown one when
+     `unknown_is_obstacle`); `what` then says which. */
+  bool Collides(const SemanticMap& map, const Pose2D& pose, bool unknown_is_obstacle, std::string* what) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/* Cells reachable from the robot over the navigation grid. */
+class GridReach {
+ public:
+  /* Searches from `start` over the known grid plus `margin_m` around it. */
+  GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_is_obstacle, double margin_m = 1.5);
+  bool Reachable(double x, double y) const;
+  /* Whether the robot's centre may stand at (x, y) by the grid. */
+  bool Traversable(double x, double y) const;
+  /* Whether the straight segment between two points stays on traversable cells (checked
+     every half voxel). */
+  bool SegmentTraversable(double x0, double y0, double x1, double y1) const;
+  /* The breadth-first path of cell centres from the robot to (x, y), shortened by
+     skipping waypoints wherever the straight segment stays traversable; empty when
+     unreachable. The first point is the robot's position, the last (x, y). */
+  std::vector<Pose2D> GridPath(const Pose2D& goal) const;
+
+ private:
+  int Index(double x, double y) const;
+  const SemanticMap& map_;
+  bool unknown_is_obstacle_;
+  int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
+  std::vector<uint8_t> reached_;
+  std::vector<int32_t> parent_;   // per reached cell: the cell it was reached from (-1 = the start)
+  uint16_t start_x_ = 0, start_y_ = 0;
+  double free_radius_m_ = 0.0;
+  Pose2D start_;
+};
+
+struct PlannedPath {
+  bool found = false;
+  std::vector<Pose2D> waypoints;   // from the start to the goal
+  std::string detail;
+};
+
+/* OMPL RRT-Connect over the cells GridReach calls traversable. Gives up at `deadline`
+   or when `cancelled` returns true. */
+PlannedPath PlanPath(const GridReach& grid, const SemanticMap& map, const Pose2D& start, const Pose2D& goal,
+                     std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled);
+
+}  // namespace save::planner

@@ -1,0 +1,131 @@
+#include "server/service/nbv_messages.h"
+
+#include "common/rpc/validate.h"
+
+namespace save::planner {
+namespace {
+
+void ToProto(const Eigen::Vector3d& v, v1::Vec3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+void ToProto(const Eigen::Isometry3d& X, v1::Pose* out) {
+  ToProto(Eigen::Vector3d(X.translation()), out->mutable_position());
+  const Eigen::Quaterniond q(X.linear());
+  out->mutable_orientation()->set_w(q.w());
+  out->mutable_orientation()->set_x(q.x());
+  out->mutable_orientation()->set_y(q.y());
+  out->mutable_orientation()->set_z(q.z());
+}
+
+void ToProto(const Pose2D& p, v1::Pose2D* out) {
+  out->set_x(p.x);
+  out->set_y(p.y);
+  out->set_yaw(p.yaw);
+}
+
+v1::Reachability ToProto(Reach r) {
+  switch (r) {
+    case Reach::kReachable: return v1::REACHABILITY_REACHABLE;
+    case Reach::kGoalInCollision: return v1::REACHABILITY_GOAL_IN_COLLISION;
+    case Reach::kGoalInUnknown: return v1::REACHABILITY_GOAL_IN_UNKNOWN;
+    case Reach::kNoPath: return v1::REACHABILITY_NO_PATH;
+    case Reach::kOutsideMap: return v1::REACHABILITY_OUTSIDE_MAP;
+    case Reach::kUnchecked: break;
+  }
+  return v1::REACHABILITY_UNSPECIFIED;
+}
+
+}  // namespace
+
+grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvRequest* out) {
+  NbvRequest r;
+  r.robot = {request.robot_pose().x(), request.robot_pose().y(), request.robot_pose().yaw()};
+  r.strategy = FindViewStrategy(request.strategy());
+  if (r.strategy == nullptr) return rpc::InvalidField("strategy", "unknown name '" + request.strategy() + "'");
+  if (!ParseGainMetric(request.gain_metric(), &r.metric)) {
+    return rpc::InvalidField("gain_metric", "unknown name '" + request.gain_metric() + "'");
+  }
+  const v1::NextBestViewParameters& in = request.parameters();
+  NbvParameters& p = r.parameters;
+  if (in.num_candidates() != 0) {
+    if (in.num_candidates() < 3) {
+      return rpc::InvalidField("parameters.num_candidates",
+                               "needs at least 3 views around an object (got " + std::to_string(in.num_candidates()) + ")");
+    }
+    p.num_candidates = static_cast<int>(in.num_candidates());
+  }
+  p.sphere = in.layout() == v1::CANDIDATE_LAYOUT_SPHERE;
+  if (in.sphere_rings() != 0) p.sphere_rings = static_cast<int>(in.sphere_rings());
+  if (in.sphere_max_pitch_rad() != 0) p.sphere_max_pitch_rad = in.sphere_max_pitch_rad();
+  if (in.offset_m() != 0) p.ave.offset_m = in.offset_m();
+  if (in.clearance_m() != 0) p.ave.clearance_m = in.clearance_m();
+  if (in.dmax_m() != 0) p.dmax_m = in.dmax_m();
+  if (in.gain_rays_h() != 0) p.gain_rays_h = static_cast<int>(in.gain_rays_h());
+  if (in.gain_rays_v() != 0) p.gain_rays_v = static_cast<int>(in.gain_rays_v());
+  if (in.gain_threshold() != 0) p.gain_threshold = in.gain_threshold();
+  if (in.views_per_object() != 0) p.views_per_object = static_cast<int>(in.views_per_object());
+  p.unknown_is_obstacle = in.unknown_is_obstacle();
+  if (in.box_inflation_m() != 0) p.box_inflation_m = in.box_inflation_m();
+  if (request.planning_time_limit_s() != 0 && request.planning_time_limit_s() < 0.01) {
+    return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 1 s)");
+  }
+  r.budget = {request.budget().max_sim_time_s(), request.budget().max_views(), request.budget().max_path_length_m()};
+  r.target_id = request.target_instance_id();
+  *out = std::move(r);
+  return grpc::Status::OK;
+}
+
+void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string& strategy, v1::NextBestViewResponse* out) {
+  out->set_strategy(strategy);
+  v1::StageTimings* t = out->mutable_timings();
+  t->set_candidates_ms(d.candidates_ms);
+  t->set_gain_ms(d.gain_ms);
+  t->set_reachability_ms(d.reachability_ms);
+  t->set_total_ms(d.total_ms);
+  if (d.done) {
+    out->set_done(true);
+    switch (d.done_reason) {
+      case DoneReason::kAllObjectsProcessed: out->set_done_reason(v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER); break;
+      case DoneReason::kNoReachableFrontier: out->set_done_reason(v1::DONE_REASON_NO_REACHABLE_FRONTIER); break;
+      case DoneReason::kBudgetExhausted: out->set_done_reason(v1::DONE_REASON_BUDGET_EXHAUSTED); break;
+      case DoneReason::kNone: break;
+    }
+    out->set_done_detail(d.done_detail);
+    return;
+  }
+  out->set_decision_id(d.decision_id);
+  out->set_goal_kind(v1::GOAL_KIND_OBJECT_VIEW);
+  ToProto(Pose2D{d.goal.x, d.goal.y, d.goal.yaw}, out->mutable_goal());
+  ToProto(d.goal.X_WC, out->mutable_goal_camera_pose());
+  for (const Pose2D& p : d.path) ToProto(p, out->add_path());
+  out->set_target_instance_id(d.target_id);
+  out->set_target_class(d.target_class);
+  for (const ScoredCandidate& c : d.candidates) {
+    v1::Candidate* candidate = out->add_candidates();
+    ToProto(Pose2D{c.view.x, c.view.y, c.view.yaw}, candidate->mutable_base_pose());
+    ToProto(c.view.X_WC, candidate->mutable_camera_pose());
+    candidate->set_gain(c.gain);
+    candidate->set_reachability(ToProto(c.reach));
+    candidate->set_detail(c.detail);
+  }
+  v1::TargetCorrection* correction = out->mutable_correction();
+  correction->set_ontology_used(d.circle.ontology_used);
+  correction->set_note(d.circle.note);
+  ToProto(d.circle.typical_size, correction->mutable_typical_size());
+  ToProto(d.circle.observed_size, correction->mutable_observed_size());
+  ToProto(Eigen::Vector3d(d.circle.centre.x(), d.circle.centre.y(), camera.height_m), correction->mutable_centre());
+  correction->set_radius_m(d.circle.radius_m);
+  correction->set_distance_m(d.circle.distance_m);
+}
+
+void ToProto(const ObjectProgress& progress, v1::ObjectInfo* info) {
+  info->set_state(progress.processed ? v1::OBJECT_STATE_PROCESSED : v1::OBJECT_STATE_UNPROCESSED);
+  info->set_processed_reason(progress.reason);
+  info->set_views_reached(progress.views_reached);
+  info->set_views_failed(progress.views_failed);
+}
+
+}  // namespace save::planner

@@ -1,0 +1,186 @@
+// NextBestView on maps built from real save-sim captures: the goals it returns are
+// reachable and the simulator drives their paths to REACHED; ReportOutcome feeds back;
+// bad requests get their codes and change nothing.
+#include <gtest/gtest.h>
+
+#include "client/channel.h"
+#include "client/relay.h"
+#include "client/server_process.h"
+
+namespace save {
+namespace {
+
+class NbvTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string dir = ::testing::TempDir();
+    planner_ = std::make_unique<client::ServerProcess>(SAVE_PLANNER_BIN, std::vector<std::string>{},
+                                                       dir + "/nbv_" + name + "_planner.log");
+    sim_ = std::make_unique<client::ServerProcess>(SAVE_SIM_BIN, std::vector<std::string>{"--worlds", SAVE_WORLDS_DIR},
+                                                   dir + "/nbv_" + name + "_sim.log");
+    std::string error;
+    ASSERT_TRUE(planner_->Start(std::chrono::seconds(30), &error)) << error;
+    ASSERT_TRUE(sim_->Start(std::chrono::seconds(30), &error)) << error;
+    planner_stub_ = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
+    sim_stub_ = v1::Simulator::NewStub(client::MakeChannel(sim_->address()));
+  }
+  static std::unique_ptr<grpc::ClientContext> Context() {
+    auto c = std::make_unique<grpc::ClientContext>();
+    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    return c;
+  }
+  void Setup(const std::string& world) {
+    v1::LoadWorldRequest load;
+    load.set_world(world);
+    v1::LoadWorldResponse loaded;
+    ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
+    v1::CreateSessionRequest create;
+    create.set_session_id("robot");
+    v1::CreateSessionResponse created;
+    ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), create, &created).ok());
+    Capture();
+    // Look around first, as an episode starts: the camera sees the floor only from 1.4 m
+    // on, but what stands around the robot is seen in the turn.
+    v1::NextBestViewResponse spin;
+    for (const double yaw : {1.57, 3.14, -1.57, 0.0}) {
+      v1::Pose2D* p = spin.add_path();
+      p->set_yaw(yaw);
+    }
+    Execute(spin);
+    Capture();
+  }
+  void Capture() {
+    std::vector<v1::CaptureResponse> capture;
+    ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+    v1::IntegrateScanResponse r;
+    ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &r).ok());
+    pose_ = capture.front().robot_pose();
+  }
+  grpc::Status Nbv(const std::string& strategy, v1::NextBestViewResponse* response) {
+    v1::NextBestViewRequest request;
+    request.set_session_id("robot");
+    *request.mutable_robot_pose() = pose_;
+    request.set_strategy(strategy);
+    return planner_stub_->NextBestView(Context().get(), request, response);
+  }
+  /* Drives the decision's path, integrating the captures taken on the way. */
+  v1::MotionResult Execute(const v1::NextBestViewResponse& decision) {
+    v1::ExecutePathRequest request;
+    for (const auto& p : decision.path()) *request.add_path() = p;
+    auto context = Context();
+    auto reader = sim_stub_->ExecutePath(context.get(), request);
+    v1::ExecutePathProgress progress;
+    std::vector<v1::CaptureResponse> capture;
+    v1::MotionResult result;
+    while (reader->Read(&progress)) {
+      if (progress.has_capture()) {
+        capture.push_back(progress.capture());
+        if (capture.size() == progress.capture().chunk().num_chunks()) {
+          v1::IntegrateScanResponse r;
+          EXPECT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &r).ok());
+          capture.clear();
+        }
+      }
+      if (progress.has_result()) result = progress.result();
+    }
+    EXPECT_TRUE(reader->Finish().ok());
+    pose_ = result.final_pose();
+    return result;
+  }
+
+  std::unique_ptr<client::ServerProcess> planner_, sim_;
+  std::unique_ptr<v1::Planner::Stub> planner_stub_;
+  std::unique_ptr<v1::Simulator::Stub> sim_stub_;
+  v1::Pose2D pose_;
+};
+
+TEST_F(NbvTest, SaveGoalsAreReachedByTheSimulator) {
+  Setup("prof_office");
+  int reached = 0;
+  for (int step = 0; step < 3; ++step) {
+    v1::NextBestViewResponse decision;
+    const grpc::Status s = Nbv("s-ave", &decision);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    if (decision.done()) break;
+    EXPECT_EQ(decision.goal_kind(), v1::GOAL_KIND_OBJECT_VIEW);
+    EXPECT_NE(decision.target_instance_id(), 0u);
+    EXPECT_FALSE(decision.target_class().empty());
+    ASSERT_EQ(decision.candidates_size(), 8);
+    EXPECT_GE(decision.path_size(), 2);
+    for (int i = 1; i < decision.candidates_size(); ++i) {
+      EXPECT_GE(decision.candidates(i - 1).gain(), decision.candidates(i).gain());   // ranked
+    }
+    bool one_reachable = false;
+    for (const auto& c : decision.candidates()) one_reachable = one_reachable || c.reachability() == v1::REACHABILITY_REACHABLE;
+    EXPECT_TRUE(one_reachable);
+    EXPECT_GT(decision.timings().total_ms(), 0.0);
+    const v1::MotionResult motion = Execute(decision);
+    EXPECT_EQ(motion.outcome(), v1::MOTION_OUTCOME_REACHED) << motion.detail();
+    v1::ReportOutcomeRequest report;
+    report.set_session_id("robot");
+    report.set_decision_id(decision.decision_id());
+    report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
+    report.set_travelled_m(motion.travelled_m());
+    report.set_sim_time_s(motion.sim_time_s());
+    v1::ReportOutcomeResponse ack;
+    ASSERT_TRUE(planner_stub_->ReportOutcome(Context().get(), report, &ack).ok());
+    EXPECT_EQ(planner_stub_->ReportOutcome(Context().get(), report, &ack).error_code(), grpc::StatusCode::NOT_FOUND);
+    reached += motion.outcome() == v1::MOTION_OUTCOME_REACHED;
+    Capture();
+  }
+  EXPECT_GE(reached, 2);
+  v1::ListObjectsRequest list;
+  list.set_session_id("robot");
+  v1::ListObjectsResponse objects;
+  ASSERT_TRUE(planner_stub_->ListObjects(Context().get(), list, &objects).ok());
+  int processed = 0;
+  for (const auto& o : objects.objects()) processed += o.state() == v1::OBJECT_STATE_PROCESSED;
+  EXPECT_GE(processed, 1);
+}
+
+TEST_F(NbvTest, AveAndBadRequests) {
+  Setup("unit_room");
+  v1::NextBestViewResponse decision;
+  ASSERT_TRUE(Nbv("ave", &decision).ok());
+  v1::GetSessionStatsRequest stats_request;
+  stats_request.set_session_id("robot");
+  v1::SessionStats before;
+  ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &before).ok());
+
+  const auto expect = [&](v1::NextBestViewRequest request, grpc::StatusCode code, const std::string& field) {
+    v1::NextBestViewResponse response;
+    const grpc::Status s = planner_stub_->NextBestView(Context().get(), request, &response);
+    EXPECT_EQ(s.error_code(), code) << s.error_message();
+    EXPECT_NE(s.error_message().find(field), std::string::npos) << s.error_message();
+  };
+  v1::NextBestViewRequest good;
+  good.set_session_id("robot");
+  *good.mutable_robot_pose() = pose_;
+  auto r = good;
+  r.set_strategy("greedy");
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "strategy");
+  r = good;
+  r.set_gain_metric("volume");
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "gain_metric");
+  r = good;
+  r.mutable_robot_pose()->set_x(std::nan(""));
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "robot_pose.x");
+  r = good;
+  r.mutable_parameters()->set_num_candidates(2);
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "parameters.num_candidates");
+  r = good;
+  r.set_planning_time_limit_s(0.001);
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "planning_time_limit_s");
+  r = good;
+  r.set_target_instance_id(999);
+  expect(r, grpc::StatusCode::NOT_FOUND, "target_instance_id");
+  v1::SessionStats after;
+  ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &after).ok());
+  EXPECT_EQ(after.map_checksum(), before.map_checksum());
+  EXPECT_EQ(after.decisions(), before.decisions());
+  EXPECT_EQ(after.objects_processed(), before.objects_processed());
+}
+
+}  // namespace
+}  // namespace save
