@@ -8,9 +8,7 @@
 #include <octomap/OcTree.h>
 
 namespace save::planner {
-namespace {
-
-std::unique_ptr<octomap::OcTree> BuildTree(const SemanticMap& map) {
+std::unique_ptr<octomap::OcTree> BuildOcTree(const SemanticMap& map) {
   auto tree = std::make_unique<octomap::OcTree>(map.resolution());
   const SensorModel& s = map.sensor();
   tree->setProbHit(s.prob_hit);
@@ -26,10 +24,8 @@ std::unique_ptr<octomap::OcTree> BuildTree(const SemanticMap& map) {
   return tree;
 }
 
-}  // namespace
-
 std::string ExportOctree(const SemanticMap& map, OctreeFormat format) {
-  const auto tree = BuildTree(map);
+  const auto tree = BuildOcTree(map);
   std::ostringstream out;
   if (format == OctreeFormat::kBinary) {
     tree->writeBinaryConst(out);

@@ -3,11 +3,19 @@
 // .cc include OctoMap.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "server/map/semantic_map.h"
 
+namespace octomap {
+class OcTree;
+}
+
 namespace save::planner {
+
+/* The map's occupancy as an octomap::OcTree (the map's sensor model and thresholds set). */
+std::unique_ptr<octomap::OcTree> BuildOcTree(const SemanticMap& map);
 
 enum class OctreeFormat { kBinary, kFull };   // .bt, .ot
 

@@ -1,0 +1,205 @@
+// The S-AvE and AVE formulas with hand-computed numbers, the gain metrics on a hand-built
+// map, and the fast gain against a walk of every ray to the camera's range.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "server/map/ray_keys.h"
+#include "server/nbv/info_gain.h"
+#include "server/nbv/view_geometry.h"
+#include "server/ontology/ontology.h"
+
+namespace save::planner {
+namespace {
+
+// The default camera: 640 x 480, 60 deg horizontal, 0.6 m high, level.
+// f = 320 / tan(30 deg) = 554.256; tan(beta) = tan(alpha_v / 2) = 240 / f = 0.4330127.
+ObservedObject Desk() {
+  ObservedObject desk;
+  desk.box_min = {1.0, -0.9, 0.0};
+  desk.box_max = {1.65, -0.6, 0.8};     // 0.65 x 0.3 x 0.8 seen of it so far
+  desk.centroid = {1.3, -0.75, 0.4};    // eps
+  desk.class_name = "desk";
+  return desk;
+}
+
+TEST(ViewGeometryTest, AveRadiusAndCentre) {
+  // X' = 0.325 + 0.1 + 0.6 = 1.025, Y' = 0.15 + 0.1 + 0.6 = 0.85: R' = sqrt(1.773125) = 1.3315874.
+  const ViewCircle c = AveCircle(Desk(), AveParams{});
+  EXPECT_NEAR(c.radius_m, 1.3315874, 1e-6);
+  EXPECT_NEAR(c.centre.x(), 1.325, 1e-12);   // the observed box's centre
+  EXPECT_NEAR(c.centre.y(), -0.75, 1e-12);
+  EXPECT_FALSE(c.ontology_used);
+}
+
+TEST(ViewGeometryTest, SaveDistanceRadiusAndCentreShiftAway) {
+  const TypicalSize desk{1.5, 0.8, 1.1};
+  const ViewCircle c = SaveCircle(Desk(), &desk, CameraModel{}, {0.0, 0.0}, AveParams{}, 2.5);
+  // Dmin_top = (1.1 - 0.6) / 0.4330127 = 1.1547005, Dmin_bottom = 0.6 / 0.4330127 = 1.3856406,
+  // d = min(max(...), 2.5) = 1.3856406; R = d + max(1.5, 0.8) / 2 = 2.1356406.
+  EXPECT_NEAR(c.distance_m, 1.3856406, 1e-6);
+  EXPECT_NEAR(c.radius_m, 2.1356406, 1e-6);
+  // R' = 1.3315874, d' = |eps - sigma| = 1.5008331, l = R - R' + d' = 2.3048863 > d':
+  // the centre moves away from the robot along phi: delta = l (1.3, -0.75) / d'.
+  EXPECT_NEAR(c.centre.x(), 1.9964593, 1e-6);
+  EXPECT_NEAR(c.centre.y(), -1.1518035, 1e-6);
+  EXPECT_TRUE(c.ontology_used);
+  EXPECT_EQ(c.typical_size, Eigen::Vector3d(1.5, 0.8, 1.1));
+  // The gain's box: the corrected 1.5 m square around delta, up to the typical top 1.1 m.
+  EXPECT_NEAR(c.box_max.x() - c.box_min.x(), 1.5, 1e-9);
+  EXPECT_NEAR(c.box_max.z(), 1.1, 1e-9);
+  // With a 2 m clearance R' = hypot(2.425, 2.25) = 3.3080392 exceeds R, so l = 2.1356406 -
+  // 3.3080392 + 1.5008331 = 0.3284345 < d': the centre moves towards the robot.
+  AveParams wide;
+  wide.clearance_m = 2.0;
+  const ViewCircle towards = SaveCircle(Desk(), &desk, CameraModel{}, {0.0, 0.0}, wide, 2.5);
+  EXPECT_NEAR(towards.centre.norm(), 0.3284345, 1e-6);
+}
+
+TEST(ViewGeometryTest, SaveDistanceIsCappedAndTiltChangesIt) {
+  // A shelf, 2 m tall: Dmin_top = 1.4 / 0.4330127 = 3.2331615 > Dmax = 2.5, so d = 2.5 and
+  // R = 2.5 + 0.5 = 3.0.
+  ObservedObject shelf;
+  shelf.box_min = {1.0, 0.5, 0.0};
+  shelf.box_max = {2.4, 1.0, 1.7};
+  shelf.centroid = {1.7, 0.75, 0.9};
+  shelf.class_name = "shelf";
+  const TypicalSize typical{1.0, 0.5, 2.0};
+  const ViewCircle c = SaveCircle(shelf, &typical, CameraModel{}, {0.0, 0.0}, AveParams{}, 2.5);
+  EXPECT_NEAR(c.distance_m, 2.5, 1e-12);
+  // The observed 1.4 m is wider than typical: kept. R = 2.5 + 0.7 = 3.2.
+  EXPECT_NEAR(c.radius_m, 3.2, 1e-12);
+  // R' = hypot(0.7 + 0.7, 0.25 + 0.7) = hypot(1.4, 0.95) = 1.6918924; d' = hypot(1.7, 0.75)
+  // = 1.8580904; l = 3.2 - 1.6918924 + 1.8580904 = 3.366198.
+  EXPECT_NEAR(c.centre.norm(), 3.366198, 1e-6);
+  // A camera tilted 0.2 rad up (pitch -0.2): beta + theta = atan(0.4330127) + 0.2.
+  CameraModel tilted;
+  tilted.pitch_rad = -0.2;
+  const ViewCircle t = SaveCircle(shelf, &typical, tilted, {0.0, 0.0}, AveParams{}, 10.0);
+  const double tb = std::tan(std::atan(0.4330127) + 0.2);
+  EXPECT_NEAR(t.distance_m, (2.0 - 0.6) / tb, 1e-6);
+}
+
+TEST(ViewGeometryTest, UnknownClassFallsBackToAveAndSaysSo) {
+  ObservedObject couch = Desk();
+  couch.class_name = "couch";
+  const ViewCircle c = SaveCircle(couch, nullptr, CameraModel{}, {0.0, 0.0}, AveParams{}, 2.5);
+  EXPECT_FALSE(c.ontology_used);
+  EXPECT_NEAR(c.radius_m, 1.3315874, 1e-6);
+  EXPECT_NE(c.note.find("'couch' is not in the ontology"), std::string::npos);
+}
+
+TEST(ViewGeometryTest, CandidatesFaceTheCentre) {
+  ViewCircle c;
+  c.centre = {1.0, 2.0};
+  c.radius_m = 2.0;
+  const auto views = CandidatesOnCircle(c, 8, CameraModel{}, {0.0});
+  ASSERT_EQ(views.size(), 8u);
+  EXPECT_NEAR(views[0].x, 3.0, 1e-12);   // +x side first
+  EXPECT_NEAR(views[0].y, 2.0, 1e-12);
+  EXPECT_NEAR(std::abs(views[0].yaw), 3.14159265, 1e-6);   // looking back along -x
+  EXPECT_NEAR(views[2].x, 1.0, 1e-12);   // 90 deg on: the +y side, looking along -y
+  EXPECT_NEAR(views[2].yaw, -1.5707963, 1e-6);
+  EXPECT_NEAR(views[2].X_WC.translation().z(), 0.6, 1e-12);
+  const auto rings = CandidatesOnCircle(c, 4, CameraModel{}, {-0.3, 0.0, 0.3});
+  EXPECT_EQ(rings.size(), 12u);
+}
+
+TEST(OntologyTest, TheShippedOntologyHasEveryWorldClassButTheCouch) {
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  for (const char* cls : {"shelf", "desk", "corner_desk", "office_chair", "monitor", "books", "drawer", "boxes",
+                          "microwave", "coat_rack", "computer", "table", "round_table", "refrigerator", "dining_chair",
+                          "chair", "kitchen_cabinet", "stove", "sink", "trashcan", "sofa", "tv", "tv_table"}) {
+    EXPECT_NE(ontology.Find(cls), nullptr) << cls;
+  }
+  EXPECT_EQ(ontology.Find("couch"), nullptr);
+  EXPECT_DOUBLE_EQ(ontology.Find("desk")->x_m, 1.5);
+  EXPECT_DOUBLE_EQ(ontology.Find("tv")->z_m, 0.65);
+}
+
+/* One ray along +x from the centre of voxel (k0, k0, k0) at 10 cm through: two free voxels
+   outside the box, then in the box (x keys k0+2 .. k0+5) a free voxel, two unknown and an
+   occupied one. */
+class GainMetricTest : public ::testing::Test {
+ protected:
+  GainMetricTest() : map_(0.1, SensorModel{}, NavGridConfig{}) {
+    constexpr uint16_t k0 = 32768;
+    map_.RestoreVoxel({k0, k0, k0}, -2.0f);
+    map_.RestoreVoxel({k0 + 1, k0, k0}, -2.0f);
+    map_.RestoreVoxel({k0 + 2, k0, k0}, -2.0f);   // p = 1 - 1 / (1 + e^-2) = 0.1192
+    map_.RestoreVoxel({k0 + 5, k0, k0}, 2.0f);    // p = 0.8808
+    query_.X_WC.translation() = Eigen::Vector3d(0.05, 0.05, 0.05);
+    query_.rays_h = 1;
+    query_.rays_v = 1;   // the single ray of a 1 x 1 image: the optical axis
+    query_.box_min = {0.2, 0.0, 0.0};
+    query_.box_max = {0.59, 0.09, 0.09};
+  }
+  double Gain(GainMetric m) const { return ComputeGain(map_, query_, m); }
+  SemanticMap map_;
+  GainQuery query_;
+};
+
+TEST_F(GainMetricTest, EachMetricByHand) {
+  const double ln2 = std::log(2.0);
+  const double pf = 0.11920292, hf = 0.36533;   // H(0.1192) = H(0.8808) = 0.36533 nats
+  const double v3 = 1 - pf, v4 = 0.5 * v3, v5 = 0.5 * v4;   // visibilities of the voxels after the free one
+  // Unknown voxels by their visibility: 0.8808 + 0.4404.
+  EXPECT_NEAR(Gain(GainMetric::kUnobservedVoxel), v3 + v4, 1e-6);
+  EXPECT_NEAR(Gain(GainMetric::kOcclusionAware), hf + v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
+  EXPECT_NEAR(Gain(GainMetric::kRearSideVoxel), 1.0, 1e-12);
+  EXPECT_NEAR(Gain(GainMetric::kRearSideEntropy), v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
+  EXPECT_NEAR(Gain(GainMetric::kAverageEntropy), (hf + 2 * ln2 + hf) / 4, 1e-5);
+  // Only the unknown voxel next to the occupied one counts, by its visibility.
+  EXPECT_NEAR(Gain(GainMetric::kProximityCount), v4, 1e-6);
+  // Its one ray meets a free voxel first: neither an occupied nor an occlusion-plane ray.
+  EXPECT_NEAR(Gain(GainMetric::kAreaFactor), 0.0, 1e-12);
+}
+
+TEST(AreaFactorTest, PeaksAtAlphaAndVanishesAtTheEnds) {
+  EXPECT_NEAR(AreaFactor(0.0, 0.2), 0.0, 1e-12);
+  EXPECT_NEAR(AreaFactor(0.2, 0.2), 1.0, 1e-12);
+  EXPECT_NEAR(AreaFactor(1.0, 0.2), 0.0, 1e-12);
+  // -2/0.008 * 0.001 + 3/0.04 * 0.01 = -0.25 + 0.75.
+  EXPECT_NEAR(AreaFactor(0.1, 0.2), 0.5, 1e-12);
+  EXPECT_NEAR(AreaFactor(0.8, 0.8), 1.0, 1e-12);
+}
+
+TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
+  // A hand-built scene: a 1 m block of unknown voxels behind a wall of free and occupied ones.
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  KeyMath keys(0.05);
+  for (double x = 1.0; x < 3.0; x += 0.05) {
+    for (double y = -1.0; y < 1.0; y += 0.05) {
+      for (double z = 0.0; z < 1.5; z += 0.05) {
+        VoxelKey k;
+        keys.ToKey(float(x + 0.025), float(y + 0.025), float(z + 0.025), &k);
+        const bool wall = x < 1.05 && std::fmod(std::abs(y) + 10.0, 0.4) < 0.2;
+        if (x < 2.0 || wall) map.RestoreVoxel(k, wall ? 2.0f : -1.0f);
+      }
+    }
+  }
+  GainQuery q;
+  q.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
+  q.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  q.rays_h = 64;
+  q.rays_v = 48;
+  q.box_min = {1.8, -0.6, 0.0};
+  q.box_max = {2.6, 0.6, 1.2};
+  for (const GainMetric m : {GainMetric::kUnobservedVoxel, GainMetric::kOcclusionAware, GainMetric::kAverageEntropy,
+                             GainMetric::kRearSideVoxel, GainMetric::kRearSideEntropy, GainMetric::kProximityCount,
+                             GainMetric::kAreaFactor}) {
+    GainScorer reference(map, q, m);
+    const Eigen::Vector3f origin = reference.origin().cast<float>();
+    for (const Eigen::Vector3d& d : reference.directions()) {
+      const Eigen::Vector3f end = reference.RayEnd(d);
+      ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+                    [&](const VoxelKey& k) { return reference.Visit(k, map.LogOdds(k)); });
+      reference.EndRay();
+    }
+    EXPECT_EQ(ComputeGain(map, q, m), reference.Result()) << static_cast<int>(m);
+  }
+  EXPECT_GT(ComputeGain(map, q, GainMetric::kUnobservedVoxel), 100.0);
+}
+
+}  // namespace
+}  // namespace save::planner
