@@ -147,42 +147,13 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     }
     decision.candidates_ms += MsSince(t_candidates);
 
-    // 2. Information gain, the candidates split between two threads.
-    const auto t_gain = std::chrono::steady_clock::now();
-    const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
-    const auto score = [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) {
-        GainQuery q;
-        q.X_WC = scored[i].view.X_WC;
-        q.rays_h = p.gain_rays_h;
-        q.rays_v = p.gain_rays_v;
-        q.camera = camera;
-        q.box_min = circle.box_min - inflate;
-        q.box_max = circle.box_max + inflate;
-        scored[i].gain = ComputeGain(map, q, request.metric);
-      }
-    };
-    if (scored.size() >= 2 && std::thread::hardware_concurrency() >= 2) {
-      std::thread helper(score, scored.size() / 2, scored.size());
-      score(0, scored.size() / 2);
-      helper.join();
-    } else {
-      score(0, scored.size());
-    }
-    std::stable_sort(scored.begin(), scored.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) { return a.gain > b.gain; });
-    decision.gain_ms += MsSince(t_gain);
-    if (scored.empty() || scored.front().gain < p.gain_threshold) {
-      progress.processed = true;
-      progress.reason = "reconstructed: best gain " + Format(scored.empty() ? 0.0 : scored.front().gain) +
-                        " below the threshold " + Format(p.gain_threshold);
-      continue;
-    }
-
-    // 3. Reachability, in ranked order; the first reachable candidate is the answer.
+    // 2. The cheap reachability checks of every candidate. Only the views that pass them
+    //    get a gain (an unreachable view reveals nothing); the path is planned later, for
+    //    the best of them only.
     const auto t_reach = std::chrono::steady_clock::now();
-    const ScoredCandidate* answer = nullptr;
-    PlannedPath path;
-    for (ScoredCandidate& c : scored) {
+    std::vector<size_t> passing;
+    for (size_t i = 0; i < scored.size(); ++i) {
+      ScoredCandidate& c = scored[i];
       const Pose2D goal{c.view.x, c.view.y, c.view.yaw};
       uint16_t kx, ky;
       if (!map.keys().ToKey(goal.x, &kx) || !map.keys().ToKey(goal.y, &ky)) {
@@ -217,17 +188,70 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
         known_grid = std::make_unique<GridReach>(map, request.robot, /*unknown_is_obstacle=*/true);
         grid = p.unknown_is_obstacle ? nullptr : std::make_unique<GridReach>(map, request.robot, false);
       }
-      const GridReach* route = known_grid->Reachable(goal.x, goal.y) ? known_grid.get() : grid.get();
       if (!known_grid->Traversable(goal.x, goal.y)) {
         c.reach = Reach::kGoalInCollision;
         c.detail = "too close to an obstacle on the navigation grid";
         continue;
       }
-      if (route == nullptr || !route->Reachable(goal.x, goal.y)) {
+      if (!known_grid->Reachable(goal.x, goal.y) && (grid == nullptr || !grid->Reachable(goal.x, goal.y))) {
         c.reach = Reach::kNoPath;
         c.detail = "not connected to the robot on the navigation grid";
         continue;
       }
+      passing.push_back(i);
+    }
+    decision.reachability_ms += MsSince(t_reach);
+
+    // 3. Information gain of the passing candidates, split between two threads.
+    const auto t_gain = std::chrono::steady_clock::now();
+    const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
+    const auto score = [&](size_t begin, size_t end) {
+      for (size_t j = begin; j < end; ++j) {
+        ScoredCandidate& c = scored[passing[j]];
+        GainQuery q;
+        q.X_WC = c.view.X_WC;
+        q.rays_h = p.gain_rays_h;
+        q.rays_v = p.gain_rays_v;
+        q.camera = camera;
+        q.box_min = circle.box_min - inflate;
+        q.box_max = circle.box_max + inflate;
+        c.gain = ComputeGain(map, q, request.metric);
+      }
+    };
+    if (passing.size() >= 2 && std::thread::hardware_concurrency() >= 2) {
+      std::thread helper(score, passing.size() / 2, passing.size());
+      score(0, passing.size() / 2);
+      helper.join();
+    } else {
+      score(0, passing.size());
+    }
+    // Ranked: the scored candidates by gain, then the unreachable ones.
+    std::stable_sort(scored.begin(), scored.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
+      const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
+      if (a_open != b_open) return a_open;
+      return a.gain > b.gain;
+    });
+    decision.gain_ms += MsSince(t_gain);
+    if (passing.empty()) {
+      progress.processed = true;
+      progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";
+      continue;
+    }
+    if (scored.front().gain < p.gain_threshold) {
+      progress.processed = true;
+      progress.reason = "reconstructed: best reachable gain " + Format(scored.front().gain) + " below the threshold " +
+                        Format(p.gain_threshold);
+      continue;
+    }
+
+    // 4. Paths, in ranked order; the first candidate with one is the answer.
+    const auto t_path = std::chrono::steady_clock::now();
+    const ScoredCandidate* answer = nullptr;
+    PlannedPath path;
+    for (ScoredCandidate& c : scored) {
+      if (c.reach != Reach::kUnchecked) break;   // the rest failed a cheap check
+      const Pose2D goal{c.view.x, c.view.y, c.view.yaw};
+      const GridReach* route = known_grid->Reachable(goal.x, goal.y) ? known_grid.get() : grid.get();
       // OMPL plans the path; the grid search already proved one exists, so when RRT-Connect
       // does not find it within its share of the time, the grid's own path is used.
       path = PlanPath(*route, map, request.robot, goal,
@@ -247,7 +271,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       answer = &c;
       break;
     }
-    decision.reachability_ms += MsSince(t_reach);
+    decision.reachability_ms += MsSince(t_path);
     if (answer == nullptr) {
       progress.processed = true;
       progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";

@@ -2,13 +2,16 @@
 // bookkeeping of an episode that ReportOutcome feeds.
 //
 // A decision: pick the nearest not-yet-processed object (camera to the centre of its
-// box); ask the strategy for its circle of views; generate the candidates; score each by
-// information gain into the target's box; rank them; if even the best scores below the
-// gain threshold the object is processed ("reconstructed") and the next one is tried;
-// otherwise walk the ranked candidates through the reachability checks and answer with the
-// first reachable one and its path. An object none of whose candidates is reachable is
-// processed ("unreachable"); one that had views_per_object reached views is processed
-// ("visited"). When no object is left, the episode is done.
+// box); ask the strategy for its circle of views; generate the candidates; put each
+// through the cheap reachability checks (goal on the map, not failed before, footprint
+// free by FCL, goal cell seen free, connected to the robot on the navigation grid); score
+// those that pass by information gain into the target's box (an unreachable view reveals
+// nothing); rank them; if even the best scores below the gain threshold the object is
+// processed ("reconstructed") and the next one is tried; otherwise plan paths (OMPL, or
+// the grid's path when RRT-Connect runs out of time) in ranked order and answer with the
+// first candidate that has one. An object none of whose candidates passes is processed
+// ("unreachable"); one that had views_per_object reached views is processed ("visited").
+// When no object is left, the episode is done.
 //
 // Strategies plug in through ViewStrategy, by name.
 #pragma once
