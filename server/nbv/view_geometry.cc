@@ -1,5 +1,7 @@
 #include "server/nbv/view_geometry.h"
 
+#include "common/camera_pose.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -75,9 +77,7 @@ std::vector<CandidateView> CandidatesOnCircle(const ViewCircle& circle, int n, c
       v.y = circle.centre.y() + circle.radius_m * std::sin(angle);
       v.yaw = std::atan2(circle.centre.y() - v.y, circle.centre.x() - v.x);
       v.pitch_rad = pitch;
-      v.X_WC.translation() = Eigen::Vector3d(v.x, v.y, camera.height_m);
-      v.X_WC.linear() = (Eigen::AngleAxisd(v.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
-                            .toRotationMatrix();
+      v.X_WC = CameraPoseW({v.x, v.y, v.yaw}, camera.height_m, pitch);
       views.push_back(v);
     }
   }

@@ -2,18 +2,11 @@
 
 #include <cmath>
 
+#include "common/rpc/proto_convert.h"
+
 namespace save::planner {
-namespace {
-
-void ToProto(const Eigen::Vector3d& v, v1::Vec3* out) {
-  out->set_x(v.x());
-  out->set_y(v.y());
-  out->set_z(v.z());
-}
-
-Eigen::Vector3d FromProto(const v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-}  // namespace
+using rpc::FromProto;
+using rpc::ToProto;
 
 void ToProto(const ObjectRecord& r, v1::ObjectInfo* info) {
   info->set_instance_id(r.instance_id);

@@ -1,30 +1,13 @@
 #include "server/service/nbv_messages.h"
 
+#include "common/rpc/proto_convert.h"
 #include "common/rpc/validate.h"
 
 namespace save::planner {
+
 namespace {
 
-void ToProto(const Eigen::Vector3d& v, v1::Vec3* out) {
-  out->set_x(v.x());
-  out->set_y(v.y());
-  out->set_z(v.z());
-}
-
-void ToProto(const Eigen::Isometry3d& X, v1::Pose* out) {
-  ToProto(Eigen::Vector3d(X.translation()), out->mutable_position());
-  const Eigen::Quaterniond q(X.linear());
-  out->mutable_orientation()->set_w(q.w());
-  out->mutable_orientation()->set_x(q.x());
-  out->mutable_orientation()->set_y(q.y());
-  out->mutable_orientation()->set_z(q.z());
-}
-
-void ToProto(const Pose2D& p, v1::Pose2D* out) {
-  out->set_x(p.x);
-  out->set_y(p.y);
-  out->set_yaw(p.yaw);
-}
+using rpc::ToProto;   // the shared overloads next to the local ones
 
 v1::Reachability ToProto(Reach r) {
   switch (r) {

@@ -1,5 +1,7 @@
 #include "sim_server/sensors/depth_camera.h"
 
+#include "common/camera_pose.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,12 +23,7 @@ DepthCamera::DepthCamera(const CameraModel& model, int threads) : model_(model) 
 }
 
 Eigen::Isometry3d DepthCamera::CameraPose(const Pose2D& base) const {
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.translation() = Eigen::Vector3d(base.x, base.y, model_.height_m);
-  X_WC.linear() = (Eigen::AngleAxisd(base.yaw, Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(model_.pitch_rad, Eigen::Vector3d::UnitY()))
-                      .toRotationMatrix();
-  return X_WC;
+  return CameraPoseW(base, model_.height_m, model_.pitch_rad);
 }
 
 DepthImage DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt19937_64* rng) const {

@@ -5,11 +5,15 @@
 #include "common/log.h"
 #include "common/yaml_file.h"
 #include "common/rpc/cloud_chunks.h"
+#include "common/rpc/proto_convert.h"
 #include "common/rpc/validate.h"
 #include "sim_server/world/world_loader.h"
 
 namespace save::sim {
+
 namespace {
+
+using rpc::ToProto;   // the shared overloads next to the local ones
 
 using rpc::CheckInRange;
 using rpc::FieldError;
@@ -17,31 +21,14 @@ using rpc::InvalidField;
 
 constexpr size_t kMaxPathPoses = 100'000;
 
-void ToProto(const Pose2D& in, v1::Pose2D* out) {
-  out->set_x(in.x);
-  out->set_y(in.y);
-  out->set_yaw(in.yaw);
-}
-
-void ToProto(const Eigen::Vector3d& in, v1::Vec3* out) {
-  out->set_x(in.x());
-  out->set_y(in.y());
-  out->set_z(in.z());
-}
-
 void ToProto(const Aabb3& in, v1::Aabb* out) {
-  ToProto(in.min, out->mutable_min());
-  ToProto(in.max, out->mutable_max());
+  rpc::ToProto(in.min, out->mutable_min());
+  rpc::ToProto(in.max, out->mutable_max());
 }
 
 v1::Pose ToProto(const Eigen::Isometry3d& X) {
   v1::Pose pose;
-  ToProto(Eigen::Vector3d(X.translation()), pose.mutable_position());
-  const Eigen::Quaterniond q(X.linear());
-  pose.mutable_orientation()->set_w(q.w());
-  pose.mutable_orientation()->set_x(q.x());
-  pose.mutable_orientation()->set_y(q.y());
-  pose.mutable_orientation()->set_z(q.z());
+  rpc::ToProto(X, &pose);
   return pose;
 }
 

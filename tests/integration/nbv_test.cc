@@ -3,33 +3,13 @@
 // bad requests get their codes and change nothing.
 #include <gtest/gtest.h>
 
-#include "client/channel.h"
-#include "client/relay.h"
-#include "client/server_process.h"
+#include "two_servers.h"
 
 namespace save {
 namespace {
 
-class NbvTest : public ::testing::Test {
+class NbvTest : public testing::TwoServersTest {
  protected:
-  void SetUp() override {
-    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    const std::string dir = ::testing::TempDir();
-    planner_ = std::make_unique<client::ServerProcess>(SAVE_PLANNER_BIN, std::vector<std::string>{},
-                                                       dir + "/nbv_" + name + "_planner.log");
-    sim_ = std::make_unique<client::ServerProcess>(SAVE_SIM_BIN, std::vector<std::string>{"--worlds", SAVE_WORLDS_DIR},
-                                                   dir + "/nbv_" + name + "_sim.log");
-    std::string error;
-    ASSERT_TRUE(planner_->Start(std::chrono::seconds(30), &error)) << error;
-    ASSERT_TRUE(sim_->Start(std::chrono::seconds(30), &error)) << error;
-    planner_stub_ = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
-    sim_stub_ = v1::Simulator::NewStub(client::MakeChannel(sim_->address()));
-  }
-  static std::unique_ptr<grpc::ClientContext> Context() {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    return c;
-  }
   void Setup(const std::string& world) {
     v1::LoadWorldRequest load;
     load.set_world(world);
@@ -89,9 +69,6 @@ class NbvTest : public ::testing::Test {
     return result;
   }
 
-  std::unique_ptr<client::ServerProcess> planner_, sim_;
-  std::unique_ptr<v1::Planner::Stub> planner_stub_;
-  std::unique_ptr<v1::Simulator::Stub> sim_stub_;
   v1::Pose2D pose_;
 };
 

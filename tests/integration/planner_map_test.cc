@@ -6,34 +6,13 @@
 
 #include <gtest/gtest.h>
 
-#include "client/channel.h"
-#include "client/relay.h"
-#include "client/server_process.h"
+#include "two_servers.h"
 
 namespace save {
 namespace {
 
-class PlannerMapTest : public ::testing::Test {
+class PlannerMapTest : public testing::TwoServersTest {
  protected:
-  void SetUp() override {
-    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    const std::string dir = ::testing::TempDir();
-    planner_ = std::make_unique<client::ServerProcess>(SAVE_PLANNER_BIN, std::vector<std::string>{},
-                                                       dir + "/planner_map_" + name + "_planner.log");
-    sim_ = std::make_unique<client::ServerProcess>(SAVE_SIM_BIN, std::vector<std::string>{"--worlds", SAVE_WORLDS_DIR},
-                                                   dir + "/planner_map_" + name + "_sim.log");
-    std::string error;
-    ASSERT_TRUE(planner_->Start(std::chrono::seconds(30), &error)) << error;
-    ASSERT_TRUE(sim_->Start(std::chrono::seconds(30), &error)) << error;
-    planner_stub_ = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
-    sim_stub_ = v1::Simulator::NewStub(client::MakeChannel(sim_->address()));
-  }
-
-  static std::unique_ptr<grpc::ClientContext> Context() {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-    return c;
-  }
   void CreateSession(const std::string& id) {
     v1::CreateSessionRequest request;
     request.set_session_id(id);
@@ -67,9 +46,6 @@ class PlannerMapTest : public ::testing::Test {
     return bytes;
   }
 
-  std::unique_ptr<client::ServerProcess> planner_, sim_;
-  std::unique_ptr<v1::Planner::Stub> planner_stub_;
-  std::unique_ptr<v1::Simulator::Stub> sim_stub_;
 };
 
 TEST_F(PlannerMapTest, ACaptureShowsItsObjectsWithClassesAndBoxes) {
