@@ -83,6 +83,8 @@ class SemanticMap {
   double resolution() const { return math_.resolution(); }
   const SensorModel& sensor() const { return sensor_; }
   VoxelState State(const VoxelKey& key) const { return StateOf(store_.Get(key)); }
+  /* Log-odds at or above which a voxel is occupied. */
+  float occupied_log_odds() const { return occupied_thres_; }
   /* The state a log-odds value (NaN = unknown) stands for under this map's thresholds. */
   VoxelState StateOf(float log_odds) const {
     if (std::isnan(log_odds)) return VoxelState::kUnknown;

@@ -46,7 +46,11 @@ double AreaFactor(double x, double alpha) {
 }
 
 GainScorer::GainScorer(const SemanticMap& map, const GainQuery& q, GainMetric metric)
-    : map_(map), metric_(metric), origin_(q.X_WC.translation()), range_(q.camera.range_max_m) {
+    : map_(map),
+      metric_(metric),
+      occupied_log_odds_(map.occupied_log_odds()),
+      origin_(q.X_WC.translation()),
+      range_(q.camera.range_max_m) {
   const KeyMath& keys = map.keys();
   keys.ToKey(float(q.box_min.x()), float(q.box_min.y()), float(q.box_min.z()), &lo_);
   keys.ToKey(float(q.box_max.x()), float(q.box_max.y()), float(q.box_max.z()), &hi_);
@@ -66,10 +70,10 @@ GainScorer::GainScorer(const SemanticMap& map, const GainQuery& q, GainMetric me
 Eigen::Vector3f GainScorer::RayEnd(const Eigen::Vector3d& d) const { return (origin_ + range_ * d).cast<float>(); }
 
 bool GainScorer::Visit(const VoxelKey& k, float log_odds) {
-  const VoxelState state = map_.StateOf(log_odds);
   const bool in_box = k.x >= lo_.x && k.x <= hi_.x && k.y >= lo_.y && k.y <= hi_.y && k.z >= lo_.z && k.z <= hi_.z;
-  // Outside the target's box only an occupied voxel hides it.
-  if (!in_box) return state != VoxelState::kOccupied;
+  // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
+  if (!in_box) return !(log_odds >= occupied_log_odds_);
+  const VoxelState state = map_.StateOf(log_odds);
   const double p = Probability(log_odds);
   const bool needs_entropy = metric_ == GainMetric::kOcclusionAware || metric_ == GainMetric::kAverageEntropy ||
                              metric_ == GainMetric::kRearSideEntropy;

@@ -91,6 +91,7 @@ class GainScorer {
  private:
   const SemanticMap& map_;
   GainMetric metric_;
+  float occupied_log_odds_;
   std::vector<Eigen::Vector3d> directions_;
   Eigen::Vector3d origin_;
   double range_;
