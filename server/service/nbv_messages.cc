@@ -52,6 +52,14 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   if (in.views_per_object() != 0) p.views_per_object = static_cast<int>(in.views_per_object());
   p.unknown_is_obstacle = in.unknown_is_obstacle();
   if (in.box_inflation_m() != 0) p.box_inflation_m = in.box_inflation_m();
+  // The gain work of one object: candidates x rings x rays. 50 M rays (about 25 s on this
+  // hardware) is far beyond any useful setting and bounds what one call can demand.
+  const double rays = double(p.num_candidates) * (p.sphere ? p.sphere_rings : 1) * p.gain_rays_h * p.gain_rays_v;
+  if (rays > 5e7) {
+    return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "parameters",
+                           "num_candidates x sphere_rings x gain_rays_h x gain_rays_v = " + std::to_string(int64_t(rays)) +
+                               " rays per object exceed the limit of 50,000,000");
+  }
   if (request.planning_time_limit_s() != 0 && request.planning_time_limit_s() < 0.01) {
     return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 1 s)");
   }
