@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <algorithm>
 #include <vector>
 
 namespace save::planner {
@@ -20,6 +21,7 @@ class KeySet {
       generation_ = 0;
     }
     mask_ = slots_.size() - 1;
+    count_ = 0;
     if (++generation_ == 0) {   // wrapped: clear for real
       slots_.assign(slots_.size(), Slot{});
       generation_ = 1;
@@ -27,6 +29,7 @@ class KeySet {
   }
   /* The key's number: `next` (and the key is added) when it was not in the set yet. */
   uint32_t Insert(uint64_t key, uint32_t next) {
+    if (2 * (count_ + 1) > slots_.size()) Grow();
     size_t i = Hash(key) & mask_;
     while (true) {
       Slot& s = slots_[i];
@@ -34,6 +37,7 @@ class KeySet {
         s.generation = generation_;
         s.key = key;
         s.index = next;
+        ++count_;
         return next;
       }
       if (s.key == key) return s.index;
@@ -60,9 +64,28 @@ class KeySet {
     k *= 0x9E3779B97F4A7C15ull;
     return static_cast<size_t>(k ^ (k >> 32));
   }
+  /* Doubles the table, keeping the keys of this generation with their numbers. */
+  void Grow() {
+    std::vector<Slot> old;
+    old.swap(slots_);
+    const uint32_t generation = generation_;
+    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
+    mask_ = slots_.size() - 1;
+    generation_ = 1;
+    count_ = 0;
+    for (const Slot& s : old) {
+      if (s.generation != generation) continue;
+      size_t i = Hash(s.key) & mask_;
+      while (slots_[i].generation == generation_) i = (i + 1) & mask_;
+      slots_[i] = {s.key, generation_, s.index};
+      ++count_;
+    }
+  }
+
   std::vector<Slot> slots_;
   size_t mask_ = 0;
   uint32_t generation_ = 0;
+  size_t count_ = 0;
 };
 
 }  // namespace save::planner

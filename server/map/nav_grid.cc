@@ -19,35 +19,15 @@ NavGrid::NavGrid(const KeyMath& math, const NavGridConfig& config) : math_(math)
   }
 }
 
-void NavGrid::Grow(uint16_t kx, uint16_t ky) {
-  if (width_ > 0 && kx >= x0_ && kx < x0_ + width_ && ky >= y0_ && ky < y0_ + height_) return;
-  // Grow by at least 64 cells (3.2 m at 5 cm) beyond the new cell, keeping the old data.
-  const int margin = 64;
-  const int nx0 = width_ ? std::min<int>(x0_, kx - margin) : kx - margin;
-  const int ny0 = height_ ? std::min<int>(y0_, ky - margin) : ky - margin;
-  const int nx1 = width_ ? std::max<int>(x0_ + width_, kx + margin) : kx + margin;
-  const int ny1 = height_ ? std::max<int>(y0_ + height_, ky + margin) : ky + margin;
-  std::vector<Cell> grown(static_cast<size_t>(nx1 - nx0) * (ny1 - ny0));
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      grown[static_cast<size_t>(y + y0_ - ny0) * (nx1 - nx0) + (x + x0_ - nx0)] = cells_[static_cast<size_t>(y) * width_ + x];
-    }
-  }
-  cells_.swap(grown);
-  x0_ = nx0;
-  y0_ = ny0;
-  width_ = nx1 - nx0;
-  height_ = ny1 - ny0;
-}
-
 NavGrid::Cell* NavGrid::At(uint16_t kx, uint16_t ky) {
-  Grow(kx, ky);
-  return &cells_[static_cast<size_t>(ky - y0_) * width_ + (kx - x0_)];
+  auto& tile = tiles_[TileId(kx, ky)];
+  if (!tile) tile = std::make_unique<Tile>();
+  return &tile->cells[TileOffset(kx, ky)];
 }
 
 const NavGrid::Cell* NavGrid::Find(uint16_t kx, uint16_t ky) const {
-  if (width_ == 0 || kx < x0_ || kx >= x0_ + width_ || ky < y0_ || ky >= y0_ + height_) return nullptr;
-  return &cells_[static_cast<size_t>(ky - y0_) * width_ + (kx - x0_)];
+  const auto it = tiles_.find(TileId(kx, ky));
+  return it == tiles_.end() ? nullptr : &it->second->cells[TileOffset(kx, ky)];
 }
 
 void NavGrid::MarkDirty(uint16_t kx, uint16_t ky) { dirty_.insert(PackCell(kx, ky)); }
@@ -71,6 +51,12 @@ std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
     if (before == next) continue;
     if (before == CellState::kUnknown) ++known_;
     if (next == CellState::kUnknown) --known_;
+    if (next != CellState::kUnknown) {
+      known_x_min_ = std::min(known_x_min_, kx);
+      known_x_max_ = std::max(known_x_max_, kx);
+      known_y_min_ = std::min(known_y_min_, ky);
+      known_y_max_ = std::max(known_y_max_, ky);
+    }
     cell->state = next;
     changed.insert(packed);
     if ((before == CellState::kOccupied) != (next == CellState::kOccupied)) {
@@ -99,17 +85,10 @@ bool NavGrid::Blocked(uint16_t kx, uint16_t ky) const {
 }
 
 void NavGrid::Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const {
-  *x_min = *y_min = 65535;
-  *x_max = *y_max = 0;
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      if (cells_[static_cast<size_t>(y) * width_ + x].state == CellState::kUnknown) continue;
-      *x_min = std::min<uint16_t>(*x_min, static_cast<uint16_t>(x + x0_));
-      *x_max = std::max<uint16_t>(*x_max, static_cast<uint16_t>(x + x0_));
-      *y_min = std::min<uint16_t>(*y_min, static_cast<uint16_t>(y + y0_));
-      *y_max = std::max<uint16_t>(*y_max, static_cast<uint16_t>(y + y0_));
-    }
-  }
+  *x_min = known_x_min_;
+  *y_min = known_y_min_;
+  *x_max = known_x_max_;
+  *y_max = known_y_max_;
 }
 
 }  // namespace save::planner

@@ -17,6 +17,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -51,6 +53,7 @@ class NavGrid {
      (x_min > x_max) before anything was seen. */
   void Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const;
   size_t num_known() const { return known_; }
+  size_t memory_bytes() const { return tiles_.size() * (sizeof(Tile) + 32); }
   const NavGridConfig& config() const { return config_; }
   uint16_t floor_key() const { return floor_key_; }
   static uint32_t PackCell(uint16_t kx, uint16_t ky) { return (uint32_t{kx} << 16) | ky; }
@@ -62,14 +65,25 @@ class NavGrid {
   };
   Cell* At(uint16_t kx, uint16_t ky);
   const Cell* Find(uint16_t kx, uint16_t ky) const;
-  void Grow(uint16_t kx, uint16_t ky);
+
+  // Cells live in tiles of 64 x 64 allocated where something is known, so clouds far apart
+  // cost two tiles, not the area between them.
+  static constexpr int kTileBits = 6;
+  struct Tile {
+    Cell cells[1 << (2 * kTileBits)];
+  };
+  static uint32_t TileId(uint16_t kx, uint16_t ky) { return (uint32_t{kx} >> kTileBits << 16) | (ky >> kTileBits); }
+  static int TileOffset(uint16_t kx, uint16_t ky) {
+    constexpr int m = (1 << kTileBits) - 1;
+    return ((ky & m) << kTileBits) | (kx & m);
+  }
 
   KeyMath math_;
   NavGridConfig config_;
   uint16_t floor_key_, band_lo_, band_hi_;   // z keys: the floor voxel and the band
   std::vector<std::pair<int, int>> disk_;    // cell offsets within the inflation radius
-  int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;   // dense storage over [x0, x0 + width) x ...
-  std::vector<Cell> cells_;
+  std::unordered_map<uint32_t, std::unique_ptr<Tile>> tiles_;
+  uint16_t known_x_min_ = 65535, known_y_min_ = 65535, known_x_max_ = 0, known_y_max_ = 0;   // cells ever known
   std::unordered_set<uint32_t> dirty_;
   size_t known_ = 0;
 };

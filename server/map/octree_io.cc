@@ -61,8 +61,17 @@ bool ImportOctree(const std::string& bytes, SemanticMap* map, std::string* error
              std::to_string(map->resolution()) + " m";
     return false;
   }
+  // A pruned leaf stands for 2^(16 - depth) voxels per axis with one value: count them all
+  // before expanding any, so a tiny file cannot demand billions of voxels.
+  double voxels = 0.0;
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
-    // A pruned leaf stands for 2^(16 - depth) voxels per axis with one value.
+    voxels += std::pow(8.0, tree->getTreeDepth() - it.getDepth());
+    if (voxels > kMaxImportVoxels) {
+      *error = "the map expands to more than " + std::to_string(int64_t(kMaxImportVoxels)) + " voxels";
+      return false;
+    }
+  }
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey base = it.getIndexKey();
     const int span = 1 << (tree->getTreeDepth() - it.getDepth());
     for (int dz = 0; dz < span; ++dz) {

@@ -23,6 +23,10 @@ enum class OctreeFormat { kBinary, kFull };   // .bt, .ot
    thresholds set on the tree. */
 std::string ExportOctree(const SemanticMap& map, OctreeFormat format);
 
+/* The most leaf voxels an imported map may expand to (a pruned leaf counts for all the
+   voxels it stands for). */
+inline constexpr double kMaxImportVoxels = 5e7;
+
 /* Reads a .bt or .ot file (told apart by its header) into `map`, which must be empty and
    have the file's resolution. false with `error` set otherwise; `map` is then unchanged. */
 bool ImportOctree(const std::string& bytes, SemanticMap* map, std::string* error);

@@ -61,6 +61,7 @@ struct Scratch {
   std::vector<VoxelKey> unique_endpoints;
   std::vector<VoxelKey> free_keys;
   std::vector<VoxelKey> free_keys_other;    // the helper thread's share
+  KeySet free_set;                          // marks of clouds too wide for the byte grid
   std::vector<VoxelKey> occupied_keys;
   std::vector<Eigen::Vector3f> ends;        // per unique endpoint: where its ray ends
   std::vector<uint8_t> has_endpoint;        // per unique endpoint: within max range
@@ -71,6 +72,9 @@ struct Scratch {
 };
 
 constexpr uint32_t kNoSlot = ~uint32_t{0};
+// The byte grid of one cloud's marks may span at most this many voxels (16 MB; each gRPC
+// thread keeps its own).
+constexpr double kMaxMarkGridVoxels = 16.0 * 1024 * 1024;
 
 thread_local Scratch t_scratch;   // per thread, reused across clouds and sessions
 
@@ -155,7 +159,6 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     VoxelKey k;
     if (!math_.ToKey(x, y, z, &k)) {
       last_slot = kNoSlot;
-      last_key = VoxelKey{0, 0, 0};
       const float dx = x - ox, dy = y - oy, dz = z - oz;
       if (std::sqrt(double(dx * dx + dy * dy + dz * dz)) <= max_range) {
         *error = "point " + std::to_string(i) + " lies outside the map's key range";
@@ -167,7 +170,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     }
     // Neighbouring pixels mostly fall into the same voxel: check the previous point's
     // voxel before the hash set.
-    if (k == last_key) {
+    if (last_slot != kNoSlot && k == last_key) {
       s.point_slot[i] = last_slot;
       continue;
     }
@@ -209,9 +212,27 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
   }
 
   // 3. Mark the occupied endpoints, then every voxel the rays pass as free unless occupied.
-  s.marks.Reset(lo, hi);
   s.occupied_keys.clear();
   s.free_keys.clear();
+  const double box_voxels = double(hi.x - lo.x + 1) * (hi.y - lo.y + 1) * (hi.z - lo.z + 1);
+  if (box_voxels > kMaxMarkGridVoxels) {
+    // A cloud whose rays span more than the byte grid may hold (fine voxels, a long range,
+    // points far apart): the same marks in hash sets, on one thread.
+    KeySet& occupied = s.endpoint_keys;   // its endpoint numbering is no longer needed
+    occupied.Reset(m);
+    for (size_t j = 0; j < m; ++j) {
+      if (!s.has_endpoint[j]) continue;
+      if (occupied.Insert(s.unique_endpoints[j].Pack(), 1) == 1) s.occupied_keys.push_back(s.unique_endpoints[j]);
+    }
+    s.free_set.Reset(m * 16);
+    for (size_t j = 0; j < m; ++j) {
+      ForEachRayKey(math_, ox, oy, oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
+        const uint64_t packed = k.Pack();
+        if (!occupied.Contains(packed) && s.free_set.Insert(packed, 1) == 1) s.free_keys.push_back(k);
+      });
+    }
+  } else {
+  s.marks.Reset(lo, hi);
   for (size_t j = 0; j < m; ++j) {
     if (!s.has_endpoint[j]) continue;
     uint8_t& mark = s.marks.At(s.unique_endpoints[j]);
@@ -241,6 +262,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     s.free_keys.insert(s.free_keys.end(), s.free_keys_other.begin(), s.free_keys_other.end());
   } else {
     cast_rays(0, m, &s.free_keys);
+  }
   }
 
   // 4. Apply: free voxels first, then the occupied ones (each voxel once per cloud).
@@ -418,7 +440,7 @@ void SemanticMap::CountStates(uint64_t* occupied, uint64_t* free) const {
 }
 
 size_t SemanticMap::memory_bytes() const {
-  return store_.memory_bytes() + votes_.size() * (sizeof(LabelVotes) + 32) + owner_.size() * 48;
+  return store_.memory_bytes() + votes_.size() * (sizeof(LabelVotes) + 32) + owner_.size() * 48 + nav_.memory_bytes();
 }
 
 void SemanticMap::FinishRestore(uint64_t scans_integrated) {

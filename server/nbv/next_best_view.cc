@@ -107,8 +107,18 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
   std::unique_ptr<GridReach> known_grid, grid;
   bool tried_requested = false;
 
+  const auto out_of_time = [&] {
+    return std::chrono::steady_clock::now() >= request.deadline || (request.cancelled && request.cancelled());
+  };
+  int objects_tried = 0;
   while (true) {
-    if (request.cancelled && request.cancelled()) return finish(DoneReason::kNone, "cancelled");
+    if (out_of_time()) {
+      decision.timed_out = true;
+      decision.done_detail = "the planning time ran out after " + std::to_string(objects_tried) + " object(s)";
+      decision.total_ms = MsSince(start);
+      return decision;
+    }
+    ++objects_tried;
     // 1. The target: the nearest object not processed yet.
     const ObjectRecord* target = nullptr;
     double best_distance = std::numeric_limits<double>::infinity();
@@ -207,6 +217,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
     const auto score = [&](size_t begin, size_t end) {
       for (size_t j = begin; j < end; ++j) {
+        if (out_of_time()) return;   // the loop's next check answers DEADLINE_EXCEEDED
         ScoredCandidate& c = scored[passing[j]];
         GainQuery q;
         q.X_WC = c.view.X_WC;
@@ -232,6 +243,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       return a.gain > b.gain;
     });
     decision.gain_ms += MsSince(t_gain);
+    if (out_of_time()) continue;   // some gains are missing: do not judge the object on them
     if (passing.empty()) {
       progress.processed = true;
       progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";

@@ -83,6 +83,7 @@ struct ScoredCandidate {
 };
 
 struct NbvDecision {
+  bool timed_out = false;   // the time limit or the caller's deadline ran out first
   bool done = false;
   DoneReason done_reason = DoneReason::kNone;
   std::string done_detail;

@@ -23,6 +23,13 @@ GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_i
     lo_y = std::min(lo_y, ymin - margin);
     hi_y = std::max(hi_y, ymax + margin);
   }
+  // At most 2000 x 2000 cells (100 m at 5 cm) around the robot: a robot far from what it
+  // mapped searches its own surroundings, not the whole gap.
+  constexpr int kMaxHalfSpan = 1000;
+  lo_x = std::max(lo_x, start_x_ - kMaxHalfSpan);
+  hi_x = std::min(hi_x, start_x_ + kMaxHalfSpan);
+  lo_y = std::max(lo_y, start_y_ - kMaxHalfSpan);
+  hi_y = std::min(hi_y, start_y_ + kMaxHalfSpan);
   x0_ = std::max(0, lo_x);
   y0_ = std::max(0, lo_y);
   width_ = std::min(65535, hi_x) - x0_ + 1;

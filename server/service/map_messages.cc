@@ -1,6 +1,7 @@
 #include "server/service/map_messages.h"
 
 #include <cmath>
+#include <set>
 
 #include "common/rpc/proto_convert.h"
 
@@ -68,6 +69,26 @@ bool RestoreSemanticLayer(const v1::SemanticLayer& layer, SemanticMap* map, std:
     map->RestoreVotes({static_cast<uint16_t>(label.key_x()), static_cast<uint16_t>(label.key_y()),
                        static_cast<uint16_t>(label.key_z())},
                       votes);
+  }
+  std::set<uint32_t> ids;
+  for (int i = 0; i < layer.objects_size(); ++i) {
+    const v1::ObjectInfo& info = layer.objects(i).info();
+    const v1::Vec3& sum = layer.objects(i).point_sum();
+    const std::string which = "objects[" + std::to_string(i) + "]";
+    if (info.instance_id() == 0 || !ids.insert(info.instance_id()).second) {
+      *error = which + ": instance ids must be >= 1 and unique";
+      return false;
+    }
+    if (info.class_name().empty() || info.class_name().size() > 64) {
+      *error = which + ": the class name must have 1-64 characters";
+      return false;
+    }
+    for (const double v : {sum.x(), sum.y(), sum.z(), info.first_seen_s(), info.last_seen_s()}) {
+      if (!std::isfinite(v)) {
+        *error = which + ": point_sum and the seen times must be finite";
+        return false;
+      }
+    }
   }
   for (const auto& object : layer.objects()) {
     const v1::ObjectInfo& info = object.info();

@@ -61,7 +61,7 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
                                " rays per object exceed the limit of 50,000,000");
   }
   if (request.planning_time_limit_s() != 0 && request.planning_time_limit_s() < 0.01) {
-    return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 1 s)");
+    return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 5 s)");
   }
   r.budget = {request.budget().max_sim_time_s(), request.budget().max_views(), request.budget().max_path_length_m()};
   r.target_id = request.target_instance_id();

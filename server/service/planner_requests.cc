@@ -72,6 +72,12 @@ grpc::Status ResolveSessionConfig(const v1::CreateSessionRequest& request, Sessi
     SAVE_RETURN_IF_ERROR(CheckInRange("sensor_model.max_range_m", sm.max_range_m(), 0.1, 100.0));
     c.sensor_model.max_range_m = sm.max_range_m();
   }
+  // Rays longer than 2,000 voxels make one cloud cost minutes (and its marks gigabytes).
+  if (c.sensor_model.max_range_m / c.resolution_m > 2000.0) {
+    return InvalidField("sensor_model.max_range_m", "max_range_m / resolution_m must be at most 2000 (" +
+                                                        std::to_string(c.sensor_model.max_range_m) + " m at " +
+                                                        std::to_string(c.resolution_m) + " m)");
+  }
   if (request.has_resume()) {
     if (request.resume().octree().empty() != request.resume().semantic_layer().empty()) {
       return InvalidField("resume", "needs both octree and semantic_layer, or neither");

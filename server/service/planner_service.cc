@@ -114,7 +114,7 @@ grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1
   SAVE_RETURN_IF_ERROR(ResolveNbvRequest(*request, &nbv));
   // The planning budget: the request's limit, cut to the client's deadline less a margin
   // for the answer's way back.
-  const double limit_s = request->planning_time_limit_s() > 0 ? request->planning_time_limit_s() : 1.0;
+  const double limit_s = request->planning_time_limit_s() > 0 ? request->planning_time_limit_s() : 5.0;
   auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<int64_t>(limit_s * 1e6));
   const auto client_left = context->deadline() - std::chrono::system_clock::now();
   if (context->deadline() != std::chrono::system_clock::time_point::max()) {
@@ -130,6 +130,10 @@ grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1
   std::shared_ptr<Session> session;
   SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
   std::lock_guard<std::mutex> lock(session->mutex());
+  uint16_t key;
+  if (!session->map().keys().ToKey(nbv.robot.x, &key) || !session->map().keys().ToKey(nbv.robot.y, &key)) {
+    return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE, "robot_pose", "lies outside the map's key range");
+  }
   if (nbv.target_id != 0 && session->map().objects().count(nbv.target_id) == 0) {
     return rpc::FieldError(grpc::StatusCode::NOT_FOUND, "target_instance_id",
                            "the session knows no object " + std::to_string(nbv.target_id));
@@ -137,6 +141,10 @@ grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1
   const NbvDecision decision = DecideNextBestView(session->map(), session->config(), session->counters(), *ontology_,
                                                   &session->exploration(), nbv);
   if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+  if (decision.timed_out) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        decision.done_detail + "; raise planning_time_limit_s or the call's deadline, or lower gain_rays_*");
+  }
   ++session->counters().decisions;
   ToProto(decision, session->config().camera, request->strategy().empty() ? "s-ave" : request->strategy(), response);
   return grpc::Status::OK;

@@ -117,24 +117,30 @@ Pose2D Motion::PhaseAt(const Phase& phase, double t) const {
   return p;
 }
 
+const Motion::Phase* Motion::PhaseFor(double t) const {
+  // The last phase starting at or before t (phases are in time order): a binary search, so
+  // following a path of thousands of waypoints stays linear.
+  auto it = std::upper_bound(phases_.begin(), phases_.end(), t, [](double v, const Phase& p) { return v < p.t0; });
+  if (it == phases_.begin()) return &phases_.front();
+  return &*(it - 1);
+}
+
 Pose2D Motion::At(double t) const {
   if (phases_.empty()) return end_;
   t = std::clamp(t, 0.0, duration_);
-  for (const Phase& phase : phases_) {
-    if (t <= phase.t0 + phase.profile.duration()) return PhaseAt(phase, t - phase.t0);
-  }
-  return end_;
+  const Phase& phase = *PhaseFor(t);
+  return PhaseAt(phase, t - phase.t0);
 }
 
 double Motion::TravelledAt(double t) const {
-  double travelled = 0.0;
-  for (const Phase& phase : phases_) {
-    const double local = std::clamp(t - phase.t0, 0.0, phase.profile.duration());
-    const double s = phase.profile.Position(local);
-    if (phase.kind == Phase::Kind::kStraight) travelled += s;
-    if (phase.kind == Phase::Kind::kArc) travelled += std::abs(phase.amount) * s;
-  }
-  return travelled;
+  if (phases_.empty()) return 0.0;
+  t = std::clamp(t, 0.0, duration_);
+  const Phase& phase = *PhaseFor(t);
+  const double s = phase.profile.Position(std::clamp(t - phase.t0, 0.0, phase.profile.duration()));
+  double within = 0.0;
+  if (phase.kind == Phase::Kind::kStraight) within = s;
+  if (phase.kind == Phase::Kind::kArc) within = std::abs(phase.amount) * s;
+  return phase.travelled0 + within;
 }
 
 }  // namespace save::sim

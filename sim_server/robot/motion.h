@@ -54,6 +54,7 @@ class Motion {
     double travelled0 = 0.0;    // distance travelled before the phase
   };
   void Add(Phase phase);
+  const Phase* PhaseFor(double t) const;
   Pose2D PhaseAt(const Phase& phase, double t) const;
 
   std::vector<Phase> phases_;
