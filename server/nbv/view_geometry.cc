@@ -41,7 +41,11 @@ ViewCircle SaveCircle(const ObservedObject& object, const TypicalSize* typical, 
   const double top = std::max(typical->z_m, object.box_max.z());   // H
   const double beta = 0.5 * camera.FovVRad();
   const double theta = -camera.pitch_rad;                          // tilt upwards
-  const double t = std::tan(beta + theta);
+  // Tilted down by beta or more the camera never sees the top; tilted up by 90 - beta or
+  // more the formula has no positive distance. Keep beta + theta inside (3 deg, 86 deg).
+  const double angle = std::clamp(beta + theta, 0.05, 1.5);
+  if (angle != beta + theta) c.note = "beta + theta clamped to " + std::to_string(angle) + " rad";
+  const double t = std::tan(angle);
   const double h_camera = camera.height_m;                         // H'
   const double dmin_top = (top - h_camera) / t;
   const double dmin_bottom = h_camera / t;
