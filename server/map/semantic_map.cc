@@ -222,13 +222,15 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     occupied.Reset(m);
     for (size_t j = 0; j < m; ++j) {
       if (!s.has_endpoint[j]) continue;
-      if (occupied.Insert(s.unique_endpoints[j].Pack(), 1) == 1) s.occupied_keys.push_back(s.unique_endpoints[j]);
+      const uint32_t next = static_cast<uint32_t>(s.occupied_keys.size());
+      if (occupied.Insert(s.unique_endpoints[j].Pack(), next) == next) s.occupied_keys.push_back(s.unique_endpoints[j]);
     }
     s.free_set.Reset(m * 16);
     for (size_t j = 0; j < m; ++j) {
       ForEachRayKey(math_, ox, oy, oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
         const uint64_t packed = k.Pack();
-        if (!occupied.Contains(packed) && s.free_set.Insert(packed, 1) == 1) s.free_keys.push_back(k);
+        const uint32_t next = static_cast<uint32_t>(s.free_keys.size());
+        if (!occupied.Contains(packed) && s.free_set.Insert(packed, next) == next) s.free_keys.push_back(k);
       });
     }
   } else {

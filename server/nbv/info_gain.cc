@@ -154,7 +154,9 @@ double ComputeGain(const SemanticMap& map, const GainQuery& query, GainMetric me
   const Eigen::Vector3d& hi = scorer.box_max_W();
   const double range = query.camera.range_max_m;
   VoxelStore::Cursor cursor(map.store());
+  size_t ray = 0;
   for (const Eigen::Vector3d& d : scorer.directions()) {
+    if (query.stop && (++ray & 4095) == 0 && query.stop()) break;
     // Slab test: a ray that never enters the box (grown by a voxel, since the walked voxels
     // and not the exact ray decide) within range scores nothing.
     double t0 = 0.0, t1 = range;

@@ -29,6 +29,7 @@
 //                      unknown next to an occupied one) / other; gain f_0.2(x_o) + f_0.8(x_p)
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,8 @@ struct GainQuery {
   CameraModel camera;           // field of view and range
   Eigen::Vector3d box_min = Eigen::Vector3d::Zero();   // the target's box, already inflated
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();
+  // Asked every 4096 rays; true abandons the gain (its value is then meaningless).
+  std::function<bool()> stop;
 };
 
 /* The gain, skipping rays that cannot reach the box and stopping each ray past it. */

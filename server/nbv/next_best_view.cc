@@ -226,6 +226,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
         q.camera = camera;
         q.box_min = circle.box_min - inflate;
         q.box_max = circle.box_max + inflate;
+        q.stop = out_of_time;
         c.gain = ComputeGain(map, q, request.metric);
       }
     };

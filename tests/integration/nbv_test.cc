@@ -152,6 +152,17 @@ TEST_F(NbvTest, AveAndBadRequests) {
   r = good;
   r.set_target_instance_id(999);
   expect(r, grpc::StatusCode::NOT_FOUND, "target_instance_id");
+  r = good;
+  r.mutable_robot_pose()->set_x(5000.0);   // beyond the key range (1638.4 m at 5 cm)
+  expect(r, grpc::StatusCode::OUT_OF_RANGE, "robot_pose");
+  r = good;
+  r.mutable_parameters()->set_gain_rays_h(4096);
+  r.mutable_parameters()->set_gain_rays_v(4096);
+  expect(r, grpc::StatusCode::RESOURCE_EXHAUSTED, "parameters");
+  r.mutable_parameters()->set_gain_rays_h(2048);
+  r.mutable_parameters()->set_gain_rays_v(2048);
+  r.set_planning_time_limit_s(0.05);
+  expect(r, grpc::StatusCode::DEADLINE_EXCEEDED, "planning time ran out");   // 33 M rays do not fit 50 ms
   v1::SessionStats after;
   ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &after).ok());
   EXPECT_EQ(after.map_checksum(), before.map_checksum());

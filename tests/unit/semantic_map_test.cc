@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -297,6 +298,78 @@ TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   EXPECT_TRUE(grid.Blocked(32768 + 30, y0 + 6));    // 4 cells = 0.20 m from it: within the radius
   EXPECT_FALSE(grid.Blocked(32768 + 30, y0 + 5));   // 5 cells = 0.25 m: outside
   EXPECT_EQ(grid.State(32768 - 40, y0), CellState::kUnknown);
+}
+
+}  // namespace
+}  // namespace save::planner
+
+namespace save::planner {
+namespace {
+
+TEST(SemanticMapLimitsTest, ACraftedTinyOctreeThatExpandsToTrillionsIsRefused) {
+  // A .bt root with eight free leaves at depth 1: each stands for 32768^3 voxels.
+  const std::string bt = std::string("# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.05\ndata\n") + "\x55\x55";
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  std::string error;
+  EXPECT_FALSE(ImportOctree(bt, &map, &error));
+  EXPECT_NE(error.find("expands to more than"), std::string::npos) << error;
+  EXPECT_EQ(map.store().num_blocks(), 0u);
+}
+
+TEST(SemanticMapLimitsTest, CloudsTooWideForTheByteGridMarkInHashSetsWithTheSameResult) {
+  // At 1 cm a 10 m range spans 2000^3 voxels, far beyond the 16 MB byte grid.
+  SensorModel sensor;
+  sensor.max_range_m = 10.0;
+  SemanticMap ours(0.01, sensor, NavGridConfig{});
+  LabelledCloud cloud;
+  cloud.p_WS = {0.005, 0.005, 0.6};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-6.0f, 6.0f);
+  for (int i = 0; i < 300; ++i) {
+    cloud.xyz_W.insert(cloud.xyz_W.end(), {u(rng), u(rng), std::abs(u(rng)) / 3});
+    cloud.instance_ids.push_back(1 + i % 3);
+  }
+  IntegrationResult r;
+  std::string error;
+  size_t bad = 0;
+  ASSERT_TRUE(ours.Integrate(cloud, &r, &error, &bad)) << error;
+  octomap::OcTree tree(0.01);
+  tree.setClampingThresMin(0.12);
+  octomap::Pointcloud points;
+  for (size_t i = 0; i < cloud.size(); ++i) points.push_back(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
+  tree.insertPointCloud(points, octomap::point3d(0.005f, 0.005f, 0.6f), 10.0, false, true);
+  size_t theirs = 0, mismatches = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey base = it.getIndexKey();
+    const int span = 1 << (16 - it.getDepth());
+    for (int dz = 0; dz < span; ++dz)
+      for (int dy = 0; dy < span; ++dy)
+        for (int dx = 0; dx < span; ++dx) {
+          ++theirs;
+          const float v = ours.LogOdds({uint16_t(base[0] + dx), uint16_t(base[1] + dy), uint16_t(base[2] + dz)});
+          if (std::isnan(v) || std::abs(v - it->getLogOdds()) > 1e-6f) ++mismatches;
+        }
+  }
+  uint64_t occupied, free;
+  ours.CountStates(&occupied, &free);
+  EXPECT_GT(theirs, 50000u);
+  EXPECT_EQ(occupied + free, theirs);
+  EXPECT_EQ(mismatches, 0u);
+}
+
+TEST(SemanticMapLimitsTest, CloudsFarApartCostTilesNotTheAreaBetween) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  for (const double x : {-400.0, 400.0}) {
+    LabelledCloud cloud;
+    cloud.p_WS = {x, x, 0.6};
+    cloud.xyz_W = {float(x + 1.0), float(x), 0.0f, float(x + 1.0), float(x + 0.3), 0.3f};
+    cloud.instance_ids = {0, 5};
+    IntegrationResult r;
+    std::string error;
+    size_t bad = 0;
+    ASSERT_TRUE(map.Integrate(cloud, &r, &error, &bad)) << error;
+  }
+  EXPECT_LT(map.memory_bytes(), size_t{4} << 20);   // a dense grid over the 800 m gap would be 256 M cells
 }
 
 }  // namespace
