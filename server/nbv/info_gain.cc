@@ -8,6 +8,9 @@ namespace save::planner {
 namespace {
 
 constexpr double kLn2 = 0.69314718055994530942;
+// A ray whose visibility fell below this ends: all it could add is below 2e-6 (a run of
+// unknown voxels halves it each time), far under any gain threshold.
+constexpr double kMinVisibility = 1e-6;
 
 double Entropy(double p) {
   if (p <= 0.0 || p >= 1.0) return 0.0;
@@ -116,7 +119,8 @@ bool GainScorer::Visit(const VoxelKey& k, float log_odds) {
   }
   previous_unknown_ = state == VoxelState::kUnknown;
   visibility_ *= 1.0 - p;
-  return true;
+  // Below this the voxels further along cannot show in any score: the ray ends.
+  return visibility_ >= kMinVisibility;
 }
 
 void GainScorer::EndRay() {

@@ -9,7 +9,9 @@
 // in-box voxel is P_v = prod over the in-box voxels before it on the ray of (1 - p) —
 // outside the box only occupied voxels occlude, since the unknown space between a
 // candidate and the object is mostly free and would otherwise make every gain vanish
-// (0.5^50 through 2.5 m of unknown voxels); H(p) is the entropy in nats. "Unknown" is the map's unknown state (never observed, or between the
+// (0.5^50 through 2.5 m of unknown voxels); H(p) is the entropy in nats. A ray ends where
+// its visibility drops below 1e-6 (20 unknown voxels): what it could add beyond is below
+// 2e-6. "Unknown" is the map's unknown state (never observed, or between the
 // free and occupied thresholds).
 //
 // Metrics (names as NextBestViewRequest.gain_metric takes them):
