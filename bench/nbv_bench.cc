@@ -19,6 +19,7 @@
 #include "server/map/octree_io.h"
 #include "server/map/ray_keys.h"
 #include "server/nbv/next_best_view.h"
+#include "server/nbv/occlusion_grid.h"
 #include "sim_server/simulator.h"
 #include "sim_server/world/world_loader.h"
 
@@ -99,8 +100,14 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   std::vector<double> ours(queries.size()), theirs(queries.size());
   BenchResult result;
   result.ours_ms = bench::MedianMs(options.repeats, [&] {
+    // As the planner: one occlusion grid per decision, then the candidates on two threads.
+    const OcclusionGrid occluders(map);
     const auto score = [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) ours[i] = ComputeGain(map, queries[i], GainMetric::kUnobservedVoxel);
+      for (size_t i = begin; i < end; ++i) {
+        GainQuery q = queries[i];
+        q.occluders = &occluders;
+        ours[i] = ComputeGain(map, q, GainMetric::kUnobservedVoxel);
+      }
     };
     std::thread helper(score, queries.size() / 2, queries.size());
     score(0, queries.size() / 2);

@@ -15,9 +15,16 @@ namespace save::planner {
 
 /* Calls visit(key) for every voxel strictly before the end voxel; a visit that returns
    false (when it returns bool) ends the walk. Returns false (and visits nothing) when
-   origin or end lies outside the key range. */
+   origin or end lies outside the key range.
+
+   skip_until (> 0) leaves out the voxels the ray enters before that distance along it:
+   the walk's state is advanced to there exactly as the full walk would reach it (each
+   axis' boundary distances are the same repeated sums, and the full walk takes every
+   crossing before skip_until before any after it), so the voxels visited from there on are
+   the full walk's. */
 template <typename Visit>
-bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, float ey, float ez, Visit&& visit) {
+bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, float ey, float ez, Visit&& visit,
+                   double skip_until = 0.0) {
   VoxelKey key_origin, key_end;
   if (!math.ToKey(ox, oy, oz, &key_origin) || !math.ToKey(ex, ey, ez, &key_end)) return false;
   if (key_origin == key_end) return true;
@@ -29,10 +36,12 @@ bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, 
       return true;
     }
   };
-  if (!go_on(key_origin)) return true;
   float dir[3] = {ex - ox, ey - oy, ez - oz};
   // As octomath's Vector3::norm(): the squares summed in float, the root taken in double.
   const float length = static_cast<float>(std::sqrt(static_cast<double>(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])));
+  // The end voxel is entered within a voxel diagonal of the end: never skip that far.
+  if (skip_until >= length - 1.7321 * math.resolution()) skip_until = 0.0;
+  if (skip_until <= 0.0 && !go_on(key_origin)) return true;
   for (float& d : dir) d /= length;
   const float origin[3] = {ox, oy, oz};
   int current[3] = {key_origin.x, key_origin.y, key_origin.z};
@@ -49,6 +58,15 @@ bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, 
       t_delta[i] = resolution / std::fabs(dir[i]);
     } else {
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  if (skip_until > 0.0) {
+    for (int i = 0; i < 3; ++i) {
+      if (step[i] == 0) continue;
+      while (t_max[i] < skip_until) {
+        current[i] += step[i];
+        t_max[i] += t_delta[i];
+      }
     }
   }
   // The same loop with the three axes unrolled, so the bookkeeping stays in registers.

@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "server/map/ray_keys.h"
+#include "server/nbv/occlusion_grid.h"
 
 namespace save::planner {
 namespace {
 
-constexpr double kLn2 = 0.69314718055994530942;
 // A ray whose visibility fell below this ends: all it could add is below 2e-6 (a run of
 // unknown voxels halves it each time), far under any gain threshold.
 constexpr double kMinVisibility = 1e-6;
@@ -175,15 +175,23 @@ double ComputeGain(const SemanticMap& map, const GainQuery& query, GainMetric me
       t1 = std::min(t1, b);
     }
     if (t0 > t1) continue;
-    // Past the box nothing can score: a DDA step advances at most one voxel per axis, so
-    // sqrt(3) t1 / res steps take the walk beyond it.
-    const size_t max_steps = static_cast<size_t>(t1 / res * 1.7321) + 3;
+    // Voxels entered before the (grown) box less two voxels lie outside the box: when none
+    // of them can be occupied either, the walk starts after them.
+    double skip = 0.0;
+    const double cut = t0 - 2.0 * res;
+    if (query.occluders != nullptr && cut > 0.0 && query.occluders->SegmentClear(o, d, cut)) skip = cut;
+    // Past the box nothing can score: a DDA step crosses one voxel boundary, so
+    // sqrt(3) (t1 - skip) / res + 3 steps take the walk beyond it.
+    const size_t max_steps = static_cast<size_t>((t1 - skip) / res * 1.7321) + 3;
     const Eigen::Vector3f end = scorer.RayEnd(d);
     size_t steps = 0;
-    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(), [&](const VoxelKey& k) {
-      if (++steps > max_steps) return false;
-      return scorer.Visit(k, cursor.Get(k));
-    });
+    ForEachRayKey(
+        map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+        [&](const VoxelKey& k) {
+          if (++steps > max_steps) return false;
+          return scorer.Visit(k, cursor.Get(k));
+        },
+        skip);
     scorer.EndRay();
   }
   return scorer.Result();

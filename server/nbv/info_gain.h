@@ -64,6 +64,9 @@ struct GainQuery {
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();
   // Asked every 4096 rays; true abandons the gain (its value is then meaningless).
   std::function<bool()> stop;
+  // Optional: where occupied voxels may be. With it, a ray's stretch before the box that
+  // can pass no occupied voxel is skipped instead of walked; the scores stay the same.
+  const class OcclusionGrid* occluders = nullptr;
 };
 
 /* The gain, skipping rays that cannot reach the box and stopping each ray past it. */

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "server/nbv/occlusion_grid.h"
 #include "server/reach/reachability.h"
 
 namespace save::planner {
@@ -102,6 +103,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     }
   }
   const FootprintChecker footprint(config.robot);
+  std::unique_ptr<OcclusionGrid> occluders;   // built before the first gain
   // Built once, when the first candidate gets that far: over seen free cells only, and
   // over unknown ones too.
   std::unique_ptr<GridReach> known_grid, grid;
@@ -214,6 +216,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
 
     // 3. Information gain of the passing candidates, split between two threads.
     const auto t_gain = std::chrono::steady_clock::now();
+    if (!occluders && !passing.empty()) occluders = std::make_unique<OcclusionGrid>(map);
     const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
     const auto score = [&](size_t begin, size_t end) {
       for (size_t j = begin; j < end; ++j) {
@@ -227,6 +230,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
         q.box_min = circle.box_min - inflate;
         q.box_max = circle.box_max + inflate;
         q.stop = out_of_time;
+        q.occluders = occluders.get();
         c.gain = ComputeGain(map, q, request.metric);
       }
     };

@@ -6,6 +6,7 @@
 
 #include "server/map/ray_keys.h"
 #include "server/nbv/info_gain.h"
+#include "server/nbv/occlusion_grid.h"
 #include "server/nbv/view_geometry.h"
 #include "server/ontology/ontology.h"
 
@@ -197,6 +198,11 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       reference.EndRay();
     }
     EXPECT_EQ(ComputeGain(map, q, m), reference.Result()) << static_cast<int>(m);
+    // Skipping the clear stretches before the box changes nothing either.
+    const OcclusionGrid occluders(map);
+    GainQuery skipping = q;
+    skipping.occluders = &occluders;
+    EXPECT_EQ(ComputeGain(map, skipping, m), reference.Result()) << static_cast<int>(m);
   }
   EXPECT_GT(ComputeGain(map, q, GainMetric::kUnobservedVoxel), 100.0);
 }
