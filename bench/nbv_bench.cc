@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "bench/bench_registry.h"
+#include "common/parallel.h"
 #include "server/core/session_store.h"
 #include "server/map/octree_io.h"
 #include "server/map/ray_keys.h"
@@ -102,16 +103,11 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   result.ours_ms = bench::MedianMs(options.repeats, [&] {
     // As the planner: one occlusion grid per decision, then the candidates on two threads.
     const OcclusionGrid occluders(map);
-    const auto score = [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) {
-        GainQuery q = queries[i];
-        q.occluders = &occluders;
-        ours[i] = ComputeGain(map, q, GainMetric::kUnobservedVoxel);
-      }
-    };
-    std::thread helper(score, queries.size() / 2, queries.size());
-    score(0, queries.size() / 2);
-    helper.join();
+    ParallelFor(queries.size(), [&](size_t i) {
+      GainQuery q = queries[i];
+      q.occluders = &occluders;
+      ours[i] = ComputeGain(map, q, GainMetric::kUnobservedVoxel);
+    });
   });
   const std::unique_ptr<octomap::OcTree> tree = BuildOcTree(map);
   octomap::KeyRay ray;

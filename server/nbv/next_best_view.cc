@@ -1,5 +1,7 @@
 #include "server/nbv/next_best_view.h"
 
+#include "common/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -214,12 +216,12 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     }
     decision.reachability_ms += MsSince(t_reach);
 
-    // 3. Information gain of the passing candidates, split between two threads.
+    // 3. Information gain of the passing candidates, on both cores.
     const auto t_gain = std::chrono::steady_clock::now();
     if (!occluders && !passing.empty()) occluders = std::make_unique<OcclusionGrid>(map);
     const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
-    const auto score = [&](size_t begin, size_t end) {
-      for (size_t j = begin; j < end; ++j) {
+    ParallelFor(passing.size(), [&](size_t j) {
+      {
         if (out_of_time()) return;   // the loop's next check answers DEADLINE_EXCEEDED
         ScoredCandidate& c = scored[passing[j]];
         GainQuery q;
@@ -233,14 +235,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
         q.occluders = occluders.get();
         c.gain = ComputeGain(map, q, request.metric);
       }
-    };
-    if (passing.size() >= 2 && std::thread::hardware_concurrency() >= 2) {
-      std::thread helper(score, passing.size() / 2, passing.size());
-      score(0, passing.size() / 2);
-      helper.join();
-    } else {
-      score(0, passing.size());
-    }
+    });
     // Ranked: the scored candidates by gain, then the unreachable ones.
     std::stable_sort(scored.begin(), scored.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
       const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
