@@ -170,17 +170,17 @@ LabelledCloud SimCapture(const std::string& world, const Pose2D& pose) {
   return cloud;
 }
 
-TEST(SemanticMapTest, MatchesOctomapsDiscretizedInsertionVoxelForVoxel) {
-  const LabelledCloud cloud = SimCapture("unit_room", {0.3, -0.2, 0.4});
-  SemanticMap ours(0.05, SensorModel{}, NavGridConfig{});
-  Integrate(ours, cloud);
-  octomap::OcTree tree(0.05);
+/* Inserts `cloud` into an OcTree the way SemanticMap integrates (discretized, the same
+   clamping) and compares every voxel's log-odds with `ours`. */
+void ExpectSameAsOctomap(const SemanticMap& ours, const LabelledCloud& cloud, double resolution, double max_range,
+                         size_t min_voxels) {
+  octomap::OcTree tree(resolution);
   tree.setClampingThresMin(0.12);
   tree.setClampingThresMax(0.97);
   octomap::Pointcloud points;
   for (size_t i = 0; i < cloud.size(); ++i) points.push_back(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
-  tree.insertPointCloud(points, octomap::point3d(float(cloud.p_WS.x()), float(cloud.p_WS.y()), float(cloud.p_WS.z())), 5.0,
-                        false, true);
+  tree.insertPointCloud(points, octomap::point3d(float(cloud.p_WS.x()), float(cloud.p_WS.y()), float(cloud.p_WS.z())),
+                        max_range, false, true);
   size_t theirs = 0, mismatches = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey base = it.getIndexKey();
@@ -189,16 +189,22 @@ TEST(SemanticMapTest, MatchesOctomapsDiscretizedInsertionVoxelForVoxel) {
       for (int dy = 0; dy < span; ++dy)
         for (int dx = 0; dx < span; ++dx) {
           ++theirs;
-          const VoxelKey k{uint16_t(base[0] + dx), uint16_t(base[1] + dy), uint16_t(base[2] + dz)};
-          const float v = ours.LogOdds(k);
+          const float v = ours.LogOdds({uint16_t(base[0] + dx), uint16_t(base[1] + dy), uint16_t(base[2] + dz)});
           if (std::isnan(v) || std::abs(v - it->getLogOdds()) > 1e-6f) ++mismatches;
         }
   }
   uint64_t occupied, free;
   ours.CountStates(&occupied, &free);
-  EXPECT_GT(theirs, 10000u);
+  EXPECT_GT(theirs, min_voxels);
   EXPECT_EQ(occupied + free, theirs);   // the same voxels are known...
   EXPECT_EQ(mismatches, 0u);            // ...with the same log-odds
+}
+
+TEST(SemanticMapTest, MatchesOctomapsDiscretizedInsertionVoxelForVoxel) {
+  const LabelledCloud cloud = SimCapture("unit_room", {0.3, -0.2, 0.4});
+  SemanticMap ours(0.05, SensorModel{}, NavGridConfig{});
+  Integrate(ours, cloud);
+  ExpectSameAsOctomap(ours, cloud, 0.05, 5.0, 10000);
 }
 
 TEST(SemanticMapTest, ExportsOctomapFilesThatOctomapAndItsToolsRead) {
@@ -333,28 +339,7 @@ TEST(SemanticMapLimitsTest, CloudsTooWideForTheByteGridMarkInHashSetsWithTheSame
   std::string error;
   size_t bad = 0;
   ASSERT_TRUE(ours.Integrate(cloud, &r, &error, &bad)) << error;
-  octomap::OcTree tree(0.01);
-  tree.setClampingThresMin(0.12);
-  octomap::Pointcloud points;
-  for (size_t i = 0; i < cloud.size(); ++i) points.push_back(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
-  tree.insertPointCloud(points, octomap::point3d(0.005f, 0.005f, 0.6f), 10.0, false, true);
-  size_t theirs = 0, mismatches = 0;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    const octomap::OcTreeKey base = it.getIndexKey();
-    const int span = 1 << (16 - it.getDepth());
-    for (int dz = 0; dz < span; ++dz)
-      for (int dy = 0; dy < span; ++dy)
-        for (int dx = 0; dx < span; ++dx) {
-          ++theirs;
-          const float v = ours.LogOdds({uint16_t(base[0] + dx), uint16_t(base[1] + dy), uint16_t(base[2] + dz)});
-          if (std::isnan(v) || std::abs(v - it->getLogOdds()) > 1e-6f) ++mismatches;
-        }
-  }
-  uint64_t occupied, free;
-  ours.CountStates(&occupied, &free);
-  EXPECT_GT(theirs, 50000u);
-  EXPECT_EQ(occupied + free, theirs);
-  EXPECT_EQ(mismatches, 0u);
+  ExpectSameAsOctomap(ours, cloud, 0.01, 10.0, 50000);
 }
 
 TEST(SemanticMapLimitsTest, CloudsFarApartCostTilesNotTheAreaBetween) {
