@@ -45,7 +45,9 @@ bool OcclusionGrid::MayOcclude(const Eigen::Vector3d& p) const {
 }
 
 bool OcclusionGrid::SegmentClear(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
-  const double spacing = 0.5 * cell_m_;
+  // Every point of the segment is within half a sample spacing of a sample, so within one
+  // cell index of the sample's cell on every axis: the neighbours the flags include.
+  const double spacing = cell_m_;
   const int samples = static_cast<int>(std::ceil(length / spacing));
   for (int i = 0; i <= samples; ++i) {
     if (MayOcclude(origin + std::min(length, i * spacing) * direction)) return false;

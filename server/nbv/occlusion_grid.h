@@ -1,8 +1,8 @@
 // OcclusionGrid: where an occupied voxel might be, coarsely — one byte per cell of 4 x 4 x 4
 // voxels (20 cm at 5 cm), set for every cell that holds an occupied voxel and for its 26
-// neighbours. A segment whose sample points (half a cell apart) all fall in clear cells
-// cannot pass through an occupied voxel: every point of the segment lies within one cell of
-// a sample. The gain walk skips such stretches before the target's box
+// neighbours. A segment whose sample points (a cell apart) all fall in clear cells cannot
+// pass through an occupied voxel: every point of the segment lies within half a cell of a
+// sample, so in its cell or a neighbour of it. The gain walk skips such stretches before the target's box
 // (ForEachRayKey's skip_until), which leaves the scores unchanged.
 //
 // Built from one state of a map; immutable after, so any number of threads may query it.
