@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace save::planner {
 
@@ -20,9 +21,14 @@ NavGrid::NavGrid(const KeyMath& math, const NavGridConfig& config) : math_(math)
 }
 
 NavGrid::Cell* NavGrid::At(uint16_t kx, uint16_t ky) {
-  auto& tile = tiles_[TileId(kx, ky)];
-  if (!tile) tile = std::make_unique<Tile>();
-  return &tile->cells[TileOffset(kx, ky)];
+  const uint32_t id = TileId(kx, ky);
+  if (id != last_tile_id_ || last_tile_ == nullptr) {
+    auto& tile = tiles_[id];
+    if (!tile) tile = std::make_unique<Tile>();
+    last_tile_id_ = id;
+    last_tile_ = tile.get();
+  }
+  return &last_tile_->cells[TileOffset(kx, ky)];
 }
 
 const NavGrid::Cell* NavGrid::Find(uint16_t kx, uint16_t ky) const {
@@ -30,7 +36,12 @@ const NavGrid::Cell* NavGrid::Find(uint16_t kx, uint16_t ky) const {
   return it == tiles_.end() ? nullptr : &it->second->cells[TileOffset(kx, ky)];
 }
 
-void NavGrid::MarkDirty(uint16_t kx, uint16_t ky) { dirty_.insert(PackCell(kx, ky)); }
+void NavGrid::MarkDirty(uint16_t kx, uint16_t ky) {
+  Cell* cell = At(kx, ky);
+  if (cell->dirty) return;
+  cell->dirty = true;
+  dirty_.push_back(PackCell(kx, ky));
+}
 
 std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
   std::unordered_set<uint32_t> changed;
@@ -47,6 +58,7 @@ std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
       next = CellState::kFree;
     }
     Cell* cell = At(kx, ky);
+    cell->dirty = false;
     const CellState before = cell->state;
     if (before == next) continue;
     if (before == CellState::kUnknown) ++known_;

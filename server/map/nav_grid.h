@@ -19,7 +19,6 @@
 #include <functional>
 #include <memory>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "server/map/voxel_key.h"
@@ -61,6 +60,7 @@ class NavGrid {
  private:
   struct Cell {
     CellState state = CellState::kUnknown;
+    bool dirty = false;       // queued for the next Refresh
     uint16_t inflation = 0;   // occupied cells within the radius, itself included
   };
   Cell* At(uint16_t kx, uint16_t ky);
@@ -84,7 +84,9 @@ class NavGrid {
   std::vector<std::pair<int, int>> disk_;    // cell offsets within the inflation radius
   std::unordered_map<uint32_t, std::unique_ptr<Tile>> tiles_;
   uint16_t known_x_min_ = 65535, known_y_min_ = 65535, known_x_max_ = 0, known_y_max_ = 0;   // cells ever known
-  std::unordered_set<uint32_t> dirty_;
+  std::vector<uint32_t> dirty_;      // cells queued for Refresh, each once (Cell::dirty)
+  uint32_t last_tile_id_ = ~uint32_t{0};   // the tile of the latest At(): neighbours share it
+  Tile* last_tile_ = nullptr;
   size_t known_ = 0;
 };
 
