@@ -52,6 +52,19 @@ class NavGrid {
      (x_min > x_max) before anything was seen. */
   void Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const;
   size_t num_known() const { return known_; }
+  /* Calls f(kx, ky, state) for every cell that is not unknown. */
+  template <typename F>
+  void ForEachKnown(F&& f) const {
+    for (const auto& [id, tile] : tiles_) {
+      const uint16_t x0 = static_cast<uint16_t>((id >> 16) << kTileBits), y0 = static_cast<uint16_t>((id & 0xFFFF) << kTileBits);
+      for (int i = 0; i < (1 << (2 * kTileBits)); ++i) {
+        const Cell& c = tile->cells[i];
+        if (c.state != CellState::kUnknown) {
+          f(static_cast<uint16_t>(x0 + (i & ((1 << kTileBits) - 1))), static_cast<uint16_t>(y0 + (i >> kTileBits)), c.state);
+        }
+      }
+    }
+  }
   size_t memory_bytes() const { return tiles_.size() * (sizeof(Tile) + 32); }
   const NavGridConfig& config() const { return config_; }
   uint16_t floor_key() const { return floor_key_; }

@@ -344,8 +344,9 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     o.last_seen_s = std::max(o.last_seen_s, cloud.sim_time_s);
   }
 
-  // 7. The navigation grid over the columns that changed.
-  nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });
+  // 7. The navigation grid over the columns that changed, and the frontiers around them.
+  last_changed_cells_ = nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });
+  frontiers_.Update(nav_, last_changed_cells_);
   ++scans_;
   return true;
 }
@@ -451,7 +452,7 @@ void SemanticMap::FinishRestore(uint64_t scans_integrated) {
     nav_.MarkDirty(k.x, k.y);
     UpdateOwner(k);
   });
-  nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });
+  frontiers_.Update(nav_, nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); }));
   for (auto& [id, o] : objects_) stale_boxes_.insert(id);
 }
 

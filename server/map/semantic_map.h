@@ -28,6 +28,7 @@
 
 #include "server/core/labelled_cloud.h"
 #include "server/core/sensor_model.h"
+#include "server/explore/frontiers.h"
 #include "server/map/nav_grid.h"
 #include "server/map/voxel_store.h"
 
@@ -102,6 +103,10 @@ class SemanticMap {
   uint32_t Label(const VoxelKey& key) const;
   const std::unordered_map<uint64_t, LabelVotes>& labels() const { return votes_; }
   const NavGrid& nav_grid() const { return nav_; }
+  /* The frontier cells of the navigation grid, updated with every cloud. */
+  const FrontierTracker& frontiers() const { return frontiers_; }
+  /* The navigation cells the latest cloud changed (state or blocked flag). */
+  const std::vector<uint32_t>& last_changed_cells() const { return last_changed_cells_; }
 
   uint64_t scans_integrated() const { return scans_; }
   /* Order-independent hash of every voxel's key and log-odds bits, every label vote and
@@ -131,6 +136,8 @@ class SemanticMap {
   mutable std::map<uint32_t, ObjectRecord> objects_;
   mutable std::unordered_set<uint32_t> stale_boxes_;                  // objects whose box must be recomputed
   NavGrid nav_;
+  FrontierTracker frontiers_;
+  std::vector<uint32_t> last_changed_cells_;
   uint64_t scans_ = 0;
   // Per-cloud scratch, kept to avoid reallocating.
   std::vector<uint64_t> touched_;

@@ -13,3 +13,6 @@ target_compile_definitions(semantic_map_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_
 
 save_test(nbv_core_test SOURCES nbv_core_test.cc LIBS save_planner_core LABELS unit)
 target_compile_definitions(nbv_core_test PRIVATE SAVE_ONTOLOGY_FILE="${PROJECT_SOURCE_DIR}/ontology/typical_sizes.yaml")
+
+save_test(frontiers_test SOURCES frontiers_test.cc LIBS save_planner_core save_sim_core LABELS unit)
+target_compile_definitions(frontiers_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
