@@ -104,11 +104,8 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       pitches.push_back(p.sphere_rings == 1 ? 0.0 : -p.sphere_max_pitch_rad + 2 * p.sphere_max_pitch_rad * r / (p.sphere_rings - 1));
     }
   }
-  const FootprintChecker footprint(config.robot);
+  GoalReacher reacher(map, config.robot, request.robot, request.parameters.unknown_is_obstacle);
   std::unique_ptr<OcclusionGrid> occluders;   // built before the first gain
-  // Built once, when the first candidate gets that far: over seen free cells only, and
-  // over unknown ones too.
-  std::unique_ptr<GridReach> known_grid, grid;
   bool tried_requested = false;
 
   const auto out_of_time = [&] {
@@ -168,51 +165,8 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     std::vector<size_t> passing;
     for (size_t i = 0; i < scored.size(); ++i) {
       ScoredCandidate& c = scored[i];
-      const Pose2D goal{c.view.x, c.view.y, c.view.yaw};
-      uint16_t kx, ky;
-      if (!map.keys().ToKey(goal.x, &kx) || !map.keys().ToKey(goal.y, &ky)) {
-        c.reach = Reach::kOutsideMap;
-        c.detail = "outside the map's key range";
-        continue;
-      }
-      bool failed_before = false;
-      for (const Pose2D& f : progress.failed_goals) failed_before = failed_before || Distance(f, goal) < 0.1;
-      if (failed_before) {
-        c.reach = Reach::kNoPath;
-        c.detail = "the robot failed to reach it before";
-        continue;
-      }
-      std::string what;
-      if (footprint.Collides(map, goal, p.unknown_is_obstacle, &what)) {
-        c.reach = what.find("unknown") != std::string::npos ? Reach::kGoalInUnknown : Reach::kGoalInCollision;
-        c.detail = "the footprint at the goal touches " + what;
-        continue;
-      }
-      // Goals must stand where the robot has seen free floor: paths may cross unknown space
-      // (optimistically, unless unknown_is_obstacle), but a goal beyond an unseen wall costs
-      // a whole drive to find out.
-      if (map.nav_grid().State(kx, ky) != CellState::kFree) {
-        c.reach = Reach::kGoalInUnknown;
-        c.detail = "the goal's cell has not been seen free";
-        continue;
-      }
-      // Paths through seen free space first; through unknown space only when there is no
-      // other way (and unknown_is_obstacle allows it).
-      if (!known_grid) {
-        known_grid = std::make_unique<GridReach>(map, request.robot, /*unknown_is_obstacle=*/true);
-        grid = p.unknown_is_obstacle ? nullptr : std::make_unique<GridReach>(map, request.robot, false);
-      }
-      if (!known_grid->Traversable(goal.x, goal.y)) {
-        c.reach = Reach::kGoalInCollision;
-        c.detail = "too close to an obstacle on the navigation grid";
-        continue;
-      }
-      if (!known_grid->Reachable(goal.x, goal.y) && (grid == nullptr || !grid->Reachable(goal.x, goal.y))) {
-        c.reach = Reach::kNoPath;
-        c.detail = "not connected to the robot on the navigation grid";
-        continue;
-      }
-      passing.push_back(i);
+      c.reach = reacher.Check({c.view.x, c.view.y, c.view.yaw}, progress.failed_goals, &c.detail);
+      if (c.reach == Reach::kUnchecked) passing.push_back(i);
     }
     decision.reachability_ms += MsSince(t_reach);
 
@@ -262,18 +216,8 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     PlannedPath path;
     for (ScoredCandidate& c : scored) {
       if (c.reach != Reach::kUnchecked) break;   // the rest failed a cheap check
-      const Pose2D goal{c.view.x, c.view.y, c.view.yaw};
-      const GridReach* route = known_grid->Reachable(goal.x, goal.y) ? known_grid.get() : grid.get();
-      // OMPL plans the path; the grid search already proved one exists, so when RRT-Connect
-      // does not find it within its share of the time, the grid's own path is used.
-      path = PlanPath(*route, map, request.robot, goal,
-                      std::min(request.deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)),
-                      request.cancelled);
-      if (!path.found) {
-        path.waypoints = route->GridPath(goal);
-        path.found = !path.waypoints.empty();
-        c.detail = "grid path (" + path.detail + ")";
-      }
+      path = reacher.Plan({c.view.x, c.view.y, c.view.yaw}, request.deadline, request.cancelled);
+      if (path.found && !path.detail.empty()) c.detail = path.detail;
       if (!path.found) {
         c.reach = Reach::kNoPath;
         c.detail = path.detail;

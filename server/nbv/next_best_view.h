@@ -27,6 +27,7 @@
 #include "server/core/session_store.h"
 #include "server/nbv/info_gain.h"
 #include "server/nbv/view_geometry.h"
+#include "server/reach/reachability.h"
 
 namespace save::planner {
 
@@ -72,7 +73,6 @@ struct Budget {
   double max_path_length_m = 0.0;
 };
 
-enum class Reach { kUnchecked, kReachable, kGoalInCollision, kGoalInUnknown, kNoPath, kOutsideMap };
 enum class DoneReason { kNone, kAllObjectsProcessed, kNoReachableFrontier, kBudgetExhausted };
 
 struct ScoredCandidate {

@@ -67,6 +67,9 @@ class GridReach {
   Pose2D start_;
 };
 
+/* The outcome of a candidate's reachability checks. */
+enum class Reach { kUnchecked, kReachable, kGoalInCollision, kGoalInUnknown, kNoPath, kOutsideMap };
+
 struct PlannedPath {
   bool found = false;
   std::vector<Pose2D> waypoints;   // from the start to the goal
@@ -77,5 +80,30 @@ struct PlannedPath {
    or when `cancelled` returns true. */
 PlannedPath PlanPath(const GridReach& grid, const SemanticMap& map, const Pose2D& start, const Pose2D& goal,
                      std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled);
+
+/* The checks and the path planning for goals from one robot pose on one map state, in the
+   order NextBestView and the frontier goals use them (docs/algorithms.md). The grids are
+   built on the first goal that needs them. */
+class GoalReacher {
+ public:
+  GoalReacher(const SemanticMap& map, const RobotModel& robot, const Pose2D& start, bool unknown_is_obstacle);
+  /* The cheap checks: on the map, not failed before (within 0.1 m of `failed_goals`),
+     footprint free (FCL), the goal's cell seen free, not blocked, connected to the robot on
+     the grid. kUnchecked when it passes them all; otherwise why not, with `detail`. */
+  Reach Check(const Pose2D& goal, const std::vector<Pose2D>& failed_goals, std::string* detail);
+  /* A path to a goal that passed Check: OMPL for up to 100 ms (capped by `deadline`), else
+     the grid's own. */
+  PlannedPath Plan(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
+                   const std::function<bool()>& cancelled);
+  /* The grid over seen-free cells (built on first use). */
+  const GridReach& known_grid();
+
+ private:
+  const SemanticMap& map_;
+  FootprintChecker footprint_;
+  Pose2D start_;
+  bool unknown_is_obstacle_;
+  std::unique_ptr<GridReach> known_grid_, grid_;   // seen-free cells only; unknown ones too
+};
 
 }  // namespace save::planner
