@@ -1,6 +1,6 @@
 # save_planner_core: the planner's logic, with no gRPC in it.
 add_library(save_planner_core STATIC core/session_store.cc
-  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc explore/frontiers.cc
+  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc explore/frontiers.cc explore/frontier_goals.cc
   ontology/ontology.cc nbv/view_geometry.cc nbv/info_gain.cc nbv/occlusion_grid.cc nbv/next_best_view.cc
   reach/footprint_checker.cc reach/grid_reach.cc reach/path_planner.cc reach/goal_reacher.cc)
 target_include_directories(save_planner_core PUBLIC ${PROJECT_SOURCE_DIR})

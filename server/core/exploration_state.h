@@ -22,12 +22,22 @@ struct ObjectProgress {
 
 /* What ReportOutcome needs of a decision. */
 struct DecisionRecord {
-  uint32_t target_id = 0;
+  uint32_t target_id = 0;          // 0 for a frontier goal
   Pose2D goal;
   int views_per_object = 1;
+  bool frontier = false;
+  double frontier_x = 0.0, frontier_y = 0.0;   // the chosen cluster's centroid
+};
+
+/* What became of the goals sent to one frontier (matched by its centroid). */
+struct FrontierRecord {
+  double x = 0.0, y = 0.0;   // centroid
+  int failures = 0;          // goals reported FAILED
+  int reached = 0;           // goals reached while the frontier stayed
 };
 
 struct ExplorationState {
+  std::vector<FrontierRecord> frontiers;
   std::map<uint32_t, ObjectProgress> objects;
   std::map<uint64_t, DecisionRecord> decisions;
   uint64_t next_decision_id = 1;

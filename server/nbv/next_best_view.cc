@@ -1,5 +1,6 @@
 #include "server/nbv/next_best_view.h"
 
+#include "common/camera_pose.h"
 #include "common/parallel.h"
 
 #include <algorithm>
@@ -55,6 +56,20 @@ bool RecordOutcome(ExplorationState* state, uint64_t decision_id, bool reached) 
   const auto it = state->decisions.find(decision_id);
   if (it == state->decisions.end()) return false;
   const DecisionRecord& d = it->second;
+  if (d.frontier) {
+    FrontierRecord* record = nullptr;
+    for (FrontierRecord& f : state->frontiers) {
+      if (std::hypot(f.x - d.frontier_x, f.y - d.frontier_y) < kSameFrontierM) record = &f;
+    }
+    if (record == nullptr) {
+      state->frontiers.push_back({d.frontier_x, d.frontier_y, 0, 0});
+      record = &state->frontiers.back();
+    }
+    if (reached) ++record->reached;
+    else ++record->failures;
+    state->decisions.erase(it);
+    return true;
+  }
   ObjectProgress& progress = state->objects[d.target_id];
   if (reached) {
     ++progress.views_reached;
@@ -124,6 +139,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     const ObjectRecord* target = nullptr;
     double best_distance = std::numeric_limits<double>::infinity();
     for (const auto& [id, o] : map.objects()) {
+      if (request.frontier_only) break;
       if (request.target_id != 0) {   // the caller chose: that object, processed or not, once
         if (id == request.target_id && decision.candidates.empty() && !tried_requested) target = &o;
         continue;
@@ -143,8 +159,34 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       tried_requested = true;
     }
     if (target == nullptr) {
-      return finish(DoneReason::kAllObjectsProcessed,
-                    "every known object is processed (frontier exploration of unseen space is not implemented yet)");
+      // No object to look at (or the FE baseline): explore the nearest worthwhile frontier.
+      const auto t_frontier = std::chrono::steady_clock::now();
+      const FrontierChoice f = ChooseFrontierGoal(map, &reacher, request.robot, *state, request.frontier, request.deadline,
+                                                  request.cancelled);
+      decision.reachability_ms += MsSince(t_frontier);
+      if (!f.found) {
+        if (f.clusters == 0) {
+          return finish(DoneReason::kAllObjectsProcessed,
+                        request.frontier_only ? "no frontier is left" : "every known object is processed and no frontier is left");
+        }
+        return finish(DoneReason::kNoReachableFrontier, f.detail);
+      }
+      decision.frontier_goal = true;
+      decision.goal.x = f.goal.x;
+      decision.goal.y = f.goal.y;
+      decision.goal.yaw = f.goal.yaw;
+      decision.goal.pitch_rad = camera.pitch_rad;
+      decision.goal.X_WC = CameraPoseW(f.goal, camera.height_m, camera.pitch_rad);
+      decision.path = f.path;
+      decision.decision_id = state->next_decision_id++;
+      DecisionRecord record;
+      record.goal = f.goal;
+      record.frontier = true;
+      record.frontier_x = f.centroid.x();
+      record.frontier_y = f.centroid.y();
+      state->decisions[decision.decision_id] = record;
+      decision.total_ms = MsSince(start);
+      return decision;
     }
     ObjectProgress& progress = state->objects[target->instance_id];
     const auto t_candidates = std::chrono::steady_clock::now();

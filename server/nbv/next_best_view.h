@@ -25,6 +25,7 @@
 
 #include "common/pose2d.h"
 #include "server/core/session_store.h"
+#include "server/explore/frontier_goals.h"
 #include "server/nbv/info_gain.h"
 #include "server/nbv/view_geometry.h"
 #include "server/reach/reachability.h"
@@ -84,6 +85,7 @@ struct ScoredCandidate {
 
 struct NbvDecision {
   bool timed_out = false;   // the time limit or the caller's deadline ran out first
+  bool frontier_goal = false;   // the goal explores a frontier (target_id 0)
   bool done = false;
   DoneReason done_reason = DoneReason::kNone;
   std::string done_detail;
@@ -104,6 +106,8 @@ struct NbvRequest {
   NbvParameters parameters;
   Budget budget;
   uint32_t target_id = 0;   // 0 = the nearest unprocessed object
+  bool frontier_only = false;   // the FE baseline: frontier goals only
+  FrontierParams frontier;
   std::chrono::steady_clock::time_point deadline;
   std::function<bool()> cancelled;
 };

@@ -26,8 +26,12 @@ v1::Reachability ToProto(Reach r) {
 grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvRequest* out) {
   NbvRequest r;
   r.robot = {request.robot_pose().x(), request.robot_pose().y(), request.robot_pose().yaw()};
-  r.strategy = FindViewStrategy(request.strategy());
+  r.frontier_only = request.strategy() == "frontier";
+  r.strategy = FindViewStrategy(r.frontier_only ? "s-ave" : request.strategy());
   if (r.strategy == nullptr) return rpc::InvalidField("strategy", "unknown name '" + request.strategy() + "'");
+  if (r.frontier_only && request.target_instance_id() != 0) {
+    return rpc::InvalidField("target_instance_id", "the frontier strategy does not plan views of objects; leave it 0");
+  }
   if (!ParseGainMetric(request.gain_metric(), &r.metric)) {
     return rpc::InvalidField("gain_metric", "unknown name '" + request.gain_metric() + "'");
   }
@@ -88,7 +92,7 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
     return;
   }
   out->set_decision_id(d.decision_id);
-  out->set_goal_kind(v1::GOAL_KIND_OBJECT_VIEW);
+  out->set_goal_kind(d.frontier_goal ? v1::GOAL_KIND_FRONTIER : v1::GOAL_KIND_OBJECT_VIEW);
   ToProto(Pose2D{d.goal.x, d.goal.y, d.goal.yaw}, out->mutable_goal());
   ToProto(d.goal.X_WC, out->mutable_goal_camera_pose());
   for (const Pose2D& p : d.path) ToProto(p, out->add_path());
@@ -102,6 +106,7 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
     candidate->set_reachability(ToProto(c.reach));
     candidate->set_detail(c.detail);
   }
+  if (d.frontier_goal) return;
   v1::TargetCorrection* correction = out->mutable_correction();
   correction->set_ontology_used(d.circle.ontology_used);
   correction->set_note(d.circle.note);

@@ -107,9 +107,6 @@ grpc::Status PlannerService::IntegrateScan(grpc::ServerContext* context,
 grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1::NextBestViewRequest* request,
                                           v1::NextBestViewResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckNextBestView(*request));
-  if (request->strategy() == "frontier") {
-    return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "the frontier strategy is not implemented yet");
-  }
   NbvRequest nbv;
   SAVE_RETURN_IF_ERROR(ResolveNbvRequest(*request, &nbv));
   // The planning budget: the request's limit, cut to the client's deadline less a margin

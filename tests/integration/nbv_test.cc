@@ -70,6 +70,28 @@ class NbvTest : public testing::TwoServersTest {
   }
 
   v1::Pose2D pose_;
+
+ public:
+  // The episode loop's steps, for RunEpisode.
+  bool NbvOk(const std::string& strategy, v1::NextBestViewResponse* response) {
+    response->Clear();
+    const grpc::Status s = Nbv(strategy, response);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return s.ok();
+  }
+  v1::MotionResult ExecuteFor(const v1::NextBestViewResponse& decision) { return Execute(decision); }
+  /* Tells the planner how the simulator's motion for `decision` ended. */
+  grpc::Status Report(const v1::NextBestViewResponse& decision, const v1::MotionResult& motion) {
+    v1::ReportOutcomeRequest report;
+    report.set_session_id("robot");
+    report.set_decision_id(decision.decision_id());
+    report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
+    report.set_travelled_m(motion.travelled_m());
+    report.set_sim_time_s(motion.sim_time_s());
+    v1::ReportOutcomeResponse ack;
+    return planner_stub_->ReportOutcome(Context().get(), report, &ack);
+  }
+  void CaptureNow() { Capture(); }
 };
 
 TEST_F(NbvTest, SaveGoalsAreReachedByTheSimulator) {
@@ -94,15 +116,8 @@ TEST_F(NbvTest, SaveGoalsAreReachedByTheSimulator) {
     EXPECT_GT(decision.timings().total_ms(), 0.0);
     const v1::MotionResult motion = Execute(decision);
     EXPECT_EQ(motion.outcome(), v1::MOTION_OUTCOME_REACHED) << motion.detail();
-    v1::ReportOutcomeRequest report;
-    report.set_session_id("robot");
-    report.set_decision_id(decision.decision_id());
-    report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
-    report.set_travelled_m(motion.travelled_m());
-    report.set_sim_time_s(motion.sim_time_s());
-    v1::ReportOutcomeResponse ack;
-    ASSERT_TRUE(planner_stub_->ReportOutcome(Context().get(), report, &ack).ok());
-    EXPECT_EQ(planner_stub_->ReportOutcome(Context().get(), report, &ack).error_code(), grpc::StatusCode::NOT_FOUND);
+    ASSERT_TRUE(Report(decision, motion).ok());
+    EXPECT_EQ(Report(decision, motion).error_code(), grpc::StatusCode::NOT_FOUND);   // each decision once
     reached += motion.outcome() == v1::MOTION_OUTCOME_REACHED;
     Capture();
   }
@@ -152,6 +167,9 @@ TEST_F(NbvTest, AveAndBadRequests) {
   r = good;
   r.set_target_instance_id(999);
   expect(r, grpc::StatusCode::NOT_FOUND, "target_instance_id");
+  r.set_strategy("frontier");   // frontier goals have no target object
+  r.set_target_instance_id(1);
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "target_instance_id");
   r = good;
   r.mutable_robot_pose()->set_x(5000.0);   // beyond the key range (1638.4 m at 5 cm)
   expect(r, grpc::StatusCode::OUT_OF_RANGE, "robot_pose");
@@ -168,6 +186,60 @@ TEST_F(NbvTest, AveAndBadRequests) {
   EXPECT_EQ(after.map_checksum(), before.map_checksum());
   EXPECT_EQ(after.decisions(), before.decisions());
   EXPECT_EQ(after.objects_processed(), before.objects_processed());
+}
+
+/* Runs the episode loop — decide, drive, report, capture — until DONE or `max_steps`;
+   counts the frontier goals among the steps. */
+int RunEpisode(NbvTest& t, const std::string& strategy, int max_steps, v1::NextBestViewResponse* last,
+               int* frontier_goals = nullptr) {
+  int steps = 0;
+  for (; steps < max_steps; ++steps) {
+    if (!t.NbvOk(strategy, last) || last->done()) break;
+    if (last->goal_kind() == v1::GOAL_KIND_FRONTIER) {
+      EXPECT_EQ(last->target_instance_id(), 0u);
+      EXPECT_EQ(last->candidates_size(), 0);
+      EXPECT_GE(last->path_size(), 2 + 4);   // a path to the viewpoint, then the look-around turns
+      if (frontier_goals != nullptr) ++*frontier_goals;
+    }
+    const v1::MotionResult motion = t.ExecuteFor(*last);
+    EXPECT_TRUE(t.Report(*last, motion).ok());
+    t.CaptureNow();
+  }
+  return steps;
+}
+
+TEST_F(NbvTest, FrontierStrategyExploresAndEndsWithAReason) {
+  Setup("unit_room");
+  v1::NextBestViewResponse last;
+  int frontier_goals = 0;
+  const int steps = RunEpisode(*this, "frontier", 12, &last, &frontier_goals);
+  EXPECT_GE(steps, 1);
+  EXPECT_EQ(frontier_goals, steps);   // the FE baseline never plans object views
+  if (last.done()) {
+    EXPECT_TRUE(last.done_reason() == v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER ||
+                last.done_reason() == v1::DONE_REASON_NO_REACHABLE_FRONTIER)
+        << last.done_detail();
+  }
+  v1::GetSessionStatsRequest stats_request;
+  stats_request.set_session_id("robot");
+  v1::SessionStats stats;
+  ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &stats).ok());
+  EXPECT_GE(stats.views_reached(), 1u);
+}
+
+TEST_F(NbvTest, SaveFindsTheObjectHiddenBehindThePartitionThroughFrontiers) {
+  Setup("unit_room");
+  v1::NextBestViewResponse last;
+  int frontier_goals = 0;
+  RunEpisode(*this, "s-ave", 25, &last, &frontier_goals);
+  EXPECT_GE(frontier_goals, 1);   // the partition hides it from every object view
+  v1::ListObjectsRequest list;
+  list.set_session_id("robot");
+  v1::ListObjectsResponse objects;
+  ASSERT_TRUE(planner_stub_->ListObjects(Context().get(), list, &objects).ok());
+  bool found = false;
+  for (const auto& o : objects.objects()) found = found || o.instance_id() == 3;   // unit_boxes, behind the partition
+  EXPECT_TRUE(found);
 }
 
 }  // namespace

@@ -1,0 +1,60 @@
+// Choosing where to explore next: a reachable viewpoint on a frontier cluster, scored as the
+// original FE baseline did (original-system.md section 1.8), then a look around on arrival.
+//
+// For each cluster of at least min_cluster_cells frontier cells, the viewpoint is its cell
+// nearest the centroid that passes the reachability checks (trying the 10 nearest). Score,
+// highest first, the original's product with configurable exponents:
+//   score = d^w_d * (1 / max(cos h, 0.1))^w_h * c^w_c
+// with d the distance from the robot, h the heading change to face it, c the clearance of
+// the viewpoint from the nearest blocked cell (up to 1 m). Viewpoints nearer than
+// min_distance_m are skipped. A frontier is blacklisted (explore_lite's lesson) once a goal
+// to it failed, or after max_reached goals to it were reached without it going away.
+// The path ends with look_around_turns in-place turns of look_around_turn_rad (the
+// original spun four times 0.8 rad/s for 1.8 s = 1.44 rad).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "server/core/exploration_state.h"
+#include "server/map/semantic_map.h"
+#include "server/reach/reachability.h"
+
+namespace save::planner {
+
+// Frontier centroids closer than this are the same frontier, for the records that
+// blacklist a frontier after failed or repeated goals.
+constexpr double kSameFrontierM = 0.5;
+
+struct FrontierParams {
+  size_t min_cluster_cells = 10;
+  double min_distance_m = 0.5;
+  double weight_distance = 1.0;
+  double weight_heading = 1.0;
+  double weight_clearance = 1.0;
+  int look_around_turns = 4;
+  double look_around_turn_rad = 1.44;
+  int max_reached = 2;
+};
+
+struct FrontierChoice {
+  bool found = false;
+  Pose2D goal;
+  std::vector<Pose2D> path;        // to the goal, then the look-around turns
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  size_t cluster_cells = 0;
+  size_t clusters = 0;             // clusters considered
+  size_t blacklisted = 0;
+  std::string detail;
+};
+
+/* Whether `state` has written off the frontier at (x, y). */
+bool FrontierBlacklisted(const ExplorationState& state, double x, double y, const FrontierParams& params);
+
+FrontierChoice ChooseFrontierGoal(const SemanticMap& map, GoalReacher* reacher, const Pose2D& robot,
+                                  const ExplorationState& state, const FrontierParams& params,
+                                  std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled);
+
+}  // namespace save::planner
