@@ -67,6 +67,16 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   if (request.planning_time_limit_s() != 0 && request.planning_time_limit_s() < 0.01) {
     return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 5 s)");
   }
+  const v1::FrontierParameters& f = request.frontier();
+  FrontierParams& fp = r.frontier;
+  if (f.min_cluster_cells() != 0) fp.min_cluster_cells = f.min_cluster_cells();
+  if (f.min_distance_m() != 0) fp.min_distance_m = f.min_distance_m();
+  if (f.weight_distance() != 0) fp.weight_distance = f.weight_distance();
+  if (f.weight_heading() != 0) fp.weight_heading = f.weight_heading();
+  if (f.weight_clearance() != 0) fp.weight_clearance = f.weight_clearance();
+  if (f.look_around_turns() != 0) fp.look_around_turns = static_cast<int>(f.look_around_turns());
+  if (f.look_around_turn_rad() != 0) fp.look_around_turn_rad = f.look_around_turn_rad();
+  if (f.max_reached() != 0) fp.max_reached = static_cast<int>(f.max_reached());
   r.budget = {request.budget().max_sim_time_s(), request.budget().max_views(), request.budget().max_path_length_m()};
   r.target_id = request.target_instance_id();
   *out = std::move(r);

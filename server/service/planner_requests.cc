@@ -119,6 +119,15 @@ grpc::Status CheckNextBestView(const v1::NextBestViewRequest& request) {
   SAVE_RETURN_IF_ERROR(CheckInRange("parameters.gain_threshold", p.gain_threshold(), 0.0, 1e12));
   SAVE_RETURN_IF_ERROR(CheckCount("parameters.views_per_object", p.views_per_object(), 1000));
   SAVE_RETURN_IF_ERROR(CheckInRange("parameters.box_inflation_m", p.box_inflation_m(), 0.0, 2.0));
+  const v1::FrontierParameters& f = request.frontier();
+  SAVE_RETURN_IF_ERROR(CheckCount("frontier.min_cluster_cells", f.min_cluster_cells(), 100000));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.min_distance_m", f.min_distance_m(), 0.0, 10.0));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.weight_distance", f.weight_distance(), 0.0, 10.0));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.weight_heading", f.weight_heading(), 0.0, 10.0));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.weight_clearance", f.weight_clearance(), 0.0, 10.0));
+  SAVE_RETURN_IF_ERROR(CheckCount("frontier.look_around_turns", f.look_around_turns(), 16));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.look_around_turn_rad", f.look_around_turn_rad(), 0.0, 3.2));
+  SAVE_RETURN_IF_ERROR(CheckCount("frontier.max_reached", f.max_reached(), 100));
   SAVE_RETURN_IF_ERROR(CheckInRange("budget.max_sim_time_s", request.budget().max_sim_time_s(), 0.0, 1e9));
   SAVE_RETURN_IF_ERROR(CheckInRange("budget.max_path_length_m", request.budget().max_path_length_m(), 0.0, 1e9));
   SAVE_RETURN_IF_ERROR(CheckInRange("planning_time_limit_s", request.planning_time_limit_s(), 0.0, 600.0));

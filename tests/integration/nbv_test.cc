@@ -171,6 +171,9 @@ TEST_F(NbvTest, AveAndBadRequests) {
   r.set_target_instance_id(1);
   expect(r, grpc::StatusCode::INVALID_ARGUMENT, "target_instance_id");
   r = good;
+  r.mutable_frontier()->set_weight_heading(11.0);
+  expect(r, grpc::StatusCode::INVALID_ARGUMENT, "frontier.weight_heading");
+  r = good;
   r.mutable_robot_pose()->set_x(5000.0);   // beyond the key range (1638.4 m at 5 cm)
   expect(r, grpc::StatusCode::OUT_OF_RANGE, "robot_pose");
   r = good;

@@ -1,0 +1,156 @@
+// Frontier goal choice and blacklisting on a hand-made map: a seen 2 m x 2 m floor whose
+// border is the one frontier cluster.
+#include "server/explore/frontier_goals.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "server/nbv/next_best_view.h"
+
+namespace save::planner {
+namespace {
+
+constexpr uint16_t k0 = 32768;
+
+class FrontierGoalsTest : public testing::Test {
+ protected:
+  FrontierGoalsTest() : map_(0.05, SensorModel{}, NavGridConfig{}) {
+    for (int x = 0; x < 40; ++x) {
+      for (int y = 0; y < 40; ++y) map_.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);
+    }
+    map_.FinishRestore(0);
+  }
+  FrontierChoice Choose(const ExplorationState& state, const FrontierParams& params = {}) {
+    GoalReacher reacher(map_, RobotModel{}, robot_, false);
+    return ChooseFrontierGoal(map_, &reacher, robot_, state, params,
+                              std::chrono::steady_clock::now() + std::chrono::seconds(5), [] { return false; });
+  }
+
+  SemanticMap map_;
+  const Pose2D robot_{1.0, 1.0, 0.0};   // the patch's centre
+};
+
+TEST_F(FrontierGoalsTest, TheBorderIsReachedAndLookedAroundFrom) {
+  const FrontierChoice c = Choose({});
+  ASSERT_TRUE(c.found) << c.detail;
+  EXPECT_EQ(c.clusters, 1u);
+  EXPECT_EQ(c.cluster_cells, 4u * 40 - 4);   // the border of a 40 x 40 patch
+  EXPECT_NEAR(c.centroid.x(), 1.0, 1e-9);
+  EXPECT_NEAR(c.centroid.y(), 1.0, 1e-9);
+  // The goal is a border cell (0.025 or 1.975 on one axis), facing away from the robot.
+  const double edge = std::max(std::abs(c.goal.x - 1.0), std::abs(c.goal.y - 1.0));
+  EXPECT_NEAR(edge, 0.975, 1e-9);
+  EXPECT_NEAR(c.goal.yaw, std::atan2(c.goal.y - 1.0, c.goal.x - 1.0), 1e-9);
+  // The path ends at the goal, then turns four times 1.44 rad in place.
+  ASSERT_GE(c.path.size(), 2u + 4u);
+  const Pose2D& arrival = c.path[c.path.size() - 5];
+  EXPECT_NEAR(arrival.x, c.goal.x, 1e-9);
+  EXPECT_NEAR(arrival.y, c.goal.y, 1e-9);
+  for (int t = 1; t <= 4; ++t) {
+    const Pose2D& turn = c.path[c.path.size() - 5 + t];
+    EXPECT_EQ(turn.x, c.goal.x);
+    EXPECT_EQ(turn.y, c.goal.y);
+    EXPECT_NEAR(turn.yaw, c.goal.yaw + t * 1.44, 1e-9);
+  }
+  FrontierParams two_turns;
+  two_turns.look_around_turns = 2;
+  two_turns.look_around_turn_rad = 3.0;
+  const FrontierChoice c2 = Choose({}, two_turns);
+  ASSERT_TRUE(c2.found);
+  EXPECT_NEAR(c2.path.back().yaw, c2.goal.yaw + 6.0, 1e-9);
+}
+
+TEST_F(FrontierGoalsTest, AFailedFrontierIsWrittenOffAndAReachedOneAfterTwoArrivals) {
+  ExplorationState state;
+  FrontierChoice c = Choose(state);
+  ASSERT_TRUE(c.found);
+  // ReportOutcome's bookkeeping: a reached goal counts once against its frontier.
+  DecisionRecord d;
+  d.frontier = true;
+  d.frontier_x = c.centroid.x() + 0.3;   // the same frontier: within 0.5 m
+  d.frontier_y = c.centroid.y();
+  state.decisions[7] = d;
+  ASSERT_TRUE(RecordOutcome(&state, 7, true));
+  ASSERT_EQ(state.frontiers.size(), 1u);
+  EXPECT_EQ(state.frontiers[0].reached, 1);
+  EXPECT_FALSE(FrontierBlacklisted(state, 1.0, 1.0, {}));
+  EXPECT_TRUE(Choose(state).found);   // one arrival: still worth a goal
+  state.decisions[8] = d;
+  ASSERT_TRUE(RecordOutcome(&state, 8, true));
+  ASSERT_EQ(state.frontiers.size(), 1u);
+  EXPECT_EQ(state.frontiers[0].reached, 2);
+  c = Choose(state);
+  EXPECT_FALSE(c.found);   // reached twice and still there: written off
+  EXPECT_EQ(c.blacklisted, 1u);
+  EXPECT_NE(c.detail.find("1 blacklisted"), std::string::npos) << c.detail;
+  FrontierParams patient;
+  patient.max_reached = 3;
+  EXPECT_TRUE(Choose(state, patient).found);
+  // A failure writes it off at once, whatever max_reached says.
+  state.decisions[9] = d;
+  ASSERT_TRUE(RecordOutcome(&state, 9, false));
+  EXPECT_EQ(state.frontiers[0].failures, 1);
+  EXPECT_FALSE(Choose(state, patient).found);
+  EXPECT_FALSE(RecordOutcome(&state, 9, false));   // each decision once
+  // A frontier 0.6 m away is another one.
+  EXPECT_FALSE(FrontierBlacklisted(state, 1.9, 1.0, patient));
+}
+
+TEST_F(FrontierGoalsTest, ViewpointsNearerThanTheMinimumDistanceAreSkipped) {
+  FrontierParams far;
+  far.min_distance_m = 1.5;   // the ten cells nearest the centroid are all 0.975 m away
+  const FrontierChoice c = Choose({}, far);
+  EXPECT_FALSE(c.found);
+  EXPECT_NE(c.detail.find("1 without a reachable viewpoint"), std::string::npos) << c.detail;
+}
+
+/* The three DONE reasons of NextBestView, each on a map that calls for it. */
+TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
+  const SessionConfig config;
+  const Ontology ontology;
+  NbvRequest request;
+  request.robot = robot_;
+  request.strategy = FindViewStrategy("s-ave");
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  request.cancelled = [] { return false; };
+  ExplorationState state;
+  SessionCounters counters;
+
+  // The patch's border is a frontier: a goal, not DONE, for either strategy.
+  NbvDecision d = DecideNextBestView(map_, config, counters, ontology, &state, request);
+  EXPECT_FALSE(d.done) << d.done_detail;
+  EXPECT_TRUE(d.frontier_goal);
+  EXPECT_EQ(d.target_id, 0u);
+  request.frontier_only = true;
+  d = DecideNextBestView(map_, config, counters, ontology, &state, request);
+  EXPECT_TRUE(d.frontier_goal);
+
+  // No viewpoint far enough: frontiers remain, none reachable.
+  request.frontier.min_distance_m = 1.5;
+  d = DecideNextBestView(map_, config, counters, ontology, &state, request);
+  EXPECT_TRUE(d.done);
+  EXPECT_EQ(d.done_reason, DoneReason::kNoReachableFrontier);
+  EXPECT_NE(d.done_detail.find("1 frontier cluster(s)"), std::string::npos) << d.done_detail;
+
+  // Clusters of at least 200 cells only: the 156-cell border is none, nothing is left.
+  request.frontier = {};
+  request.frontier.min_cluster_cells = 200;
+  request.frontier_only = false;
+  d = DecideNextBestView(map_, config, counters, ontology, &state, request);
+  EXPECT_TRUE(d.done);
+  EXPECT_EQ(d.done_reason, DoneReason::kAllObjectsProcessed);
+
+  // The budget comes first: two reached views of a budget of two.
+  request.frontier = {};
+  request.budget.max_views = 2;
+  counters.views_reached = 2;
+  d = DecideNextBestView(map_, config, counters, ontology, &state, request);
+  EXPECT_TRUE(d.done);
+  EXPECT_EQ(d.done_reason, DoneReason::kBudgetExhausted);
+  counters.views_reached = 1;
+  EXPECT_FALSE(DecideNextBestView(map_, config, counters, ontology, &state, request).done);
+}
+
+}  // namespace
+}  // namespace save::planner
