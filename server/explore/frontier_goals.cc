@@ -33,9 +33,16 @@ bool FrontierBlacklisted(const ExplorationState& state, double x, double y, cons
 FrontierChoice ChooseFrontierGoal(const SemanticMap& map, GoalReacher* reacher, const Pose2D& robot,
                                   const ExplorationState& state, const FrontierParams& params,
                                   std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled) {
+  return ChooseFrontierGoal(map, ClusterFrontiers(map.frontiers().cells(), map.keys(), params.min_cluster_cells), reacher,
+                            robot, state, params, deadline, cancelled);
+}
+
+FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<FrontierCluster>& clusters,
+                                  GoalReacher* reacher, const Pose2D& robot, const ExplorationState& state,
+                                  const FrontierParams& params, std::chrono::steady_clock::time_point deadline,
+                                  const std::function<bool()>& cancelled) {
   FrontierChoice best;
   const KeyMath& keys = map.keys();
-  const std::vector<FrontierCluster> clusters = ClusterFrontiers(map.frontiers().cells(), keys, params.min_cluster_cells);
   best.clusters = clusters.size();
   double best_score = -1.0;
   size_t unreachable = 0;

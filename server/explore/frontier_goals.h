@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "server/core/exploration_state.h"
+#include "server/explore/frontiers.h"
 #include "server/map/semantic_map.h"
 #include "server/reach/reachability.h"
 
@@ -53,6 +54,13 @@ struct FrontierChoice {
 /* Whether `state` has written off the frontier at (x, y). */
 bool FrontierBlacklisted(const ExplorationState& state, double x, double y, const FrontierParams& params);
 
+/* The best frontier goal among `clusters` (of at least params.min_cluster_cells, from
+   ClusterFrontiers), with a path to it and the look-around turns. */
+FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<FrontierCluster>& clusters,
+                                  GoalReacher* reacher, const Pose2D& robot, const ExplorationState& state,
+                                  const FrontierParams& params, std::chrono::steady_clock::time_point deadline,
+                                  const std::function<bool()>& cancelled);
+/* The same on the map's own frontier set. */
 FrontierChoice ChooseFrontierGoal(const SemanticMap& map, GoalReacher* reacher, const Pose2D& robot,
                                   const ExplorationState& state, const FrontierParams& params,
                                   std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled);
