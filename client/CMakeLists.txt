@@ -7,3 +7,8 @@ save_warnings(save_client)
 add_executable(save main.cc)
 target_link_libraries(save PRIVATE save_client)
 save_warnings(save)
+
+# save_metrics: ORI and ONI, free of gRPC, for the CLI and the unit tests.
+add_library(save_metrics STATIC metrics.cc)
+target_include_directories(save_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+save_warnings(save_metrics)

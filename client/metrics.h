@@ -1,0 +1,46 @@
+// The episode metrics (docs/metrics.md): the object reconstruction index ORI and the
+// object detection index ONI, from the simulator's ground-truth voxels and the planner's
+// map. No gRPC and no OctoMap here: the map enters as a predicate on OctoMap keys.
+//
+//   std::vector<ObjectScore> scores;
+//   for (const v1::ObjectTruth& t : truth.objects())
+//     scores.push_back(ScoreObject(t.instance_id(), UnpackKeys(t.keys()), occupied, detected(t)));
+//   const double ori = Ori(scores), oni = Oni(scores);
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace save::client {
+
+struct VoxelKey {
+  uint16_t x = 0, y = 0, z = 0;
+  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+/* ObjectTruth.keys: packed little-endian uint16 triples. False (and `error`) when the
+   length is not a multiple of 6 bytes. */
+bool UnpackKeys(const std::string& packed, std::vector<VoxelKey>* keys, std::string* error);
+
+/* One object of the world at the end of (or during) an episode. */
+struct ObjectScore {
+  uint32_t instance_id = 0;
+  uint64_t truth_voxels = 0;       // V_n: its ground-truth surface voxels
+  uint64_t perceived_voxels = 0;   // pv(n): those the planner's map holds as occupied
+  bool detected = false;           // the planner's map knows the instance id
+
+  /* pv(n) / V_n; 0 for an object without ground-truth voxels. */
+  double Reconstruction() const;
+};
+
+/* Counts the keys of `truth` for which `occupied` holds. */
+uint64_t CountPerceived(const std::vector<VoxelKey>& truth, const std::function<bool(const VoxelKey&)>& occupied);
+
+/* ORI = (1/N) * sum over the N objects of pv(n) / V_n; 0 for no objects. */
+double Ori(const std::vector<ObjectScore>& objects);
+/* ONI = objects detected / objects in the world; 0 for no objects. */
+double Oni(const std::vector<ObjectScore>& objects);
+
+}  // namespace save::client

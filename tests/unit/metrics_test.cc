@@ -1,0 +1,53 @@
+// ORI and ONI on hand-built voxel sets.
+#include "client/metrics.h"
+
+#include <gtest/gtest.h>
+
+namespace save::client {
+namespace {
+
+TEST(MetricsTest, KeysUnpackAsLittleEndianTriples) {
+  const std::string packed("\x00\x80\x01\x80\x02\x80" "\xff\xff\x00\x00\x34\x12", 12);
+  std::vector<VoxelKey> keys;
+  std::string error;
+  ASSERT_TRUE(UnpackKeys(packed, &keys, &error)) << error;
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0], (VoxelKey{32768, 32769, 32770}));
+  EXPECT_EQ(keys[1], (VoxelKey{65535, 0, 0x1234}));
+  EXPECT_FALSE(UnpackKeys(packed.substr(0, 11), &keys, &error));
+  EXPECT_NE(error.find("11 bytes"), std::string::npos) << error;
+}
+
+TEST(MetricsTest, PerceivedVoxelsAreTheTruthKeysTheMapHoldsOccupied) {
+  // The surface of the cube [0, 0.1]^3 at 5 cm: the 3 x 3 x 3 block of keys 32768..32770
+  // without its centre, 26 voxels. The map holds the layer z = 32768 (9) and the centre
+  // (not a truth voxel): 9 perceived.
+  std::vector<VoxelKey> cube;
+  for (uint16_t x = 32768; x <= 32770; ++x)
+    for (uint16_t y = 32768; y <= 32770; ++y)
+      for (uint16_t z = 32768; z <= 32770; ++z)
+        if (!(x == 32769 && y == 32769 && z == 32769)) cube.push_back({x, y, z});
+  ASSERT_EQ(cube.size(), 26u);
+  const auto occupied = [](const VoxelKey& k) { return k.z == 32768 || k == VoxelKey{32769, 32769, 32769}; };
+  EXPECT_EQ(CountPerceived(cube, occupied), 9u);
+  const ObjectScore score{1, 26, 9, true};
+  EXPECT_DOUBLE_EQ(score.Reconstruction(), 9.0 / 26.0);
+}
+
+TEST(MetricsTest, OriIsTheMeanOfPerObjectFractionsAndOniTheDetectedShare) {
+  // Half of one object, all of a second, nothing of a third (never detected):
+  // ORI = (0.5 + 1 + 0) / 3 = 0.5, ONI = 2 / 3.
+  const std::vector<ObjectScore> objects = {{1, 26, 13, true}, {2, 10, 10, true}, {3, 4, 0, false}};
+  EXPECT_DOUBLE_EQ(Ori(objects), 0.5);
+  EXPECT_DOUBLE_EQ(Oni(objects), 2.0 / 3.0);
+  // Each object weighs the same whatever its size: a large object half seen and a
+  // small one fully seen give 0.75, not the voxel share 510 / 1010.
+  EXPECT_DOUBLE_EQ(Ori({{1, 1000, 500, true}, {2, 10, 10, true}}), 0.75);
+  // An object without truth voxels counts 0; no objects at all give 0.
+  EXPECT_DOUBLE_EQ(Ori({{1, 0, 0, true}, {2, 4, 4, true}}), 0.5);
+  EXPECT_DOUBLE_EQ(Ori({}), 0.0);
+  EXPECT_DOUBLE_EQ(Oni({}), 0.0);
+}
+
+}  // namespace
+}  // namespace save::client
