@@ -39,8 +39,20 @@ struct FrontierRecord {
 struct ExplorationState {
   std::vector<FrontierRecord> frontiers;
   std::map<uint32_t, ObjectProgress> objects;
-  std::map<uint64_t, DecisionRecord> decisions;
+  std::map<uint64_t, DecisionRecord> decisions;   // open ones: not reported yet
   uint64_t next_decision_id = 1;
+
+  // A client that never reports would grow `decisions` without bound: beyond this many
+  // open decisions the oldest is forgotten (ReportOutcome on it answers NOT_FOUND).
+  static constexpr size_t kMaxOpenDecisions = 1024;
+
+  /* Files a new decision under the next id and returns the id. */
+  uint64_t AddDecision(const DecisionRecord& record) {
+    const uint64_t id = next_decision_id++;
+    decisions[id] = record;
+    while (decisions.size() > kMaxOpenDecisions) decisions.erase(decisions.begin());
+    return id;
+  }
 };
 
 }  // namespace save::planner

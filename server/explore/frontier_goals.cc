@@ -6,14 +6,18 @@
 namespace save::planner {
 namespace {
 
+/* Distance to the nearest blocked cell, searched within 1 m and at most 20 cells, floored
+   at one cell. Keys beyond the key range count as free. */
 double Clearance(const NavGrid& grid, const KeyMath& keys, double x, double y) {
   uint16_t kx = 0, ky = 0;
   if (!keys.ToKey(x, &kx) || !keys.ToKey(y, &ky)) return 0.0;
-  const int r = static_cast<int>(std::ceil(1.0 / keys.resolution()));
-  double best = 1.0;
+  const int r = std::min(20, static_cast<int>(std::ceil(1.0 / keys.resolution())));
+  double best = r * keys.resolution();
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
-      if (grid.Blocked(static_cast<uint16_t>(kx + dx), static_cast<uint16_t>(ky + dy))) {
+      const int cx = kx + dx, cy = ky + dy;
+      if (cx < 0 || cy < 0 || cx > 0xFFFF || cy > 0xFFFF) continue;
+      if (grid.Blocked(static_cast<uint16_t>(cx), static_cast<uint16_t>(cy))) {
         best = std::min(best, std::hypot(dx, dy) * keys.resolution());
       }
     }
@@ -41,14 +45,24 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
                                   GoalReacher* reacher, const Pose2D& robot, const ExplorationState& state,
                                   const FrontierParams& params, std::chrono::steady_clock::time_point deadline,
                                   const std::function<bool()>& cancelled) {
-  FrontierChoice best;
+  FrontierChoice out;
   const KeyMath& keys = map.keys();
-  best.clusters = clusters.size();
-  double best_score = -1.0;
+  out.clusters = clusters.size();
+  const auto out_of_time = [&] {
+    out.timed_out = std::chrono::steady_clock::now() >= deadline || (cancelled && cancelled());
+    return out.timed_out;
+  };
+  struct Viewpoint {
+    double score;
+    Pose2D goal;
+    const FrontierCluster* cluster;
+  };
+  std::vector<Viewpoint> viewpoints;
   size_t unreachable = 0;
   for (const FrontierCluster& cluster : clusters) {
+    if (out_of_time()) return out;
     if (FrontierBlacklisted(state, cluster.centroid.x(), cluster.centroid.y(), params)) {
-      ++best.blacklisted;
+      ++out.blacklisted;
       continue;
     }
     // The cells nearest the centroid, in turn, until one passes the checks.
@@ -57,9 +71,11 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
       const Eigen::Vector2d p(keys.ToCoord(static_cast<uint16_t>(c >> 16)), keys.ToCoord(static_cast<uint16_t>(c & 0xFFFF)));
       cells.emplace_back((p - cluster.centroid).norm(), p);
     }
-    std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const size_t tries = std::min<size_t>(10, cells.size());
+    std::partial_sort(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(tries), cells.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
     bool found = false;
-    for (size_t i = 0; i < std::min<size_t>(10, cells.size()) && !found; ++i) {
+    for (size_t i = 0; i < tries && !found; ++i) {
       const Eigen::Vector2d& p = cells[i].second;
       const double d = std::hypot(p.x() - robot.x, p.y() - robot.y);
       if (d < params.min_distance_m) continue;
@@ -72,32 +88,34 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
       const double score = std::pow(d, params.weight_distance) *
                            std::pow(1.0 / std::max(std::cos(h), 0.1), params.weight_heading) *
                            std::pow(Clearance(map.nav_grid(), keys, p.x(), p.y()), params.weight_clearance);
-      if (score > best_score) {
-        best_score = score;
-        best.goal = goal;
-        best.centroid = cluster.centroid;
-        best.cluster_cells = cluster.size();
-        best.found = true;
-      }
+      viewpoints.push_back({score, goal, &cluster});
     }
     if (!found) ++unreachable;
   }
-  if (!best.found) {
-    best.detail = std::to_string(clusters.size()) + " frontier cluster(s): " + std::to_string(best.blacklisted) +
-                  " blacklisted, " + std::to_string(unreachable) + " without a reachable viewpoint";
-    return best;
+  // Highest score first; the first one with a path wins.
+  std::stable_sort(viewpoints.begin(), viewpoints.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.score > b.score; });
+  size_t no_path = 0;
+  for (const Viewpoint& v : viewpoints) {
+    if (out_of_time()) return out;
+    const PlannedPath path = reacher->Plan(v.goal, deadline, cancelled);
+    if (!path.found) {
+      ++no_path;
+      continue;
+    }
+    out.found = true;
+    out.goal = v.goal;
+    out.centroid = v.cluster->centroid;
+    out.cluster_cells = v.cluster->size();
+    out.path = path.waypoints;
+    for (int t = 1; t <= params.look_around_turns; ++t) {
+      out.path.push_back({v.goal.x, v.goal.y, v.goal.yaw + t * params.look_around_turn_rad});
+    }
+    return out;
   }
-  const PlannedPath path = reacher->Plan(best.goal, deadline, cancelled);
-  if (!path.found) {
-    best.found = false;
-    best.detail = "no path to the best frontier viewpoint: " + path.detail;
-    return best;
-  }
-  best.path = path.waypoints;
-  for (int t = 1; t <= params.look_around_turns; ++t) {
-    best.path.push_back({best.goal.x, best.goal.y, best.goal.yaw + t * params.look_around_turn_rad});
-  }
-  return best;
+  out.detail = std::to_string(clusters.size()) + " frontier cluster(s): " + std::to_string(out.blacklisted) +
+               " blacklisted, " + std::to_string(unreachable) + " without a reachable viewpoint, " +
+               std::to_string(no_path) + " without a path";
+  return out;
 }
 
 }  // namespace save::planner

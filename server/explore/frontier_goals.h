@@ -48,7 +48,8 @@ struct FrontierChoice {
   size_t cluster_cells = 0;
   size_t clusters = 0;             // clusters considered
   size_t blacklisted = 0;
-  std::string detail;
+  bool timed_out = false;          // the deadline or the caller's cancellation came first
+  std::string detail;              // why none was found
 };
 
 /* Whether `state` has written off the frontier at (x, y). */

@@ -48,7 +48,7 @@ std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
   for (const uint32_t packed : dirty_) {
     const uint16_t kx = static_cast<uint16_t>(packed >> 16), ky = static_cast<uint16_t>(packed & 0xFFFF);
     bool any_occupied = false;
-    for (uint16_t kz = band_lo_; kz <= band_hi_ && !any_occupied; ++kz) any_occupied = state({kx, ky, kz}) == 2;
+    for (int kz = band_lo_; kz <= band_hi_ && !any_occupied; ++kz) any_occupied = state({kx, ky, uint16_t(kz)}) == 2;
     CellState next = CellState::kUnknown;
     if (any_occupied) {
       next = CellState::kOccupied;

@@ -159,11 +159,17 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       tried_requested = true;
     }
     if (target == nullptr) {
-      // No object to look at (or the FE baseline): explore the nearest worthwhile frontier.
+      // No object to look at (or the FE baseline): explore the best-scoring reachable frontier.
       const auto t_frontier = std::chrono::steady_clock::now();
       const FrontierChoice f = ChooseFrontierGoal(map, &reacher, request.robot, *state, request.frontier, request.deadline,
                                                   request.cancelled);
       decision.reachability_ms += MsSince(t_frontier);
+      if (f.timed_out) {
+        decision.timed_out = true;
+        decision.done_detail = "the planning time ran out while choosing a frontier goal";
+        decision.total_ms = MsSince(start);
+        return decision;
+      }
       if (!f.found) {
         if (f.clusters == 0) {
           return finish(DoneReason::kAllObjectsProcessed,
@@ -178,13 +184,12 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       decision.goal.pitch_rad = camera.pitch_rad;
       decision.goal.X_WC = CameraPoseW(f.goal, camera.height_m, camera.pitch_rad);
       decision.path = f.path;
-      decision.decision_id = state->next_decision_id++;
       DecisionRecord record;
       record.goal = f.goal;
       record.frontier = true;
       record.frontier_x = f.centroid.x();
       record.frontier_y = f.centroid.y();
-      state->decisions[decision.decision_id] = record;
+      decision.decision_id = state->AddDecision(record);
       decision.total_ms = MsSince(start);
       return decision;
     }
@@ -281,9 +286,8 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     decision.target_class = target->class_name;
     decision.circle = circle;
     decision.candidates = scored;
-    decision.decision_id = state->next_decision_id++;
-    state->decisions[decision.decision_id] = {target->instance_id, {answer->view.x, answer->view.y, answer->view.yaw},
-                                              p.views_per_object};
+    decision.decision_id =
+        state->AddDecision({target->instance_id, {answer->view.x, answer->view.y, answer->view.yaw}, p.views_per_object});
     decision.total_ms = MsSince(start);
     return decision;
   }

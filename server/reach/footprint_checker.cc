@@ -43,19 +43,21 @@ bool FootprintChecker::Collides(const SemanticMap& map, const Pose2D& pose, bool
     return true;
   }
   fcl::CollisionRequestd request;
-  for (uint16_t kz = z0; kz <= z1; ++kz) {
-    for (uint16_t ky = y0; ky <= y1; ++ky) {
-      for (uint16_t kx = x0; kx <= x1; ++kx) {
-        const VoxelState state = map.State({kx, ky, kz});
+  // int counters: a uint16 one would wrap at the key range's last key and never stop.
+  for (int kz = z0; kz <= z1; ++kz) {
+    for (int ky = y0; ky <= y1; ++ky) {
+      for (int kx = x0; kx <= x1; ++kx) {
+        const VoxelState state = map.State({uint16_t(kx), uint16_t(ky), uint16_t(kz)});
         if (state == VoxelState::kFree || (state == VoxelState::kUnknown && !unknown_is_obstacle)) continue;
         fcl::Transform3d X_voxel = fcl::Transform3d::Identity();
-        X_voxel.translation() = Eigen::Vector3d(keys.ToCoord(kx), keys.ToCoord(ky), keys.ToCoord(kz));
+        X_voxel.translation() = Eigen::Vector3d(keys.ToCoord(uint16_t(kx)), keys.ToCoord(uint16_t(ky)), keys.ToCoord(uint16_t(kz)));
         const fcl::CollisionObjectd box(voxel, X_voxel);
         fcl::CollisionResultd result;
         if (fcl::collide(&robot, &box, request, result) > 0) {
           *what = std::string(state == VoxelState::kOccupied ? "an occupied" : "an unknown") + " voxel at (" +
-                  std::to_string(keys.ToCoord(kx)).substr(0, 5) + ", " + std::to_string(keys.ToCoord(ky)).substr(0, 5) +
-                  ", " + std::to_string(keys.ToCoord(kz)).substr(0, 5) + ")";
+                  std::to_string(keys.ToCoord(uint16_t(kx))).substr(0, 5) + ", " +
+                  std::to_string(keys.ToCoord(uint16_t(ky))).substr(0, 5) + ", " +
+                  std::to_string(keys.ToCoord(uint16_t(kz))).substr(0, 5) + ")";
           return true;
         }
       }

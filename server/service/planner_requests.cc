@@ -126,7 +126,7 @@ grpc::Status CheckNextBestView(const v1::NextBestViewRequest& request) {
   SAVE_RETURN_IF_ERROR(CheckInRange("frontier.weight_heading", f.weight_heading(), 0.0, 10.0));
   SAVE_RETURN_IF_ERROR(CheckInRange("frontier.weight_clearance", f.weight_clearance(), 0.0, 10.0));
   SAVE_RETURN_IF_ERROR(CheckCount("frontier.look_around_turns", f.look_around_turns(), 16));
-  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.look_around_turn_rad", f.look_around_turn_rad(), 0.0, 3.2));
+  SAVE_RETURN_IF_ERROR(CheckInRange("frontier.look_around_turn_rad", f.look_around_turn_rad(), 0.0, 3.14159));
   SAVE_RETURN_IF_ERROR(CheckCount("frontier.max_reached", f.max_reached(), 100));
   SAVE_RETURN_IF_ERROR(CheckInRange("budget.max_sim_time_s", request.budget().max_sim_time_s(), 0.0, 1e9));
   SAVE_RETURN_IF_ERROR(CheckInRange("budget.max_path_length_m", request.budget().max_path_length_m(), 0.0, 1e9));

@@ -137,7 +137,10 @@ grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1
   }
   const NbvDecision decision = DecideNextBestView(session->map(), session->config(), session->counters(), *ontology_,
                                                   &session->exploration(), nbv);
-  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+  if (context->IsCancelled()) {
+    if (decision.decision_id != 0) session->exploration().decisions.erase(decision.decision_id);   // never delivered
+    return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+  }
   if (decision.timed_out) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                         decision.done_detail + "; raise planning_time_limit_s or the call's deadline, or lower gain_rays_*");

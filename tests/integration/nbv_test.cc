@@ -215,14 +215,13 @@ TEST_F(NbvTest, FrontierStrategyExploresAndEndsWithAReason) {
   Setup("unit_room");
   v1::NextBestViewResponse last;
   int frontier_goals = 0;
-  const int steps = RunEpisode(*this, "frontier", 12, &last, &frontier_goals);
+  const int steps = RunEpisode(*this, "frontier", 40, &last, &frontier_goals);
   EXPECT_GE(steps, 1);
   EXPECT_EQ(frontier_goals, steps);   // the FE baseline never plans object views
-  if (last.done()) {
-    EXPECT_TRUE(last.done_reason() == v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER ||
-                last.done_reason() == v1::DONE_REASON_NO_REACHABLE_FRONTIER)
-        << last.done_detail();
-  }
+  ASSERT_TRUE(last.done()) << "no DONE after 40 frontier goals in a 4 m room";
+  EXPECT_TRUE(last.done_reason() == v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER ||
+              last.done_reason() == v1::DONE_REASON_NO_REACHABLE_FRONTIER)
+      << last.done_detail();
   v1::GetSessionStatsRequest stats_request;
   stats_request.set_session_id("robot");
   v1::SessionStats stats;

@@ -102,7 +102,52 @@ TEST_F(FrontierGoalsTest, ViewpointsNearerThanTheMinimumDistanceAreSkipped) {
   far.min_distance_m = 1.5;   // the ten cells nearest the centroid are all 0.975 m away
   const FrontierChoice c = Choose({}, far);
   EXPECT_FALSE(c.found);
-  EXPECT_NE(c.detail.find("1 without a reachable viewpoint"), std::string::npos) << c.detail;
+  EXPECT_NE(c.detail.find("1 without a reachable viewpoint, 0 without a path"), std::string::npos) << c.detail;
+}
+
+TEST_F(FrontierGoalsTest, ARunOutDeadlineEndsTheChoiceAsTimedOut) {
+  GoalReacher reacher(map_, RobotModel{}, robot_, false);
+  const FrontierChoice c =
+      ChooseFrontierGoal(map_, &reacher, robot_, {}, {}, std::chrono::steady_clock::now(), [] { return false; });
+  EXPECT_FALSE(c.found);
+  EXPECT_TRUE(c.timed_out);
+  GoalReacher again(map_, RobotModel{}, robot_, false);
+  const FrontierChoice cancelled = ChooseFrontierGoal(
+      map_, &again, robot_, {}, {}, std::chrono::steady_clock::now() + std::chrono::seconds(5), [] { return true; });
+  EXPECT_TRUE(cancelled.timed_out);
+}
+
+/* A corridor 4 m long and 1.5 m wide, walled along its sides: its two open ends are the
+   frontiers. The robot stands 1 m from the west end, facing east. */
+TEST(FrontierScoreTest, TheOriginalScoreFavoursTheFrontierBehindUnlessHeadingIsOff) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  for (int x = 0; x < 80; ++x) {
+    for (int y = 0; y < 30; ++y) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);
+    for (const int y : {-1, 30}) {
+      for (uint16_t z = k0 + 2; z < k0 + 6; ++z) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), z}, 2.0f);
+    }
+  }
+  map.FinishRestore(0);
+  const Pose2D robot{1.0, 0.75, 0.0};
+  const auto choose = [&](const FrontierParams& params) {
+    GoalReacher reacher(map, RobotModel{}, robot, false);
+    return ChooseFrontierGoal(map, &reacher, robot, {}, params, std::chrono::steady_clock::now() + std::chrono::seconds(5),
+                              [] { return false; });
+  };
+  // West end: d = 0.975, h = pi, 1/cos floored at 1/0.1: score 9.75 c. East end: d = 2.975,
+  // h = 0: score 2.975 c. The clearance c is the same at both ends. The original explorer
+  // ranks the highest first, so the robot turns round.
+  FrontierChoice c = choose({});
+  ASSERT_TRUE(c.found) << c.detail;
+  EXPECT_EQ(c.clusters, 2u);
+  EXPECT_NEAR(c.goal.x, 0.025, 1e-9);
+  // Heading switched off (weight 1e-6): distance decides, 2.975 > 0.975.
+  FrontierParams no_heading;
+  no_heading.weight_heading = 1e-6;
+  c = choose(no_heading);
+  ASSERT_TRUE(c.found) << c.detail;
+  EXPECT_NEAR(c.goal.x, 3.975, 1e-9);
+  EXPECT_NEAR(c.goal.yaw, std::atan2(c.goal.y - 0.75, 3.975 - 1.0), 1e-9);
 }
 
 /* The three DONE reasons of NextBestView, each on a map that calls for it. */
