@@ -15,6 +15,7 @@ struct Command {
 
 constexpr Command kCommands[] = {
     {"health", "ask the planner and the simulator whether they are alive and ready", save::client::RunHealth},
+    {"explore", "run one exploration episode and write its timeline, summary and map", save::client::RunExplore},
 };
 
 void PrintUsage(std::ostream& out) {

@@ -12,6 +12,7 @@
 
 #include "client/channel.h"
 #include "client/server_process.h"
+#include "run_cli.h"
 #include "save/v1/planner.grpc.pb.h"
 #include "save/v1/simulator.grpc.pb.h"
 
@@ -275,17 +276,7 @@ TEST_F(ServersTest, EveryRequestIsLoggedWithMethodStatusAndDuration) {
   EXPECT_NE(log.find("ms \"field 'session_id': no session 'never-existed'\""), std::string::npos) << log;
 }
 
-int RunSave(const std::vector<std::string>& args, std::string* output) {
-  std::string command = SAVE_CLI_BIN;
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[512];
-  output->clear();
-  while (std::fgets(buffer, sizeof(buffer), pipe)) *output += buffer;
-  const int status = ::pclose(pipe);
-  return WEXITSTATUS(status);
-}
+using testing::RunSave;
 
 TEST_F(ServersTest, SaveHealthReportsBothServers) {
   std::string out;

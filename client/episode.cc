@@ -1,0 +1,284 @@
+#include "client/episode.h"
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "client/metrics.h"
+#include "client/relay.h"
+
+namespace save::client {
+namespace {
+
+std::unique_ptr<grpc::ClientContext> Context(int seconds = 120) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+  return context;
+}
+
+class Episode {
+ public:
+  Episode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options, EpisodeResult* result,
+          std::string* error)
+      : planner_(planner), sim_(sim), options_(options), result_(*result), error_(*error) {}
+
+  bool Run(const std::function<void(const TimelineRow&)>& progress) {
+    result_ = {};
+    result_.world = options_.world;
+    result_.strategy = options_.strategy;
+    if (!Start()) return false;
+    // Look around first: the camera sees the floor only from 1.4 m on, what stands around
+    // the robot is seen in the turn.
+    v1::ExecutePathRequest spin;
+    for (const double turn : {1.57, 3.14, -1.57, 0.0}) {
+      v1::Pose2D* p = spin.add_path();
+      *p = pose_;
+      p->set_yaw(pose_.yaw() + turn);
+    }
+    v1::MotionResult motion;
+    if (!Execute(spin, &motion) || !Capture() || !Measure(progress)) return false;
+    for (int step = 0; step < options_.max_steps; ++step) {
+      v1::NextBestViewRequest request;
+      request.set_session_id(options_.session_id);
+      *request.mutable_robot_pose() = pose_;
+      request.set_strategy(options_.strategy);
+      request.mutable_budget()->set_max_sim_time_s(options_.budget_sim_s);
+      v1::NextBestViewResponse decision;
+      if (!Check(planner_.NextBestView(Context().get(), request, &decision), "NextBestView")) return false;
+      if (decision.done()) {
+        result_.end_reason = v1::DoneReason_Name(decision.done_reason());
+        result_.end_detail = decision.done_detail();
+        return Finish();
+      }
+      v1::ExecutePathRequest path;
+      for (const v1::Pose2D& p : decision.path()) *path.add_path() = p;
+      if (!Execute(path, &motion)) return false;
+      v1::ReportOutcomeRequest report;
+      report.set_session_id(options_.session_id);
+      report.set_decision_id(decision.decision_id());
+      report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
+      report.set_travelled_m(motion.travelled_m());
+      report.set_sim_time_s(motion.sim_time_s());
+      v1::ReportOutcomeResponse ack;
+      if (!Check(planner_.ReportOutcome(Context().get(), report, &ack), "ReportOutcome")) return false;
+      if (!Capture() || !Measure(progress)) return false;
+    }
+    result_.end_reason = "MAX_STEPS";
+    result_.end_detail = std::to_string(options_.max_steps) + " decisions without DONE";
+    return Finish();
+  }
+
+ private:
+  bool Check(const grpc::Status& s, const std::string& what) {
+    if (s.ok()) return true;
+    error_ = what + ": " + s.error_message() + " (code " + std::to_string(s.error_code()) + ")";
+    return false;
+  }
+
+  bool Start() {
+    v1::LoadWorldRequest load;
+    load.set_world(options_.world);
+    load.set_seed(options_.seed);
+    v1::LoadWorldResponse loaded;
+    if (!Check(sim_.LoadWorld(Context().get(), load, &loaded), "LoadWorld")) return false;
+    v1::DeleteSessionRequest del;
+    del.set_session_id(options_.session_id);
+    v1::DeleteSessionResponse deleted;
+    planner_.DeleteSession(Context().get(), del, &deleted).ok();   // NOT_FOUND is fine
+    v1::CreateSessionRequest create;
+    create.set_session_id(options_.session_id);
+    create.set_resolution_m(options_.resolution_m);
+    v1::CreateSessionResponse created;
+    if (!Check(planner_.CreateSession(Context().get(), create, &created), "CreateSession")) return false;
+    v1::GetGroundTruthRequest truth_request;
+    truth_request.set_resolution_m(options_.resolution_m);
+    truth_request.set_include_keys(true);
+    v1::GetGroundTruthResponse truth;
+    if (!Check(sim_.GetGroundTruth(Context().get(), truth_request, &truth), "GetGroundTruth")) return false;
+    for (const v1::ObjectTruth& t : truth.objects()) {
+      std::vector<VoxelKey> keys;
+      if (!UnpackKeys(t.keys(), &keys, &error_)) return false;
+      truth_.emplace_back(t.instance_id(), std::move(keys));
+    }
+    result_.objects_total = static_cast<uint32_t>(truth_.size());
+    start_ = std::chrono::steady_clock::now();
+    return Capture();
+  }
+
+  bool Capture() {
+    std::vector<v1::CaptureResponse> capture;
+    if (!Check(TakeCapture(sim_, &capture), "Capture")) return false;
+    v1::IntegrateScanResponse r;
+    if (!Check(IntegrateCapture(planner_, options_.session_id, capture, &r), "IntegrateScan")) return false;
+    pose_ = capture.front().robot_pose();
+    return true;
+  }
+
+  /* Drives the path, integrating the captures streamed on the way. */
+  bool Execute(const v1::ExecutePathRequest& request, v1::MotionResult* result) {
+    auto context = Context(600);
+    auto reader = sim_.ExecutePath(context.get(), request);
+    v1::ExecutePathProgress progress;
+    std::vector<v1::CaptureResponse> capture;
+    bool integrated = true;
+    while (reader->Read(&progress)) {
+      if (progress.has_capture()) {
+        capture.push_back(progress.capture());
+        if (capture.size() == progress.capture().chunk().num_chunks()) {
+          v1::IntegrateScanResponse r;
+          integrated = integrated && Check(IntegrateCapture(planner_, options_.session_id, capture, &r), "IntegrateScan");
+          capture.clear();
+        }
+      }
+      if (progress.has_result()) *result = progress.result();
+    }
+    if (!Check(reader->Finish(), "ExecutePath") || !integrated) return false;
+    pose_ = result->final_pose();
+    return true;
+  }
+
+  std::string Export(v1::MapFormat format) {
+    v1::ExportMapRequest request;
+    request.set_session_id(options_.session_id);
+    request.set_format(format);
+    auto context = Context();
+    auto reader = planner_.ExportMap(context.get(), request);
+    v1::ExportMapChunk chunk;
+    std::string bytes;
+    while (reader->Read(&chunk)) bytes += chunk.data();
+    return Check(reader->Finish(), "ExportMap") ? bytes : std::string();
+  }
+
+  /* One timeline row: ORI from the exported map, ONI from the planner's objects. */
+  bool Measure(const std::function<void(const TimelineRow&)>& progress) {
+    const std::string bt = Export(v1::MAP_FORMAT_BT);
+    if (!error_.empty()) return false;
+    // The .bt header by hand (octomap's readBinary prints a line per call), then the data.
+    octomap::OcTree tree(options_.resolution_m);
+    std::istringstream in(bt);
+    std::string line;
+    long long size = -1;
+    while (std::getline(in, line) && line != "data") {
+      if (line.rfind("size ", 0) == 0) size = std::atoll(line.c_str() + 5);
+    }
+    if (line != "data" || size < 0 || (size > 0 && !tree.readBinaryData(in))) {
+      error_ = "ExportMap: the planner's .bt map does not parse";
+      return false;
+    }
+    v1::ListObjectsRequest list;
+    list.set_session_id(options_.session_id);
+    v1::ListObjectsResponse objects;
+    if (!Check(planner_.ListObjects(Context().get(), list, &objects), "ListObjects")) return false;
+    std::set<uint32_t> known;
+    for (const auto& o : objects.objects()) known.insert(o.instance_id());
+    const auto occupied = [&](const VoxelKey& k) {
+      const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k.x, k.y, k.z));
+      return n != nullptr && tree.isNodeOccupied(n);
+    };
+    std::vector<ObjectScore> scores;
+    for (const auto& [id, keys] : truth_) {
+      scores.push_back({id, keys.size(), CountPerceived(keys, occupied), known.count(id) > 0});
+    }
+    v1::GetSessionStatsRequest stats_request;
+    stats_request.set_session_id(options_.session_id);
+    v1::SessionStats stats;
+    if (!Check(planner_.GetSessionStats(Context().get(), stats_request, &stats), "GetSessionStats")) return false;
+    TimelineRow row;
+    row.sim_time_s = stats.last_sim_time_s();
+    row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    row.ori = Ori(scores);
+    row.oni = Oni(scores);
+    for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
+    row.views_reached = stats.views_reached();
+    row.path_length_m = stats.path_length_m();
+    result_.views_failed = stats.views_failed();
+    result_.timeline.push_back(row);
+    if (progress) progress(row);
+    return true;
+  }
+
+  bool Finish() {
+    result_.map_ot = Export(v1::MAP_FORMAT_OT);
+    return error_.empty();
+  }
+
+  v1::Planner::Stub& planner_;
+  v1::Simulator::Stub& sim_;
+  const EpisodeOptions& options_;
+  EpisodeResult& result_;
+  std::string& error_;
+  v1::Pose2D pose_;
+  std::vector<std::pair<uint32_t, std::vector<VoxelKey>>> truth_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
+                const std::function<void(const TimelineRow&)>& progress, EpisodeResult* result, std::string* error) {
+  error->clear();
+  return Episode(planner, sim, options, result, error).Run(progress);
+}
+
+bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    *error = "cannot create " + dir + ": " + ec.message();
+    return false;
+  }
+  const std::filesystem::path base(dir);
+  std::ofstream timeline(base / "timeline.csv");
+  timeline << "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m\n" << std::setprecision(6);
+  for (const TimelineRow& r : result.timeline) {
+    timeline << r.sim_time_s << ',' << r.wall_time_s << ',' << r.ori << ',' << r.oni << ',' << r.objects_detected << ','
+             << r.views_reached << ',' << r.path_length_m << '\n';
+  }
+  const TimelineRow last = result.timeline.empty() ? TimelineRow{} : result.timeline.back();
+  std::ofstream summary(base / "summary.json");
+  summary << std::setprecision(6) << "{\n"
+          << "  \"world\": " << JsonString(result.world) << ",\n"
+          << "  \"strategy\": " << JsonString(result.strategy) << ",\n"
+          << "  \"objects_total\": " << result.objects_total << ",\n"
+          << "  \"objects_detected\": " << last.objects_detected << ",\n"
+          << "  \"ori\": " << last.ori << ",\n"
+          << "  \"oni\": " << last.oni << ",\n"
+          << "  \"ori_achievable\": null,\n"
+          << "  \"sim_time_s\": " << last.sim_time_s << ",\n"
+          << "  \"wall_time_s\": " << last.wall_time_s << ",\n"
+          << "  \"views_reached\": " << last.views_reached << ",\n"
+          << "  \"views_failed\": " << result.views_failed << ",\n"
+          << "  \"path_length_m\": " << last.path_length_m << ",\n"
+          << "  \"end_reason\": " << JsonString(result.end_reason) << ",\n"
+          << "  \"end_detail\": " << JsonString(result.end_detail) << "\n"
+          << "}\n";
+  std::ofstream map(base / "map.ot", std::ios::binary);
+  map.write(result.map_ot.data(), static_cast<std::streamsize>(result.map_ot.size()));
+  if (!timeline || !summary || !map) {
+    *error = "cannot write the episode files in " + dir;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace save::client

@@ -1,0 +1,63 @@
+// One exploration episode against a planner and a simulator: load the world, look around,
+// then capture -> IntegrateScan -> NextBestView -> ExecutePath (integrating the captures
+// streamed on the way) -> ReportOutcome until the planner answers DONE, the sim-time
+// budget runs out or `max_steps` decisions were made. After every step the metrics are
+// measured against the simulator's ground truth (client/metrics).
+//
+//   EpisodeOptions options{.world = "unit_room", .strategy = "s-ave"};
+//   EpisodeResult result;
+//   if (!RunEpisode(*planner_stub, *sim_stub, options, nullptr, &result, &error)) ...
+//   WriteEpisodeFiles(result, "out/", &error);
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "save/v1/planner.grpc.pb.h"
+#include "save/v1/simulator.grpc.pb.h"
+
+namespace save::client {
+
+struct EpisodeOptions {
+  std::string world;
+  std::string strategy = "s-ave";
+  std::string session_id = "explore";
+  double resolution_m = 0.05;
+  double budget_sim_s = 0.0;   // 0 = no limit
+  uint64_t seed = 0;           // the simulator's depth-noise seed; 0 = its default
+  int max_steps = 200;         // decisions at most (a guard against a planner that never ends)
+};
+
+/* The state after one step: a row of timeline.csv. */
+struct TimelineRow {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double ori = 0.0;
+  double oni = 0.0;
+  uint32_t objects_detected = 0;
+  uint32_t views_reached = 0;
+  double path_length_m = 0.0;
+};
+
+struct EpisodeResult {
+  std::string world, strategy;
+  uint32_t objects_total = 0;
+  std::vector<TimelineRow> timeline;   // the look-around, then one row per step
+  uint32_t views_failed = 0;
+  std::string end_reason;              // DONE_REASON_..., or MAX_STEPS
+  std::string end_detail;
+  std::string map_ot;                  // the final map, MAP_FORMAT_OT bytes
+};
+
+/* Runs the episode; false with `error` when an RPC fails (the servers' message). The
+   session `options.session_id` is deleted first if it exists. `progress` (may be null) is
+   called after every step. */
+bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
+                const std::function<void(const TimelineRow&)>& progress, EpisodeResult* result, std::string* error);
+
+/* Writes DIR/timeline.csv, DIR/summary.json and DIR/map.ot (creating DIR). */
+bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std::string* error);
+
+}  // namespace save::client

@@ -1,0 +1,108 @@
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "client/channel.h"
+#include "client/commands.h"
+#include "client/episode.h"
+#include "client/server_process.h"
+#include "common/flags.h"
+
+namespace save::client {
+
+int RunExplore(int argc, const char* const* argv) {
+  EpisodeOptions options;
+  std::string out, planner_address, sim_address, worlds_dir;
+  double budget_sim_s = 0.0;
+  int64_t seed = 0, max_steps = options.max_steps;
+  FlagParser flags("save explore",
+                   "Runs one exploration episode: capture, IntegrateScan, NextBestView, ExecutePath,\n"
+                   "ReportOutcome until the planner answers DONE. Without --planner/--sim it starts\n"
+                   "save-planner and save-sim itself on free loopback ports and stops them at the end.\n"
+                   "Writes DIR/timeline.csv, DIR/summary.json and DIR/map.ot (docs/metrics.md).");
+  flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
+  flags.AddString("strategy", &options.strategy, "NAME", "s-ave, ave or frontier (default s-ave)");
+  flags.AddString("out", &out, "DIR", "where the episode's files go (required)");
+  flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
+  flags.AddString("sim", &sim_address, "HOST:PORT", "a running simulator (default: start one)");
+  flags.AddString("worlds", &worlds_dir, "DIR", "world directory of the simulator this command starts");
+  flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
+  flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
+  flags.AddInt("max-steps", &max_steps, "N", "stop after this many decisions (default 200)");
+  flags.SetEpilog(
+      "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
+      "Exit codes: 0 when the episode ran to its end, 1 when a server failed, 2 on a usage error.\n");
+  if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
+  const auto usage = [](const std::string& message) {
+    std::cerr << "save explore: " << message << " (see save explore --help)\n";
+    return 2;
+  };
+  if (options.world.empty()) return usage("--world is required");
+  if (out.empty()) return usage("--out is required");
+  if (options.strategy != "s-ave" && options.strategy != "ave" && options.strategy != "frontier") {
+    return usage("--strategy must be s-ave, ave or frontier (got '" + options.strategy + "')");
+  }
+  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
+  if (seed < 0) return usage("--seed must be >= 0");
+  if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
+  if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
+  options.budget_sim_s = budget_sim_s;
+  options.seed = static_cast<uint64_t>(seed);
+  options.max_steps = static_cast<int>(max_steps);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "save explore: cannot create " << out << ": " << ec.message() << "\n";
+    return 1;
+  }
+  std::unique_ptr<ServerProcess> planner_process, sim_process;
+  if (planner_address.empty()) {
+    std::vector<std::string> sim_args;
+    if (!worlds_dir.empty()) sim_args = {"--worlds", worlds_dir};
+    planner_process = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", std::vector<std::string>{},
+                                                      out + "/planner.log");
+    sim_process = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, out + "/sim.log");
+    std::string error;
+    if (!planner_process->Start(std::chrono::seconds(30), &error) || !sim_process->Start(std::chrono::seconds(30), &error)) {
+      std::cerr << "save explore: cannot start the servers: " << error << "\n";
+      return 1;
+    }
+    planner_address = planner_process->address();
+    sim_address = sim_process->address();
+  }
+  auto planner = v1::Planner::NewStub(MakeChannel(planner_address));
+  auto sim = v1::Simulator::NewStub(MakeChannel(sim_address));
+  const bool live = isatty(STDERR_FILENO);
+  const auto progress = [&](const TimelineRow& r) {
+    if (!live) return;
+    std::cerr << "\r" << std::fixed << std::setprecision(1) << "sim " << r.sim_time_s << " s  objects seen "
+              << r.objects_detected << "  views " << r.views_reached << "  ORI " << std::setprecision(3) << r.ori
+              << "  ONI " << r.oni << "   " << std::flush;
+  };
+  EpisodeResult result;
+  std::string error;
+  const bool ok = RunEpisode(*planner, *sim, options, progress, &result, &error);
+  if (live) std::cerr << "\n";
+  if (!ok) {
+    std::cerr << "save explore: " << error << "\n";
+    return 1;
+  }
+  if (!WriteEpisodeFiles(result, out, &error)) {
+    std::cerr << "save explore: " << error << "\n";
+    return 1;
+  }
+  const TimelineRow& last = result.timeline.back();
+  std::cout << std::fixed << std::setprecision(3) << "world " << result.world << ", strategy " << result.strategy << ": ORI "
+            << last.ori << ", ONI " << last.oni << " (" << last.objects_detected << " of " << result.objects_total
+            << " objects), " << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
+            << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
+            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,map.ot}\n";
+  return 0;
+}
+
+}  // namespace save::client

@@ -1,0 +1,103 @@
+// `save explore` end to end: the CLI starts its own save-planner and save-sim, runs an
+// S-AvE episode in unit_room and writes its files; argument errors exit 2.
+#include <octomap/AbstractOcTree.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "run_cli.h"
+
+namespace save {
+namespace {
+
+using testing::RunSave;
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/* The value of `"key": value` in summary.json (numbers and strings, unquoted). */
+std::string JsonValue(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"?([^\",\n]*)"))) return "";
+  return m[1];
+}
+
+TEST(ExploreCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
+  std::string out;
+  EXPECT_EQ(RunSave({"explore", "--out", "/tmp/x"}, &out), 2);
+  EXPECT_NE(out.find("--world is required"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room"}, &out), 2);
+  EXPECT_NE(out.find("--out is required"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--strategy", "greedy"}, &out), 2);
+  EXPECT_NE(out.find("--strategy"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--planner", "127.0.0.1:1"}, &out), 2);
+  EXPECT_NE(out.find("both --planner and --sim"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--max-steps", "0"}, &out), 2);
+  EXPECT_NE(out.find("--max-steps"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);
+  EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
+}
+
+TEST(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "explore_unit_room";
+  std::filesystem::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--strategy", "s-ave", "--out", dir.string(), "--worlds",
+                     SAVE_WORLDS_DIR},
+                    &out),
+            0)
+      << out;
+  const std::string summary = ReadAll(dir / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "world"), "unit_room");
+  EXPECT_EQ(JsonValue(summary, "strategy"), "s-ave");
+  EXPECT_EQ(JsonValue(summary, "objects_total"), "3");
+  EXPECT_EQ(JsonValue(summary, "objects_detected"), "3");   // the partition's box through the frontier fallback
+  EXPECT_DOUBLE_EQ(std::stod(JsonValue(summary, "oni")), 1.0);
+  // Measured 0.52 on this machine: the three objects' floor faces and hidden sides are
+  // never seen, so 1 is out of reach; 0.4 leaves room for noise, not for a broken map.
+  EXPECT_GE(std::stod(JsonValue(summary, "ori")), 0.4) << summary;
+  EXPECT_LE(std::stod(JsonValue(summary, "ori")), 1.0);
+  EXPECT_GE(std::stoi(JsonValue(summary, "views_reached")), 2);
+  const std::string reason = JsonValue(summary, "end_reason");
+  EXPECT_TRUE(reason == "DONE_REASON_NO_REACHABLE_FRONTIER" || reason == "DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER")
+      << reason;
+
+  // The timeline: one row after the look-around and one per step; sim time grows, ORI grows
+  // over the episode (a later ray may carve a voxel free again, so not at every step).
+  std::istringstream timeline(ReadAll(dir / "timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  EXPECT_EQ(line, "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m");
+  double last_time = -1.0, first_ori = -1.0, last_ori = 0.0;
+  int rows = 0;
+  while (std::getline(timeline, line)) {
+    double t = 0, wall = 0, ori = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &t, &wall, &ori), 3) << line;
+    EXPECT_GE(t, last_time);
+    if (first_ori < 0) first_ori = ori;
+    last_time = t;
+    last_ori = ori;
+    ++rows;
+  }
+  EXPECT_GE(rows, 3);
+  EXPECT_GT(last_ori, first_ori + 0.1);   // measured 0.22 after the look-around, 0.52 at the end
+  EXPECT_NEAR(last_ori, std::stod(JsonValue(summary, "ori")), 1e-5);
+
+  // map.ot is a full OctoMap file octomap itself reads.
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read((dir / "map.ot").string()));
+  ASSERT_NE(tree, nullptr);
+  EXPECT_EQ(tree->getTreeType(), "OcTree");
+  EXPECT_DOUBLE_EQ(tree->getResolution(), 0.05);
+  EXPECT_GT(tree->size(), 1000u);
+}
+
+}  // namespace
+}  // namespace save
