@@ -1,5 +1,5 @@
 # save_client: what the `save` CLI is made of, reusable by tests.
-add_library(save_client STATIC channel.cc health_command.cc explore_command.cc episode.cc server_process.cc relay.cc)
+add_library(save_client STATIC channel.cc health_command.cc explore_command.cc nbv_command.cc episode.cc server_process.cc relay.cc)
 target_include_directories(save_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(save_client PUBLIC save_common save_proto save_health_proto save_metrics PRIVATE save_dep_octomap)
 save_warnings(save_client)

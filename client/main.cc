@@ -16,6 +16,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"health", "ask the planner and the simulator whether they are alive and ready", save::client::RunHealth},
     {"explore", "run one exploration episode and write its timeline, summary and map", save::client::RunExplore},
+    {"nbv", "ask the planner for one NextBestView decision and print it", save::client::RunNbv},
 };
 
 void PrintUsage(std::ostream& out) {

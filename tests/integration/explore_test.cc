@@ -1,5 +1,6 @@
 // `save explore` end to end: the CLI starts its own save-planner and save-sim, runs an
-// S-AvE episode in unit_room and writes its files; argument errors exit 2.
+// S-AvE episode in unit_room and writes its files; `save nbv` prints one decision of a
+// running planner; argument errors exit 2.
 #include <octomap/AbstractOcTree.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "run_cli.h"
+#include "two_servers.h"
 
 namespace save {
 namespace {
@@ -97,6 +99,43 @@ TEST(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   EXPECT_EQ(tree->getTreeType(), "OcTree");
   EXPECT_DOUBLE_EQ(tree->getResolution(), 0.05);
   EXPECT_GT(tree->size(), 1000u);
+}
+
+class NbvCliTest : public testing::TwoServersTest {};
+
+TEST_F(NbvCliTest, PrintsADecisionOfARunningPlannerAndFailsClearly) {
+  v1::LoadWorldRequest load;
+  load.set_world("unit_room");
+  v1::LoadWorldResponse loaded;
+  ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
+  v1::CreateSessionRequest create;
+  create.set_session_id("robot");
+  v1::CreateSessionResponse created;
+  ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), create, &created).ok());
+  std::string out;
+  // An empty map: nothing seen, no frontier.
+  ASSERT_EQ(RunSave({"nbv", "--planner", planner_->address(), "--session", "robot", "--pose", "0,0,0"}, &out), 0) << out;
+  EXPECT_NE(out.find("DONE DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER"), std::string::npos) << out;
+  // After one capture the robot sees objects: a goal with its candidates and path.
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  v1::IntegrateScanResponse integrated;
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &integrated).ok());
+  ASSERT_EQ(RunSave({"nbv", "--planner", planner_->address(), "--session", "robot", "--pose", "0,0,0", "--strategy", "ave"},
+                    &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("decision 1 (ave): GOAL_KIND_"), std::string::npos) << out;
+  EXPECT_NE(out.find("path "), std::string::npos) << out;
+  EXPECT_NE(out.find("timings  candidates"), std::string::npos) << out;
+  // The planner's own errors come through with their code; usage errors exit 2.
+  EXPECT_EQ(RunSave({"nbv", "--planner", planner_->address(), "--session", "nobody", "--pose", "0,0,0"}, &out), 1);
+  EXPECT_NE(out.find("code 5"), std::string::npos) << out;   // NOT_FOUND
+  EXPECT_NE(out.find("session_id"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"nbv", "--session", "robot", "--pose", "0,0"}, &out), 2);
+  EXPECT_NE(out.find("--pose must be X,Y,YAW"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"nbv", "--pose", "0,0,0"}, &out), 2);
+  EXPECT_NE(out.find("--session is required"), std::string::npos) << out;
 }
 
 }  // namespace
