@@ -2,7 +2,9 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +47,7 @@ class Episode {
     v1::MotionResult motion;
     if (!Execute(spin, &motion) || !Capture() || !Measure(progress)) return false;
     for (int step = 0; step < options_.max_steps; ++step) {
+      if (Stopped()) return Finish();
       v1::NextBestViewRequest request;
       request.set_session_id(options_.session_id);
       *request.mutable_robot_pose() = pose_;
@@ -59,13 +62,27 @@ class Episode {
       }
       v1::ExecutePathRequest path;
       for (const v1::Pose2D& p : decision.path()) *path.add_path() = p;
+      if (options_.budget_sim_s > 0) {   // the budget is a hard stop, also in the middle of a path
+        const double left = options_.budget_sim_s - result_.timeline.back().sim_time_s;
+        path.set_timeout_sim_s(std::max(left, 0.01));
+      }
       if (!Execute(path, &motion)) return false;
+      if (Stopped()) return Finish();
+      if (options_.budget_sim_s > 0 && motion.outcome() == v1::MOTION_OUTCOME_ABORTED &&
+          motion.sim_time_s() >= options_.budget_sim_s - 0.1) {
+        // Stopped by the budget, not by the goal: not a failure to report against it.
+        if (!Capture() || !Measure(progress)) return false;
+        result_.end_reason = v1::DoneReason_Name(v1::DONE_REASON_BUDGET_EXHAUSTED);
+        result_.end_detail = "the sim-time budget ran out while driving to a goal";
+        return Finish();
+      }
       v1::ReportOutcomeRequest report;
       report.set_session_id(options_.session_id);
       report.set_decision_id(decision.decision_id());
       report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
       report.set_travelled_m(motion.travelled_m());
       report.set_sim_time_s(motion.sim_time_s());
+      *report.mutable_final_pose() = motion.final_pose();
       v1::ReportOutcomeResponse ack;
       if (!Check(planner_.ReportOutcome(Context().get(), report, &ack), "ReportOutcome")) return false;
       if (!Capture() || !Measure(progress)) return false;
@@ -76,9 +93,20 @@ class Episode {
   }
 
  private:
+  bool Stopped() {
+    if (!options_.stop_requested || !options_.stop_requested()) return false;
+    if (result_.end_reason.empty()) {
+      result_.end_reason = "INTERRUPTED";
+      result_.end_detail = "stopped on request";
+    }
+    return true;
+  }
+
   bool Check(const grpc::Status& s, const std::string& what) {
     if (s.ok()) return true;
     error_ = what + ": " + s.error_message() + " (code " + std::to_string(s.error_code()) + ")";
+    result_.end_reason = "ERROR";
+    result_.end_detail = error_;
     return false;
   }
 
@@ -127,8 +155,13 @@ class Episode {
     auto reader = sim_.ExecutePath(context.get(), request);
     v1::ExecutePathProgress progress;
     std::vector<v1::CaptureResponse> capture;
-    bool integrated = true;
+    bool integrated = true, got_result = false, cancelled = false;
+    *result = {};
     while (reader->Read(&progress)) {
+      if (!cancelled && Stopped()) {
+        context->TryCancel();
+        cancelled = true;
+      }
       if (progress.has_capture()) {
         capture.push_back(progress.capture());
         if (capture.size() == progress.capture().chunk().num_chunks()) {
@@ -137,9 +170,20 @@ class Episode {
           capture.clear();
         }
       }
-      if (progress.has_result()) *result = progress.result();
+      if (progress.has_result()) {
+        *result = progress.result();
+        got_result = true;
+      }
     }
-    if (!Check(reader->Finish(), "ExecutePath") || !integrated) return false;
+    const grpc::Status status = reader->Finish();
+    if (cancelled) return true;   // the loop sees Stopped() next
+    if (!Check(status, "ExecutePath") || !integrated) return false;
+    if (!got_result) {
+      error_ = "ExecutePath: the stream ended without a motion result";
+      result_.end_reason = "ERROR";
+      result_.end_detail = error_;
+      return false;
+    }
     pose_ = result->final_pose();
     return true;
   }
@@ -165,11 +209,18 @@ class Episode {
     std::istringstream in(bt);
     std::string line;
     long long size = -1;
+    double res = 0.0;
     while (std::getline(in, line) && line != "data") {
       if (line.rfind("size ", 0) == 0) size = std::atoll(line.c_str() + 5);
+      if (line.rfind("res ", 0) == 0) res = std::atof(line.c_str() + 4);
     }
     if (line != "data" || size < 0 || (size > 0 && !tree.readBinaryData(in))) {
       error_ = "ExportMap: the planner's .bt map does not parse";
+      return false;
+    }
+    if (std::abs(res - options_.resolution_m) > 1e-9) {   // keys of another size would not match the truth's
+      error_ = "ExportMap: the map's resolution " + std::to_string(res) + " is not the episode's " +
+               std::to_string(options_.resolution_m);
       return false;
     }
     v1::ListObjectsRequest list;

@@ -28,6 +28,8 @@ struct EpisodeOptions {
   double budget_sim_s = 0.0;   // 0 = no limit
   uint64_t seed = 0;           // the simulator's depth-noise seed; 0 = its default
   int max_steps = 200;         // decisions at most (a guard against a planner that never ends)
+  // Polled between steps and while a path is driven; true ends the episode INTERRUPTED.
+  std::function<bool()> stop_requested;
 };
 
 /* The state after one step: a row of timeline.csv. */
@@ -46,14 +48,15 @@ struct EpisodeResult {
   uint32_t objects_total = 0;
   std::vector<TimelineRow> timeline;   // the look-around, then one row per step
   uint32_t views_failed = 0;
-  std::string end_reason;              // DONE_REASON_..., or MAX_STEPS
+  std::string end_reason;              // DONE_REASON_..., MAX_STEPS, INTERRUPTED or ERROR
   std::string end_detail;
   std::string map_ot;                  // the final map, MAP_FORMAT_OT bytes
 };
 
-/* Runs the episode; false with `error` when an RPC fails (the servers' message). The
-   session `options.session_id` is deleted first if it exists. `progress` (may be null) is
-   called after every step. */
+/* Runs the episode; false with `error` when an RPC fails (the servers' message), with
+   `result` holding the steps so far and end_reason ERROR. The session
+   `options.session_id` is deleted first if it exists. `progress` (may be null) is called
+   after every step. */
 bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
                 const std::function<void(const TimelineRow&)>& progress, EpisodeResult* result, std::string* error);
 

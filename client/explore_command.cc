@@ -1,5 +1,7 @@
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -13,6 +15,12 @@
 #include "common/flags.h"
 
 namespace save::client {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnStopSignal(int) { g_stop = true; }
+
+}  // namespace
 
 int RunExplore(int argc, const char* const* argv) {
   EpisodeOptions options;
@@ -30,12 +38,17 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
   flags.AddString("sim", &sim_address, "HOST:PORT", "a running simulator (default: start one)");
   flags.AddString("worlds", &worlds_dir, "DIR", "world directory of the simulator this command starts");
+  flags.AddString("session", &options.session_id, "ID", "planner session to use; replaced if it exists (default explore)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
   flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
   flags.AddInt("max-steps", &max_steps, "N", "stop after this many decisions (default 200)");
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
-      "Exit codes: 0 when the episode ran to its end, 1 when a server failed, 2 on a usage error.\n");
+      "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
+      "INTERRUPTED and the servers it started are stopped. When a server fails mid-episode the\n"
+      "files hold the steps so far, end_reason ERROR.\n"
+      "Exit codes: 0 when the episode ran to its end (or was interrupted), 1 when a server\n"
+      "failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   const auto usage = [](const std::string& message) {
     std::cerr << "save explore: " << message << " (see save explore --help)\n";
@@ -50,6 +63,8 @@ int RunExplore(int argc, const char* const* argv) {
   if (seed < 0) return usage("--seed must be >= 0");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
+  if (!planner_address.empty() && !worlds_dir.empty()) return usage("--worlds only applies to a simulator this command starts");
+  if (options.session_id.empty()) return usage("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
   options.max_steps = static_cast<int>(max_steps);
@@ -69,7 +84,8 @@ int RunExplore(int argc, const char* const* argv) {
     sim_process = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, out + "/sim.log");
     std::string error;
     if (!planner_process->Start(std::chrono::seconds(30), &error) || !sim_process->Start(std::chrono::seconds(30), &error)) {
-      std::cerr << "save explore: cannot start the servers: " << error << "\n";
+      std::cerr << "save explore: cannot start the servers: " << error << " (logs: " << out << "/planner.log, " << out
+                << "/sim.log)\n";
       return 1;
     }
     planner_address = planner_process->address();
@@ -84,16 +100,26 @@ int RunExplore(int argc, const char* const* argv) {
               << r.objects_detected << "  views " << r.views_reached << "  ORI " << std::setprecision(3) << r.ori
               << "  ONI " << r.oni << "   " << std::flush;
   };
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  options.stop_requested = [] { return g_stop.load(); };
   EpisodeResult result;
   std::string error;
   const bool ok = RunEpisode(*planner, *sim, options, progress, &result, &error);
   if (live) std::cerr << "\n";
+  std::string write_error;
+  const bool written = !result.timeline.empty() && WriteEpisodeFiles(result, out, &write_error);
   if (!ok) {
     std::cerr << "save explore: " << error << "\n";
+    if (planner_process) std::cerr << "server logs: " << out << "/planner.log, " << out << "/sim.log\n";
+    if (written) std::cerr << "the steps so far are in " << out << "\n";
     return 1;
   }
-  if (!WriteEpisodeFiles(result, out, &error)) {
-    std::cerr << "save explore: " << error << "\n";
+  if (!written) {
+    std::cerr << "save explore: " << write_error << "\n";
     return 1;
   }
   const TimelineRow& last = result.timeline.back();

@@ -1,5 +1,7 @@
 #include "client/server_process.h"
 
+#include <sys/prctl.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -51,6 +53,10 @@ bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error)
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
+    // Its own process group: a Ctrl-C on the terminal reaches the owner, which stops the
+    // child in order; and the child is told if the owner dies without stopping it.
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     ::execv(binary_.c_str(), argv.data());

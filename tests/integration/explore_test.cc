@@ -2,6 +2,7 @@
 // S-AvE episode in unit_room and writes its files; `save nbv` prints one decision of a
 // running planner; argument errors exit 2.
 #include <octomap/AbstractOcTree.h>
+#include <octomap/OcTree.h>
 
 #include <filesystem>
 #include <fstream>
@@ -25,14 +26,18 @@ std::string ReadAll(const std::filesystem::path& path) {
   return s.str();
 }
 
-/* The value of `"key": value` in summary.json (numbers and strings, unquoted). */
+/* The value of `"key": value` in summary.json (numbers and strings, unquoted); a test
+   failure and "0" when the key is missing. */
 std::string JsonValue(const std::string& json, const std::string& key) {
   std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"?([^\",\n]*)"))) return "";
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"?([^\",\n]*)"))) {
+    ADD_FAILURE() << "summary.json has no key " << key << ":\n" << json;
+    return "0";
+  }
   return m[1];
 }
 
-TEST(ExploreCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
+TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   std::string out;
   EXPECT_EQ(RunSave({"explore", "--out", "/tmp/x"}, &out), 2);
   EXPECT_NE(out.find("--world is required"), std::string::npos) << out;
@@ -48,7 +53,26 @@ TEST(ExploreCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
 }
 
-TEST(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
+class ExploreCliTest : public testing::TwoServersTest {};
+
+TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "explore_budget";
+  std::filesystem::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--out", dir.string(), "--worlds", SAVE_WORLDS_DIR, "--budget-sim-s",
+                     "25"},
+                    &out),
+            0)
+      << out;
+  const std::string summary = ReadAll(dir / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "end_reason"), "DONE_REASON_BUDGET_EXHAUSTED") << summary;
+  EXPECT_LE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 + 0.05);   // cut in the middle of a path
+  EXPECT_GE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 - 0.1);
+}
+
+/* The CLI runs with its own servers; the fixture's simulator provides the ground truth
+   to recompute ORI from map.ot independently of client/metrics. */
+TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "explore_unit_room";
   std::filesystem::remove_all(dir);
   std::string out;
@@ -66,7 +90,6 @@ TEST(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   // Measured 0.52 on this machine: the three objects' floor faces and hidden sides are
   // never seen, so 1 is out of reach; 0.4 leaves room for noise, not for a broken map.
   EXPECT_GE(std::stod(JsonValue(summary, "ori")), 0.4) << summary;
-  EXPECT_LE(std::stod(JsonValue(summary, "ori")), 1.0);
   EXPECT_GE(std::stoi(JsonValue(summary, "views_reached")), 2);
   const std::string reason = JsonValue(summary, "end_reason");
   EXPECT_TRUE(reason == "DONE_REASON_NO_REACHABLE_FRONTIER" || reason == "DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER")
@@ -91,14 +114,40 @@ TEST(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   }
   EXPECT_GE(rows, 3);
   EXPECT_GT(last_ori, first_ori + 0.1);   // measured 0.22 after the look-around, 0.52 at the end
-  EXPECT_NEAR(last_ori, std::stod(JsonValue(summary, "ori")), 1e-5);
 
   // map.ot is a full OctoMap file octomap itself reads.
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read((dir / "map.ot").string()));
+  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read((dir / "map.ot").string()));
+  ASSERT_NE(read, nullptr);
+  EXPECT_EQ(read->getTreeType(), "OcTree");
+  auto* tree = dynamic_cast<octomap::OcTree*>(read.get());
   ASSERT_NE(tree, nullptr);
-  EXPECT_EQ(tree->getTreeType(), "OcTree");
   EXPECT_DOUBLE_EQ(tree->getResolution(), 0.05);
-  EXPECT_GT(tree->size(), 1000u);
+  // ORI again, by hand: the share of each object's ground-truth keys octomap holds
+  // occupied in map.ot, averaged over the three objects.
+  v1::LoadWorldRequest load;
+  load.set_world("unit_room");
+  v1::LoadWorldResponse loaded;
+  ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
+  v1::GetGroundTruthRequest truth_request;
+  truth_request.set_resolution_m(0.05);
+  truth_request.set_include_keys(true);
+  v1::GetGroundTruthResponse truth;
+  ASSERT_TRUE(sim_stub_->GetGroundTruth(Context().get(), truth_request, &truth).ok());
+  ASSERT_EQ(truth.objects_size(), 3);
+  double sum = 0.0;
+  for (const v1::ObjectTruth& o : truth.objects()) {
+    const std::string& k = o.keys();
+    ASSERT_EQ(k.size(), o.voxel_count() * 6);
+    size_t seen = 0;
+    for (size_t i = 0; i < k.size(); i += 6) {
+      const auto u16 = [&](size_t j) { return uint16_t(uint8_t(k[j]) | uint8_t(k[j + 1]) << 8); };
+      const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(u16(i), u16(i + 2), u16(i + 4)));
+      seen += n != nullptr && tree->isNodeOccupied(n);
+    }
+    sum += double(seen) / double(o.voxel_count());
+  }
+  EXPECT_NEAR(sum / 3.0, std::stod(JsonValue(summary, "ori")), 1e-5);
+  EXPECT_NEAR(last_ori, std::stod(JsonValue(summary, "ori")), 1e-5);   // the timeline ends where the summary does
 }
 
 class NbvCliTest : public testing::TwoServersTest {};

@@ -9,7 +9,8 @@
 
 namespace save::testing {
 
-/* The exit code of `SAVE_CLI_BIN args...`; `output` gets both streams. */
+/* The exit code of `SAVE_CLI_BIN args...` (128 + signal when it was killed); `output`
+   gets both streams. */
 inline int RunSave(const std::vector<std::string>& args, std::string* output) {
   std::string command = SAVE_CLI_BIN;
   for (const auto& a : args) command += " '" + a + "'";
@@ -19,7 +20,7 @@ inline int RunSave(const std::vector<std::string>& args, std::string* output) {
   output->clear();
   while (std::fgets(buffer, sizeof(buffer), pipe)) *output += buffer;
   const int status = ::pclose(pipe);
-  return WEXITSTATUS(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);   // a crash is no exit 0
 }
 
 }  // namespace save::testing
