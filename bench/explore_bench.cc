@@ -12,6 +12,7 @@
 #include "server/explore/frontiers.h"
 #include "server/map/semantic_map.h"
 #include "sim_server/simulator.h"
+#include "tests/support/sim_capture.h"
 #include "sim_server/world/world_loader.h"
 
 namespace save::planner {
@@ -26,10 +27,7 @@ BenchResult RunFrontierUpdate(const BenchOptions& options) {
   simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/apartment_4.yaml"), &error);
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
   const auto integrate = [&](const sim::CaptureData& capture) {
-    LabelledCloud cloud;
-    cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
-    cloud.xyz_W = capture.image.xyz_W;
-    cloud.instance_ids = capture.image.point_ids;
+    const LabelledCloud cloud = testing::CloudOfCapture(simulator, capture);
     IntegrationResult r;
     size_t bad = 0;
     map.Integrate(cloud, &r, &error, &bad);

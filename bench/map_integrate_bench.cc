@@ -12,6 +12,7 @@
 #include "bench/bench_registry.h"
 #include "server/map/semantic_map.h"
 #include "sim_server/simulator.h"
+#include "tests/support/sim_capture.h"
 #include "sim_server/world/world_loader.h"
 
 namespace save::planner {
@@ -25,10 +26,7 @@ BenchResult Run(const BenchOptions& options) {
   std::string error;
   simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml"), &error);
   const sim::CaptureData& capture = simulator.Capture(false);
-  LabelledCloud cloud;
-  cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
-  cloud.xyz_W = capture.image.xyz_W;
-  cloud.instance_ids = capture.image.point_ids;
+  const LabelledCloud cloud = testing::CloudOfCapture(simulator, capture);
   const SensorModel sensor;   // the defaults: hit 0.7, miss 0.4, clamping 0.12-0.97, 5 m
 
   std::unique_ptr<SemanticMap> ours;

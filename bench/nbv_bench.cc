@@ -22,6 +22,7 @@
 #include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"
 #include "sim_server/simulator.h"
+#include "tests/support/sim_capture.h"
 #include "sim_server/world/world_loader.h"
 
 namespace save::planner {
@@ -46,12 +47,7 @@ const Scene& BenchScene() {
     std::string error;
     simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml"), &error);
     const auto integrate = [&](const sim::CaptureData& capture) {
-      LabelledCloud cloud;
-      cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
-      cloud.sim_time_s = capture.sim_time_s;
-      cloud.xyz_W = capture.image.xyz_W;
-      cloud.instance_ids = capture.image.point_ids;
-      for (const auto& o : simulator.world().objects) cloud.classes[o.id] = o.class_name;
+      const LabelledCloud cloud = testing::CloudOfCapture(simulator, capture);
       IntegrationResult r;
       size_t bad;
       s->session->map().Integrate(cloud, &r, &error, &bad);

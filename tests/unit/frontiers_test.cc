@@ -5,6 +5,7 @@
 #include "server/map/semantic_map.h"
 #include "sim_server/simulator.h"
 #include "sim_server/world/world_loader.h"
+#include "tests/support/sim_capture.h"
 
 namespace save::planner {
 namespace {
@@ -57,10 +58,7 @@ TEST(FrontiersTest, TheIncrementalSetEqualsARecomputationAfterRealScans) {
   ASSERT_TRUE(simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/unit_room.yaml"), &error));
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
   const auto integrate = [&](const sim::CaptureData& capture) {
-    LabelledCloud cloud;
-    cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
-    cloud.xyz_W = capture.image.xyz_W;
-    cloud.instance_ids = capture.image.point_ids;
+    const LabelledCloud cloud = testing::CloudOfCapture(simulator, capture);
     IntegrationResult r;
     size_t bad = 0;
     ASSERT_TRUE(map.Integrate(cloud, &r, &error, &bad));

@@ -13,6 +13,7 @@
 #include "server/map/octree_io.h"
 #include "server/service/map_messages.h"
 #include "sim_server/simulator.h"
+#include "tests/support/sim_capture.h"
 #include "sim_server/world/world_loader.h"
 
 namespace save::planner {
@@ -162,12 +163,7 @@ LabelledCloud SimCapture(const std::string& world, const Pose2D& pose) {
   quiet.pose_rate_hz = 0;
   if (pose.x != 0 || pose.y != 0 || pose.yaw != 0) simulator.ExecutePath({pose}, quiet, [](const sim::MotionEvent&) { return true; });
   const sim::CaptureData& capture = simulator.Capture(false);
-  LabelledCloud cloud;
-  cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
-  cloud.xyz_W = capture.image.xyz_W;
-  cloud.instance_ids = capture.image.point_ids;
-  for (const auto& o : simulator.world().objects) cloud.classes[o.id] = o.class_name;
-  return cloud;
+  return testing::CloudOfCapture(simulator, capture);
 }
 
 /* Inserts `cloud` into an OcTree the way SemanticMap integrates (discretized, the same
