@@ -4,6 +4,8 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -56,7 +58,7 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
 class ExploreCliTest : public testing::TwoServersTest {};
 
 TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "explore_budget";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("explore_budget_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--out", dir.string(), "--worlds", SAVE_WORLDS_DIR, "--budget-sim-s",
@@ -73,7 +75,7 @@ TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
 /* The CLI runs with its own servers; the fixture's simulator provides the ground truth
    to recompute ORI from map.ot independently of client/metrics. */
 TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "explore_unit_room";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("explore_unit_room_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--strategy", "s-ave", "--out", dir.string(), "--worlds",

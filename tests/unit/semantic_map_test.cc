@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -235,11 +237,11 @@ TEST(SemanticMapTest, ExportsOctomapFilesThatOctomapAndItsToolsRead) {
   EXPECT_EQ(occupied_leaves, occupied);
 
   // Debian's octomap-tools read them too: convert_octree turns the .bt into a .ot.
-  const std::string dir = ::testing::TempDir();
-  std::ofstream(dir + "/export_test.bt", std::ios::binary) << bt;
-  const std::string command = "convert_octree " + dir + "/export_test.bt " + dir + "/export_test_converted.ot > /dev/null";
+  const std::string base = ::testing::TempDir() + "/export_test_" + std::to_string(::getpid());   // concurrent runs
+  std::ofstream(base + ".bt", std::ios::binary) << bt;
+  const std::string command = "convert_octree " + base + ".bt " + base + "_converted.ot > /dev/null";
   EXPECT_EQ(std::system(command.c_str()), 0);
-  std::ifstream converted(dir + "/export_test_converted.ot", std::ios::binary);
+  std::ifstream converted(base + "_converted.ot", std::ios::binary);
   std::unique_ptr<octomap::AbstractOcTree> again(octomap::AbstractOcTree::read(converted));
   ASSERT_NE(again, nullptr);
   EXPECT_EQ(again->getTreeType(), "OcTree");

@@ -1,6 +1,8 @@
 // Small worlds written to a temporary directory for the simulator's unit tests.
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,11 +14,19 @@ namespace save::sim::testing {
 /* A fresh directory with a models/ subdirectory; files are written with Write(). */
 class TempWorldDir {
  public:
+  // The process id in the name: ctest runs each test of a fixture as its own process,
+  // two at a time, and a shared directory would be removed under the other's feet.
   explicit TempWorldDir(const std::string& name)
-      : dir_(std::filesystem::path(::testing::TempDir()) / ("sim_world_" + name)) {
+      : dir_(std::filesystem::path(::testing::TempDir()) / ("sim_world_" + name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_ / "models");
   }
+  ~TempWorldDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  TempWorldDir(const TempWorldDir&) = delete;
+  TempWorldDir& operator=(const TempWorldDir&) = delete;
   std::string Write(const std::string& relative, const std::string& text) const {
     const auto path = dir_ / relative;
     std::ofstream(path) << text;
