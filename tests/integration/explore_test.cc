@@ -126,10 +126,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   EXPECT_DOUBLE_EQ(tree->getResolution(), 0.05);
   // ORI again, by hand: the share of each object's ground-truth keys octomap holds
   // occupied in map.ot, averaged over the three objects.
-  v1::LoadWorldRequest load;
-  load.set_world("unit_room");
-  v1::LoadWorldResponse loaded;
-  ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
+  LoadWorld("unit_room");
   v1::GetGroundTruthRequest truth_request;
   truth_request.set_resolution_m(0.05);
   truth_request.set_include_keys(true);
@@ -155,14 +152,8 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
 class NbvCliTest : public testing::TwoServersTest {};
 
 TEST_F(NbvCliTest, PrintsADecisionOfARunningPlannerAndFailsClearly) {
-  v1::LoadWorldRequest load;
-  load.set_world("unit_room");
-  v1::LoadWorldResponse loaded;
-  ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
-  v1::CreateSessionRequest create;
-  create.set_session_id("robot");
-  v1::CreateSessionResponse created;
-  ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), create, &created).ok());
+  LoadWorld("unit_room");
+  CreateSession("robot");
   std::string out;
   // An empty map: nothing seen, no frontier.
   ASSERT_EQ(RunSave({"nbv", "--planner", planner_->address(), "--session", "robot", "--pose", "0,0,0"}, &out), 0) << out;

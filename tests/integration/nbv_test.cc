@@ -11,14 +11,8 @@ namespace {
 class NbvTest : public testing::TwoServersTest {
  protected:
   void Setup(const std::string& world) {
-    v1::LoadWorldRequest load;
-    load.set_world(world);
-    v1::LoadWorldResponse loaded;
-    ASSERT_TRUE(sim_stub_->LoadWorld(Context().get(), load, &loaded).ok());
-    v1::CreateSessionRequest create;
-    create.set_session_id("robot");
-    v1::CreateSessionResponse created;
-    ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), create, &created).ok());
+    LoadWorld(world);
+    CreateSession("robot");
     Capture();
     // Look around first, as an episode starts: the camera sees the floor only from 1.4 m
     // on, but what stands around the robot is seen in the turn.

@@ -13,25 +13,12 @@ namespace {
 
 class PlannerMapTest : public testing::TwoServersTest {
  protected:
-  void CreateSession(const std::string& id) {
-    v1::CreateSessionRequest request;
-    request.set_session_id(id);
-    v1::CreateSessionResponse response;
-    ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), request, &response).ok());
-  }
   v1::SessionStats Stats(const std::string& id) {
     v1::GetSessionStatsRequest request;
     request.set_session_id(id);
     v1::SessionStats stats;
     EXPECT_TRUE(planner_stub_->GetSessionStats(Context().get(), request, &stats).ok());
     return stats;
-  }
-  v1::LoadWorldResponse LoadWorld(const std::string& world) {
-    v1::LoadWorldRequest request;
-    request.set_world(world);
-    v1::LoadWorldResponse response;
-    EXPECT_TRUE(sim_stub_->LoadWorld(Context().get(), request, &response).ok());
-    return response;
   }
   std::string Export(const std::string& id, v1::MapFormat format) {
     v1::ExportMapRequest request;

@@ -32,6 +32,22 @@ class TwoServersTest : public ::testing::Test {
     return c;
   }
 
+  /* The simulator loads `world` (a failed expectation if it cannot). */
+  v1::LoadWorldResponse LoadWorld(const std::string& world) {
+    v1::LoadWorldRequest request;
+    request.set_world(world);
+    v1::LoadWorldResponse response;
+    EXPECT_TRUE(sim_stub_->LoadWorld(Context().get(), request, &response).ok());
+    return response;
+  }
+  /* A planner session with the default settings. */
+  void CreateSession(const std::string& id) {
+    v1::CreateSessionRequest request;
+    request.set_session_id(id);
+    v1::CreateSessionResponse response;
+    ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), request, &response).ok());
+  }
+
   std::unique_ptr<client::ServerProcess> planner_, sim_;
   std::unique_ptr<v1::Planner::Stub> planner_stub_;
   std::unique_ptr<v1::Simulator::Stub> sim_stub_;
