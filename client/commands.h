@@ -10,5 +10,6 @@ inline constexpr const char* kDefaultSimAddress = "127.0.0.1:50052";
 int RunHealth(int argc, const char* const* argv);
 int RunExplore(int argc, const char* const* argv);
 int RunNbv(int argc, const char* const* argv);
+int RunOracle(int argc, const char* const* argv);
 
 }  // namespace save::client

@@ -134,10 +134,27 @@ class Episode {
       std::vector<VoxelKey> keys;
       if (!UnpackKeys(t.keys(), &keys, &error_)) return false;
       truth_.emplace_back(t.instance_id(), std::move(keys));
+      result_.labels.push_back(t.name() + "," + t.class_name());
     }
     result_.objects_total = static_cast<uint32_t>(truth_.size());
+    if (!options_.visible.empty()) UseOracle();
     start_ = std::chrono::steady_clock::now();
     return Capture();
+  }
+
+  /* Takes the oracle's visible sets when they were computed for this very ground truth. */
+  void UseOracle() {
+    const auto& v = options_.visible;
+    bool same = v.size() == truth_.size();
+    for (size_t i = 0; same && i < v.size(); ++i) {
+      same = v[i].instance_id == truth_[i].first && v[i].truth_voxels == truth_[i].second.size();
+    }
+    if (!same) {
+      result_.oracle_note = "the visibility oracle was computed for other ground truth than the simulator's (another "
+                            "world file?); ori_achievable is unknown";
+      return;
+    }
+    for (const VisibleVoxels& o : v) visible_.push_back(&o.keys);
   }
 
   bool Capture() {
@@ -234,8 +251,14 @@ class Episode {
       return n != nullptr && tree.isNodeOccupied(n);
     };
     std::vector<ObjectScore> scores;
-    for (const auto& [id, keys] : truth_) {
-      scores.push_back({id, keys.size(), CountPerceived(keys, occupied), known.count(id) > 0});
+    for (size_t i = 0; i < truth_.size(); ++i) {
+      const auto& [id, keys] = truth_[i];
+      ObjectScore score{id, keys.size(), CountPerceived(keys, occupied), known.count(id) > 0};
+      if (!visible_.empty()) {
+        score.visible_voxels = visible_[i]->size();
+        score.perceived_visible = CountPerceived(*visible_[i], occupied);
+      }
+      scores.push_back(score);
     }
     v1::GetSessionStatsRequest stats_request;
     stats_request.set_session_id(options_.session_id);
@@ -246,6 +269,8 @@ class Episode {
     row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     row.ori = Ori(scores);
     row.oni = Oni(scores);
+    if (!visible_.empty()) row.ori_achievable = OriAchievable(scores);
+    result_.objects = scores;
     for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
     row.views_reached = stats.views_reached();
     row.path_length_m = stats.path_length_m();
@@ -267,6 +292,7 @@ class Episode {
   std::string& error_;
   v1::Pose2D pose_;
   std::vector<std::pair<uint32_t, std::vector<VoxelKey>>> truth_;
+  std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -300,10 +326,16 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
   }
   const std::filesystem::path base(dir);
   std::ofstream timeline(base / "timeline.csv");
-  timeline << "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m\n" << std::setprecision(6);
+  const auto achievable = [](double v) {
+    std::ostringstream s;
+    if (v >= 0) s << std::setprecision(6) << v;
+    return s.str();
+  };
+  timeline << "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m,ori_achievable\n"
+           << std::setprecision(6);
   for (const TimelineRow& r : result.timeline) {
     timeline << r.sim_time_s << ',' << r.wall_time_s << ',' << r.ori << ',' << r.oni << ',' << r.objects_detected << ','
-             << r.views_reached << ',' << r.path_length_m << '\n';
+             << r.views_reached << ',' << r.path_length_m << ',' << achievable(r.ori_achievable) << '\n';
   }
   const TimelineRow last = result.timeline.empty() ? TimelineRow{} : result.timeline.back();
   std::ofstream summary(base / "summary.json");
@@ -314,18 +346,29 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
           << "  \"objects_detected\": " << last.objects_detected << ",\n"
           << "  \"ori\": " << last.ori << ",\n"
           << "  \"oni\": " << last.oni << ",\n"
-          << "  \"ori_achievable\": null,\n"
+          << "  \"ori_achievable\": " << (last.ori_achievable >= 0 ? achievable(last.ori_achievable) : "null") << ",\n"
           << "  \"sim_time_s\": " << last.sim_time_s << ",\n"
           << "  \"wall_time_s\": " << last.wall_time_s << ",\n"
           << "  \"views_reached\": " << last.views_reached << ",\n"
           << "  \"views_failed\": " << result.views_failed << ",\n"
           << "  \"path_length_m\": " << last.path_length_m << ",\n"
           << "  \"end_reason\": " << JsonString(result.end_reason) << ",\n"
-          << "  \"end_detail\": " << JsonString(result.end_detail) << "\n"
-          << "}\n";
+          << "  \"end_detail\": " << JsonString(result.end_detail);
+  if (!result.oracle_note.empty()) summary << ",\n  \"oracle_note\": " << JsonString(result.oracle_note);
+  summary << "\n}\n";
+  std::ofstream objects(base / "objects.csv");
+  objects << "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
+             "achievable_reconstruction,detected\n"
+          << std::setprecision(6);
+  for (size_t i = 0; i < result.objects.size(); ++i) {
+    const ObjectScore& o = result.objects[i];
+    objects << o.instance_id << ',' << (i < result.labels.size() ? result.labels[i] : ",") << ',' << o.truth_voxels << ','
+            << o.perceived_voxels << ',' << o.Reconstruction() << ',' << o.visible_voxels << ',' << o.perceived_visible << ','
+            << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << '\n';
+  }
   std::ofstream map(base / "map.ot", std::ios::binary);
   map.write(result.map_ot.data(), static_cast<std::streamsize>(result.map_ot.size()));
-  if (!timeline || !summary || !map) {
+  if (!timeline || !summary || !objects || !map) {
     *error = "cannot write the episode files in " + dir;
     return false;
   }

@@ -15,10 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "client/metrics.h"
 #include "save/v1/planner.grpc.pb.h"
 #include "save/v1/simulator.grpc.pb.h"
 
 namespace save::client {
+
+/* One object's voxels from the visibility oracle (client/oracle.h). */
+struct VisibleVoxels {
+  uint32_t instance_id = 0;
+  uint64_t truth_voxels = 0;        // the oracle's truth count: must equal the simulator's
+  std::vector<VoxelKey> keys;       // visible from some reachable pose
+};
 
 struct EpisodeOptions {
   std::string world;
@@ -28,6 +36,10 @@ struct EpisodeOptions {
   double budget_sim_s = 0.0;   // 0 = no limit
   uint64_t seed = 0;           // the simulator's depth-noise seed; 0 = its default
   int max_steps = 200;         // decisions at most (a guard against a planner that never ends)
+  // The oracle's answer for this world at this resolution; empty = none (ori_achievable
+  // is then unknown). When its truth counts differ from the simulator's ground truth the
+  // oracle is ignored and EpisodeResult::oracle_note says why.
+  std::vector<VisibleVoxels> visible;
   // Polled between steps and while a path is driven; true ends the episode INTERRUPTED.
   std::function<bool()> stop_requested;
 };
@@ -38,6 +50,7 @@ struct TimelineRow {
   double wall_time_s = 0.0;
   double ori = 0.0;
   double oni = 0.0;
+  double ori_achievable = -1.0;   // < 0: no oracle
   uint32_t objects_detected = 0;
   uint32_t views_reached = 0;
   double path_length_m = 0.0;
@@ -51,6 +64,9 @@ struct EpisodeResult {
   std::string end_reason;              // DONE_REASON_..., MAX_STEPS, INTERRUPTED or ERROR
   std::string end_detail;
   std::string map_ot;                  // the final map, MAP_FORMAT_OT bytes
+  std::vector<ObjectScore> objects;    // per object at the last step
+  std::vector<std::string> labels;     // "name,class" of each of `objects`
+  std::string oracle_note;             // why ori_achievable is unknown, when it is
 };
 
 /* Runs the episode; false with `error` when an RPC fails (the servers' message), with
@@ -60,7 +76,8 @@ struct EpisodeResult {
 bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
                 const std::function<void(const TimelineRow&)>& progress, EpisodeResult* result, std::string* error);
 
-/* Writes DIR/timeline.csv, DIR/summary.json and DIR/map.ot (creating DIR). */
+/* Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv (the last step per object)
+   and DIR/map.ot (creating DIR). */
 bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std::string* error);
 
 }  // namespace save::client

@@ -11,6 +11,7 @@
 #include "client/channel.h"
 #include "client/commands.h"
 #include "client/episode.h"
+#include "client/oracle.h"
 #include "client/server_process.h"
 #include "common/flags.h"
 
@@ -24,20 +25,27 @@ extern "C" void OnStopSignal(int) { g_stop = true; }
 
 int RunExplore(int argc, const char* const* argv) {
   EpisodeOptions options;
-  std::string out, planner_address, sim_address, worlds_dir;
+  std::string out, planner_address, sim_address, worlds_dir, oracle_cache;
+  bool no_oracle = false;
   double budget_sim_s = 0.0;
   int64_t seed = 0, max_steps = options.max_steps;
   FlagParser flags("save explore",
                    "Runs one exploration episode: capture, IntegrateScan, NextBestView, ExecutePath,\n"
                    "ReportOutcome until the planner answers DONE. Without --planner/--sim it starts\n"
                    "save-planner and save-sim itself on free loopback ports and stops them at the end.\n"
-                   "Writes DIR/timeline.csv, DIR/summary.json and DIR/map.ot (docs/metrics.md).");
+                   "Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv and DIR/map.ot\n"
+                   "(docs/metrics.md). ori_achievable comes from the visibility oracle of the world\n"
+                   "(save oracle), computed on first use and cached.");
   flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
   flags.AddString("strategy", &options.strategy, "NAME", "s-ave, ave or frontier (default s-ave)");
   flags.AddString("out", &out, "DIR", "where the episode's files go (required)");
   flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
   flags.AddString("sim", &sim_address, "HOST:PORT", "a running simulator (default: start one)");
-  flags.AddString("worlds", &worlds_dir, "DIR", "world directory of the simulator this command starts");
+  flags.AddString("worlds", &worlds_dir, "DIR",
+                  "world directory: of the simulator this command starts, and where the oracle reads the world "
+                  "(default: " + DefaultWorldsDir() + ")");
+  flags.AddString("oracle-cache", &oracle_cache, "DIR", "visibility oracle cache (default: " + DefaultOracleCacheDir() + ")");
+  flags.AddBool("no-oracle", &no_oracle, "skip the visibility oracle: ori_achievable is written as null");
   flags.AddString("session", &options.session_id, "ID", "planner session to use; replaced if it exists (default explore)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
   flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
@@ -63,7 +71,6 @@ int RunExplore(int argc, const char* const* argv) {
   if (seed < 0) return usage("--seed must be >= 0");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
-  if (!planner_address.empty() && !worlds_dir.empty()) return usage("--worlds only applies to a simulator this command starts");
   if (options.session_id.empty()) return usage("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
@@ -74,6 +81,30 @@ int RunExplore(int argc, const char* const* argv) {
   if (ec) {
     std::cerr << "save explore: cannot create " << out << ": " << ec.message() << "\n";
     return 1;
+  }
+  if (!no_oracle) {
+    OracleRequest request;
+    request.world = options.world;
+    request.worlds_dir = worlds_dir;
+    request.cache_dir = oracle_cache;
+    request.resolution_m = options.resolution_m;
+    OracleAnswer answer;
+    std::string error;
+    const bool live = isatty(STDERR_FILENO);
+    const auto progress = [&](uint64_t done, uint64_t total) {
+      if (live) std::cerr << "\rvisibility oracle (once per world): pose " << done << " / " << total << std::flush;
+    };
+    if (!LoadOrComputeOracle(request, progress, &answer, &error)) {
+      // Not fatal: the episode still runs, with ori_achievable unknown.
+      std::cerr << "save explore: no visibility oracle (" << error << "); ori_achievable will be null\n";
+    } else {
+      if (live && !answer.from_cache) std::cerr << "\n";
+      for (const sim::ObjectVisibility& o : answer.result.objects) {
+        VisibleVoxels v{o.instance_id, o.truth_voxels, {}};
+        for (const sim::VoxelKey& k : o.visible) v.keys.push_back({k[0], k[1], k[2]});
+        options.visible.push_back(std::move(v));
+      }
+    }
   }
   std::unique_ptr<ServerProcess> planner_process, sim_process;
   if (planner_address.empty()) {
@@ -125,9 +156,12 @@ int RunExplore(int argc, const char* const* argv) {
   const TimelineRow& last = result.timeline.back();
   std::cout << std::fixed << std::setprecision(3) << "world " << result.world << ", strategy " << result.strategy << ": ORI "
             << last.ori << ", ONI " << last.oni << " (" << last.objects_detected << " of " << result.objects_total
-            << " objects), " << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
+            << " objects), ORI achievable "
+            << (last.ori_achievable >= 0 ? std::to_string(last.ori_achievable).substr(0, 5) : std::string("unknown")) << ", "
+            << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
             << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
-            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,map.ot}\n";
+            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,map.ot}\n";
+  if (!result.oracle_note.empty()) std::cerr << "save explore: " << result.oracle_note << "\n";
   return 0;
 }
 

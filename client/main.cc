@@ -17,6 +17,7 @@ constexpr Command kCommands[] = {
     {"health", "ask the planner and the simulator whether they are alive and ready", save::client::RunHealth},
     {"explore", "run one exploration episode and write its timeline, summary and map", save::client::RunExplore},
     {"nbv", "ask the planner for one NextBestView decision and print it", save::client::RunNbv},
+    {"oracle", "compute (and cache) which truth voxels a reachable camera pose can see", save::client::RunOracle},
 };
 
 void PrintUsage(std::ostream& out) {

@@ -20,6 +20,10 @@ double ObjectScore::Reconstruction() const {
   return truth_voxels == 0 ? 0.0 : static_cast<double>(perceived_voxels) / static_cast<double>(truth_voxels);
 }
 
+double ObjectScore::AchievableReconstruction() const {
+  return visible_voxels == 0 ? 0.0 : static_cast<double>(perceived_visible) / static_cast<double>(visible_voxels);
+}
+
 uint64_t CountPerceived(const std::vector<VoxelKey>& truth, const std::function<bool(const VoxelKey&)>& occupied) {
   uint64_t n = 0;
   for (const VoxelKey& k : truth) n += occupied(k) ? 1 : 0;
@@ -31,6 +35,17 @@ double Ori(const std::vector<ObjectScore>& objects) {
   double sum = 0.0;
   for (const ObjectScore& o : objects) sum += o.Reconstruction();
   return sum / static_cast<double>(objects.size());
+}
+
+double OriAchievable(const std::vector<ObjectScore>& objects) {
+  double sum = 0.0;
+  size_t counted = 0;
+  for (const ObjectScore& o : objects) {
+    if (o.visible_voxels == 0) continue;
+    sum += o.AchievableReconstruction();
+    ++counted;
+  }
+  return counted == 0 ? 0.0 : sum / static_cast<double>(counted);
 }
 
 double Oni(const std::vector<ObjectScore>& objects) {

@@ -30,9 +30,14 @@ struct ObjectScore {
   uint64_t truth_voxels = 0;       // V_n: its ground-truth surface voxels
   uint64_t perceived_voxels = 0;   // pv(n): those the planner's map holds as occupied
   bool detected = false;           // the planner's map knows the instance id
+  // Against the visibility oracle (docs/metrics.md); both 0 when there is none.
+  uint64_t visible_voxels = 0;     // A_n: truth voxels some reachable camera pose sees
+  uint64_t perceived_visible = 0;  // |pv(n) within A_n|
 
   /* pv(n) / V_n; 0 for an object without ground-truth voxels. */
   double Reconstruction() const;
+  /* |pv(n) within A_n| / A_n; 0 when A_n is empty. */
+  double AchievableReconstruction() const;
 };
 
 /* Counts the keys of `truth` for which `occupied` holds. */
@@ -40,6 +45,10 @@ uint64_t CountPerceived(const std::vector<VoxelKey>& truth, const std::function<
 
 /* ORI = (1/N) * sum over the N objects of pv(n) / V_n; 0 for no objects. */
 double Ori(const std::vector<ObjectScore>& objects);
+/* ORI achievable = mean over the objects with A_n non-empty of |pv(n) within A_n| / A_n
+   (an object no reachable pose sees is left out: nothing could reconstruct it); 0 when
+   no object has visible voxels. */
+double OriAchievable(const std::vector<ObjectScore>& objects);
 /* ONI = objects detected / objects in the world; 0 for no objects. */
 double Oni(const std::vector<ObjectScore>& objects);
 

@@ -53,6 +53,12 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("--max-steps"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);
   EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"oracle"}, &out), 2);
+  EXPECT_NE(out.find("--world is required"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"oracle", "--world", "unit_room", "--yaw-steps", "0"}, &out), 2);
+  EXPECT_NE(out.find("--yaw-steps"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"oracle", "--world", "atlantis", "--worlds", SAVE_WORLDS_DIR}, &out), 1);
+  EXPECT_NE(out.find("no world 'atlantis'"), std::string::npos) << out;
 }
 
 class ExploreCliTest : public testing::TwoServersTest {};
@@ -62,7 +68,7 @@ TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--out", dir.string(), "--worlds", SAVE_WORLDS_DIR, "--budget-sim-s",
-                     "25"},
+                     "25", "--no-oracle"},
                     &out),
             0)
       << out;
@@ -70,6 +76,7 @@ TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
   EXPECT_EQ(JsonValue(summary, "end_reason"), "DONE_REASON_BUDGET_EXHAUSTED") << summary;
   EXPECT_LE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 + 0.05);   // cut in the middle of a path
   EXPECT_GE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 - 0.1);
+  EXPECT_EQ(JsonValue(summary, "ori_achievable"), "null");   // --no-oracle
 }
 
 /* The CLI runs with its own servers; the fixture's simulator provides the ground truth
@@ -79,7 +86,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--strategy", "s-ave", "--out", dir.string(), "--worlds",
-                     SAVE_WORLDS_DIR},
+                     SAVE_WORLDS_DIR, "--oracle-cache", (dir / "oracle").string()},
                     &out),
             0)
       << out;
@@ -102,7 +109,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::istringstream timeline(ReadAll(dir / "timeline.csv"));
   std::string line;
   std::getline(timeline, line);
-  EXPECT_EQ(line, "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m");
+  EXPECT_EQ(line, "sim_time_s,wall_time_s,ori,oni,objects_detected,views_reached,path_length_m,ori_achievable");
   double last_time = -1.0, first_ori = -1.0, last_ori = 0.0;
   int rows = 0;
   while (std::getline(timeline, line)) {
@@ -147,6 +154,36 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   }
   EXPECT_NEAR(sum / 3.0, std::stod(JsonValue(summary, "ori")), 1e-5);
   EXPECT_NEAR(last_ori, std::stod(JsonValue(summary, "ori")), 1e-5);   // the timeline ends where the summary does
+
+  // Against the oracle: the visible voxels are a subset of the truth, so the index is at
+  // least ORI (measured 0.77 against 0.52). Every voxel the robot perceived lies in the
+  // oracle's visible set (measured: all of them) — the oracle misses nothing it saw.
+  const double achievable = std::stod(JsonValue(summary, "ori_achievable"));
+  EXPECT_GE(achievable, std::stod(JsonValue(summary, "ori")));
+  EXPECT_LE(achievable, 1.0);
+  std::istringstream objects(ReadAll(dir / "objects.csv"));
+  std::getline(objects, line);
+  EXPECT_EQ(line, "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
+                  "achievable_reconstruction,detected");
+  uint64_t perceived_all = 0, perceived_visible_all = 0;
+  int object_rows = 0;
+  while (std::getline(objects, line)) {
+    char name[64] = {}, cls[64] = {};
+    unsigned id = 0;
+    unsigned long long truth_n = 0, perceived = 0, visible = 0, perceived_visible = 0;
+    double rec = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%63[^,],%63[^,],%llu,%llu,%lf,%llu,%llu", &id, name, cls, &truth_n, &perceived,
+                          &rec, &visible, &perceived_visible),
+              8)
+        << line;
+    EXPECT_LE(visible, truth_n);
+    EXPECT_LE(perceived_visible, perceived);
+    perceived_all += perceived;
+    perceived_visible_all += perceived_visible;
+    ++object_rows;
+  }
+  EXPECT_EQ(object_rows, 3);
+  EXPECT_GE(double(perceived_visible_all), 0.98 * double(perceived_all));
 }
 
 class NbvCliTest : public testing::TwoServersTest {};

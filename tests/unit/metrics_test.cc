@@ -49,5 +49,21 @@ TEST(MetricsTest, OriIsTheMeanOfPerObjectFractionsAndOniTheDetectedShare) {
   EXPECT_DOUBLE_EQ(Oni({}), 0.0);
 }
 
+TEST(MetricsTest, OriAchievableDividesByTheVisibleVoxelsAndSkipsUnseeableObjects) {
+  // Object 1: 20 truth voxels, 10 of them visible from some pose, 6 perceived of which 5
+  // are visible ones: 5 / 10 = 0.5 (ORI 6 / 20 = 0.3). Object 2: 8 truth, 4 visible, all 4
+  // perceived: 1.0. Object 3 sits where no camera sees it (0 visible): left out.
+  // ORI achievable = (0.5 + 1.0) / 2 = 0.75; ORI = (0.3 + 0.5 + 0) / 3 = 0.2667.
+  std::vector<ObjectScore> objects = {{1, 20, 6, true}, {2, 8, 4, true}, {3, 12, 0, false}};
+  objects[0].visible_voxels = 10, objects[0].perceived_visible = 5;
+  objects[1].visible_voxels = 4, objects[1].perceived_visible = 4;
+  EXPECT_DOUBLE_EQ(objects[0].AchievableReconstruction(), 0.5);
+  EXPECT_DOUBLE_EQ(objects[2].AchievableReconstruction(), 0.0);
+  EXPECT_DOUBLE_EQ(OriAchievable(objects), 0.75);
+  EXPECT_DOUBLE_EQ(Ori(objects), (0.3 + 0.5 + 0.0) / 3.0);
+  // Without any visible voxels (no oracle) the index is 0, not a division by zero.
+  EXPECT_DOUBLE_EQ(OriAchievable({{1, 5, 5, true}}), 0.0);
+}
+
 }  // namespace
 }  // namespace save::client

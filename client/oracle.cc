@@ -1,0 +1,94 @@
+#include "client/oracle.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim_server/world/world_loader.h"
+
+namespace save::client {
+
+std::string DefaultWorldsDir() { return SAVE_DEFAULT_WORLDS_DIR; }
+
+std::string DefaultOracleCacheDir() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') return std::string(xdg) + "/save/oracle";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') return std::string(home) + "/.cache/save/oracle";
+  return "/tmp/save-oracle";
+}
+
+bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(uint64_t, uint64_t)>& progress,
+                         OracleAnswer* answer, std::string* error) {
+  const std::string worlds_dir = request.worlds_dir.empty() ? DefaultWorldsDir() : request.worlds_dir;
+  std::vector<std::string> scan_errors;
+  std::string path, known;
+  for (const sim::WorldEntry& entry : sim::ScanWorlds(worlds_dir, &scan_errors)) {
+    if (entry.name == request.world) path = entry.path;
+    known += (known.empty() ? "" : ", ") + entry.name;
+  }
+  if (path.empty()) {
+    *error = "no world '" + request.world + "' in " + worlds_dir + " (known: " + (known.empty() ? "none" : known) + ")";
+    return false;
+  }
+  sim::WorldSpec world;
+  try {
+    world = sim::LoadWorldFile(path);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  answer->labels.clear();
+  for (const sim::ObjectSpec& o : world.objects) answer->labels[o.id] = o.name + " (" + o.class_name + ")";
+  const uint64_t fingerprint = sim::VisibilityFingerprint(world, request.resolution_m, request.options);
+  const std::string cache_dir = request.cache_dir.empty() ? DefaultOracleCacheDir() : request.cache_dir;
+  char name[64];
+  std::snprintf(name, sizeof name, "-%.4f-%016llx.visibility", request.resolution_m, static_cast<unsigned long long>(fingerprint));
+  answer->cache_path = cache_dir + "/" + request.world + name;
+  answer->from_cache = false;
+  answer->seconds = 0.0;
+  if (!request.recompute) {
+    std::ifstream in(answer->cache_path, std::ios::binary);
+    if (in) {
+      std::ostringstream text;
+      text << in.rdbuf();
+      std::string parse_error;
+      if (sim::ParseVisibility(text.str(), fingerprint, &answer->result, &parse_error)) {
+        answer->from_cache = true;
+        return true;
+      }
+      // A damaged cache entry is recomputed and replaced.
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    answer->result = sim::ComputeVisibility(world, request.resolution_m, request.options, progress);
+  } catch (const std::exception& e) {
+    *error = std::string("visibility of '") + request.world + "': " + e.what();
+    return false;
+  }
+  answer->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::error_code ec;
+  std::filesystem::create_directories(cache_dir, ec);
+  const std::string temp = answer->cache_path + ".tmp" + std::to_string(getpid());
+  {
+    std::ofstream out(temp, std::ios::binary);
+    out << sim::SerializeVisibility(answer->result, fingerprint);
+    if (!out) {
+      *error = "cannot write the oracle cache " + temp + " (give another --oracle-cache)";
+      std::filesystem::remove(temp, ec);
+      return false;
+    }
+  }
+  std::filesystem::rename(temp, answer->cache_path, ec);
+  if (ec) {
+    *error = "cannot write the oracle cache " + answer->cache_path + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace save::client
