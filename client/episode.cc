@@ -114,6 +114,10 @@ class Episode {
     v1::LoadWorldRequest load;
     load.set_world(options_.world);
     load.set_seed(options_.seed);
+    if (options_.camera_width_px > 0) {
+      load.mutable_camera()->set_width_px(options_.camera_width_px);
+      load.mutable_camera()->set_height_px(options_.camera_width_px * 3 / 4);
+    }
     v1::LoadWorldResponse loaded;
     if (!Check(sim_.LoadWorld(Context().get(), load, &loaded), "LoadWorld")) return false;
     v1::DeleteSessionRequest del;
@@ -167,23 +171,26 @@ class Episode {
   }
 
   /* Drives the path, integrating the captures streamed on the way. */
-  bool Execute(const v1::ExecutePathRequest& request, v1::MotionResult* result) {
+  bool Execute(v1::ExecutePathRequest request, v1::MotionResult* result) {
+    request.set_capture_rate_hz(options_.capture_rate_hz);
     auto context = Context(600);
     auto reader = sim_.ExecutePath(context.get(), request);
     v1::ExecutePathProgress progress;
     std::vector<v1::CaptureResponse> capture;
-    bool integrated = true, got_result = false, cancelled = false;
+    bool got_result = false, cancelled = false;
     *result = {};
+    // The planner integrates each capture while the simulator renders the next.
+    IntegrationQueue integration(planner_, options_.session_id);
     while (reader->Read(&progress)) {
       if (!cancelled && Stopped()) {
         context->TryCancel();
         cancelled = true;
       }
       if (progress.has_capture()) {
-        capture.push_back(progress.capture());
-        if (capture.size() == progress.capture().chunk().num_chunks()) {
-          v1::IntegrateScanResponse r;
-          integrated = integrated && Check(IntegrateCapture(planner_, options_.session_id, capture, &r), "IntegrateScan");
+        const uint32_t num_chunks = progress.capture().chunk().num_chunks();
+        capture.emplace_back().Swap(progress.mutable_capture());
+        if (capture.size() == num_chunks) {
+          integration.Push(std::move(capture));
           capture.clear();
         }
       }
@@ -193,8 +200,9 @@ class Episode {
       }
     }
     const grpc::Status status = reader->Finish();
+    const grpc::Status integrated = integration.Drain();
     if (cancelled) return true;   // the loop sees Stopped() next
-    if (!Check(status, "ExecutePath") || !integrated) return false;
+    if (!Check(status, "ExecutePath") || !Check(integrated, "IntegrateScan")) return false;
     if (!got_result) {
       error_ = "ExecutePath: the stream ended without a motion result";
       result_.end_reason = "ERROR";

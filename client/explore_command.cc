@@ -50,6 +50,9 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
   flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
   flags.AddInt("max-steps", &max_steps, "N", "stop after this many decisions (default 200)");
+  int64_t camera_width = 0;
+  flags.AddInt("camera-width", &camera_width, "PX", "render the camera this wide, 4:3, field of view kept (default: the world's, 640)");
+  flags.AddDouble("capture-rate-hz", &options.capture_rate_hz, "HZ", "captures per sim second while driving (default 1)");
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
       "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
@@ -71,6 +74,9 @@ int RunExplore(int argc, const char* const* argv) {
   if (seed < 0) return usage("--seed must be >= 0");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
+  if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return usage("--capture-rate-hz must be in [0.1, 30]");
+  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
+  options.camera_width_px = static_cast<uint32_t>(camera_width);
   if (options.session_id.empty()) return usage("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);

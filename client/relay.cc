@@ -1,5 +1,7 @@
 #include "client/relay.h"
 
+#include <algorithm>
+
 namespace save::client {
 
 grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureResponse>* messages,
@@ -27,6 +29,54 @@ grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& ses
   }
   writer->WritesDone();
   return writer->Finish();
+}
+
+IntegrationQueue::IntegrationQueue(v1::Planner::Stub& planner, std::string session, size_t depth)
+    : planner_(planner), session_(std::move(session)), depth_(std::max<size_t>(depth, 1)), worker_([this] { Loop(); }) {}
+
+IntegrationQueue::~IntegrationQueue() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  worker_.join();
+}
+
+void IntegrationQueue::Push(std::vector<v1::CaptureResponse> capture) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return waiting_.size() < depth_; });
+  waiting_.push_back(std::move(capture));
+  changed_.notify_all();
+}
+
+grpc::Status IntegrationQueue::Drain() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return waiting_.empty() && !busy_; });
+  return first_error_;
+}
+
+void IntegrationQueue::Loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    changed_.wait(lock, [&] { return closing_ || !waiting_.empty(); });
+    if (waiting_.empty()) return;   // closing, nothing left
+    std::vector<v1::CaptureResponse> capture = std::move(waiting_.front());
+    waiting_.pop_front();
+    busy_ = true;
+    const bool failed = !first_error_.ok();
+    changed_.notify_all();
+    lock.unlock();
+    grpc::Status status;
+    if (!failed) {
+      v1::IntegrateScanResponse response;
+      status = IntegrateCapture(planner_, session_, capture, &response);
+    }
+    lock.lock();
+    if (!status.ok() && first_error_.ok()) first_error_ = status;
+    busy_ = false;
+    changed_.notify_all();
+  }
 }
 
 }  // namespace save::client

@@ -3,7 +3,11 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "save/v1/planner.grpc.pb.h"
@@ -19,5 +23,38 @@ grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureRespon
 grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
                               const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
                               std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+/* Integrates captures into a session on a thread of its own, in the order pushed, so that
+   the simulator renders the next capture of a motion while the planner integrates the
+   last one. Push blocks while `depth` captures wait. The first failed IntegrateScan is
+   kept and returned by Drain(); later captures are then dropped.
+
+     IntegrationQueue queue(planner, "robot");
+     while (...) queue.Push(std::move(capture));
+     grpc::Status s = queue.Drain();   // every pushed capture is in the map */
+class IntegrationQueue {
+ public:
+  IntegrationQueue(v1::Planner::Stub& planner, std::string session, size_t depth = 2);
+  ~IntegrationQueue();
+  IntegrationQueue(const IntegrationQueue&) = delete;
+  IntegrationQueue& operator=(const IntegrationQueue&) = delete;
+
+  void Push(std::vector<v1::CaptureResponse> capture);
+  /* Waits until every pushed capture is integrated (or dropped after a failure). */
+  grpc::Status Drain();
+
+ private:
+  void Loop();
+
+  v1::Planner::Stub& planner_;
+  const std::string session_;
+  const size_t depth_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<v1::CaptureResponse>> waiting_;
+  bool busy_ = false, closing_ = false;
+  grpc::Status first_error_;
+  std::thread worker_;
+};
 
 }  // namespace save::client

@@ -125,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(All, WorldsTest,
                                            std::make_pair(std::string("phd_office"), size_t{18}),
                                            std::make_pair(std::string("apartment_4"), size_t{18}),
                                            std::make_pair(std::string("unit_room"), size_t{3})),
-                         [](const auto& info) { return info.param.first; });
+                         [](const auto& test_info) { return test_info.param.first; });
 
 }  // namespace
 }  // namespace save::sim
