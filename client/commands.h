@@ -11,5 +11,6 @@ int RunHealth(int argc, const char* const* argv);
 int RunExplore(int argc, const char* const* argv);
 int RunNbv(int argc, const char* const* argv);
 int RunOracle(int argc, const char* const* argv);
+int RunBenchmark(int argc, const char* const* argv);
 
 }  // namespace save::client

@@ -114,6 +114,7 @@ class Episode {
     v1::LoadWorldRequest load;
     load.set_world(options_.world);
     load.set_seed(options_.seed);
+    if (options_.depth_noise_m > 0) load.mutable_camera()->set_depth_noise_stddev_m(options_.depth_noise_m);
     if (options_.camera_width_px > 0) {
       load.mutable_camera()->set_width_px(options_.camera_width_px);
       load.mutable_camera()->set_height_px(options_.camera_width_px * 3 / 4);

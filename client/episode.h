@@ -36,6 +36,7 @@ struct EpisodeOptions {
   double budget_sim_s = 0.0;   // 0 = no limit
   uint64_t seed = 0;           // the simulator's depth-noise seed; 0 = its default
   double capture_rate_hz = 1.0;   // captures per sim second while a path is driven
+  double depth_noise_m = 0.0;     // > 0: the camera's depth-noise standard deviation; 0 = the world's
   uint32_t camera_width_px = 0;   // > 0: the camera renders this wide (height by the aspect, FOV kept); 0 = the world's
   int max_steps = 200;         // decisions at most (a guard against a planner that never ends)
   // The oracle's answer for this world at this resolution; empty = none (ori_achievable

@@ -52,6 +52,8 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddInt("max-steps", &max_steps, "N", "stop after this many decisions (default 200)");
   int64_t camera_width = 0;
   flags.AddInt("camera-width", &camera_width, "PX", "render the camera this wide, 4:3, field of view kept (default: the world's, 640)");
+  flags.AddDouble("depth-noise-m", &options.depth_noise_m, "M",
+                  "depth noise standard deviation, so that seeds give different runs (default 0: the world's, none)");
   flags.AddDouble("capture-rate-hz", &options.capture_rate_hz, "HZ", "captures per sim second while driving (default 1)");
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
@@ -75,6 +77,7 @@ int RunExplore(int argc, const char* const* argv) {
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
   if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return usage("--capture-rate-hz must be in [0.1, 30]");
+  if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return usage("--depth-noise-m must be in [0, 0.5]");
   if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
   options.camera_width_px = static_cast<uint32_t>(camera_width);
   if (options.session_id.empty()) return usage("--session must not be empty");

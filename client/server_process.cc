@@ -15,15 +15,11 @@
 #include <thread>
 
 namespace save::client {
-namespace {
-
-int DecodeStatus(int status) {
+int DecodeExitStatus(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return -1;
 }
-
-}  // namespace
 
 ServerProcess::ServerProcess(std::string binary, std::vector<std::string> args, std::string log_path)
     : binary_(std::move(binary)), args_(std::move(args)), log_path_(std::move(log_path)) {}
@@ -32,48 +28,58 @@ ServerProcess::~ServerProcess() {
   if (running()) Stop();
 }
 
-bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error) {
-  port_file_ = log_path_ + ".port";
-  ::unlink(port_file_.c_str());
-  std::vector<std::string> argv_strings = {binary_, "--listen", "127.0.0.1:0", "--port-file", port_file_};
-  argv_strings.insert(argv_strings.end(), args_.begin(), args_.end());
+pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::string& log_path, const std::string& cwd,
+                   std::string* error) {
+  std::vector<std::string> copy = argv_strings;
   std::vector<char*> argv;
-  for (auto& s : argv_strings) argv.push_back(s.data());
+  for (auto& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
-
-  const int log_fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) {
-    *error = "cannot write " + log_path_ + ": " + std::strerror(errno);
-    return false;
+    *error = "cannot write " + log_path + ": " + std::strerror(errno);
+    return -1;
   }
-  pid_ = ::fork();
-  if (pid_ == 0) {
-    // Child: the parent may have blocked SIGINT/SIGTERM for its own sigwait; the server
-    // blocks them itself, so start from an empty mask.
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Child: the parent may have blocked SIGINT/SIGTERM for its own sigwait; start from
+    // an empty mask and the default handlers.
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
     // Its own process group: a Ctrl-C on the terminal reaches the owner, which stops the
     // child in order; and the child is told if the owner dies without stopping it.
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
-    ::execv(binary_.c_str(), argv.data());
-    std::fprintf(stderr, "cannot execute %s: %s\n", binary_.c_str(), std::strerror(errno));
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) {
+      std::fprintf(stderr, "cannot enter %s: %s\n", cwd.c_str(), std::strerror(errno));
+      ::_exit(127);
+    }
+    ::execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot execute %s: %s\n", argv[0], std::strerror(errno));
     ::_exit(127);
   }
   ::close(log_fd);
-  if (pid_ < 0) {
-    *error = std::string("fork failed: ") + std::strerror(errno);
-    return false;
-  }
+  if (pid < 0) *error = std::string("fork failed: ") + std::strerror(errno);
+  return pid;
+}
+
+bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error) {
+  port_file_ = log_path_ + ".port";
+  ::unlink(port_file_.c_str());
+  std::vector<std::string> argv = {binary_, "--listen", "127.0.0.1:0", "--port-file", port_file_};
+  argv.insert(argv.end(), args_.begin(), args_.end());
+  pid_ = SpawnProcess(argv, log_path_, "", error);
+  if (pid_ < 0) return false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     int status = 0;
     if (::waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      *error = binary_ + " exited with status " + std::to_string(DecodeStatus(status)) + " before serving (see " +
+      *error = binary_ + " exited with status " + std::to_string(DecodeExitStatus(status)) + " before serving (see " +
                log_path_ + ")";
       return false;
     }
@@ -101,7 +107,7 @@ int ServerProcess::Stop(std::chrono::milliseconds timeout) {
   }
   pid_ = -1;
   ::unlink(port_file_.c_str());
-  return DecodeStatus(status);
+  return DecodeExitStatus(status);
 }
 
 std::string ExecutableDir() {

@@ -48,6 +48,15 @@ class ServerProcess {
   int port_ = 0;
 };
 
+/* Forks and executes argv[0] with `argv`, stdout and stderr written to `log_path`
+   (truncated), in `cwd` when not empty, in its own process group, and sent
+   SIGTERM when the calling thread's process dies. Returns the pid, or -1 with `error`. */
+pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log_path, const std::string& cwd,
+                   std::string* error);
+
+/* A waitpid status as `save` reports it: the exit code, or 128 + signal. */
+int DecodeExitStatus(int status);
+
 /* The directory of the running executable (to find sibling binaries). */
 std::string ExecutableDir();
 

@@ -63,6 +63,10 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
 
 class ExploreCliTest : public testing::TwoServersTest {};
 
+/* One oracle cache for the tests of this file, in whichever process they run: entries are
+   written atomically and are the same whoever computes them. */
+std::string TestOracleCache() { return (std::filesystem::path(::testing::TempDir()) / "save_test_oracle_cache").string(); }
+
 TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("explore_budget_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
@@ -86,7 +90,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--strategy", "s-ave", "--out", dir.string(), "--worlds",
-                     SAVE_WORLDS_DIR, "--oracle-cache", (dir / "oracle").string()},
+                     SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache()},
                     &out),
             0)
       << out;
@@ -184,6 +188,57 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   }
   EXPECT_EQ(object_rows, 3);
   EXPECT_GE(double(perceived_visible_all), 0.98 * double(perceived_all));
+}
+
+TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("bench_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--strategies", "s-ave,frontier", "--max-steps", "2", "--jobs", "2",
+                     "--out", dir.string(), "--worlds-dir", SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache()},
+                    &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("ran 2 of 2 episodes"), std::string::npos) << out;
+  EXPECT_NE(out.find("| unit_room |"), std::string::npos) << out;   // the final-ORI table on the terminal
+  // results.csv: a row per episode, each with its ORI, ORI achievable and end reason.
+  std::istringstream csv(ReadAll(dir / "results.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_TRUE(line.rfind("unit_room,s-ave,1,", 0) == 0 || line.rfind("unit_room,frontier,1,", 0) == 0) << line;
+    EXPECT_NE(line.find("MAX_STEPS"), std::string::npos) << line;
+    EXPECT_EQ(line.find(",,"), std::string::npos) << line;   // every value there, ori_achievable included
+  }
+  EXPECT_EQ(rows, 2);
+  const std::string summary = ReadAll(dir / "summary.md");
+  EXPECT_NE(summary.find("## unit_room"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| S-AvE | 1 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| FE | 1 |"), std::string::npos) << summary;
+  // gnuplot drew the figures: PNG files.
+  for (const char* png : {"ori_unit_room.png", "overview.png"}) {
+    const std::string bytes = ReadAll(dir / png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+  // Each episode is a full explore directory.
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs/unit_room/frontier/r1/timeline.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs/unit_room/s-ave/r1/map.ot"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BenchmarkCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
+  std::string out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room"}, &out), 2);
+  EXPECT_NE(out.find("--out is required"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--out", "/tmp/x", "--strategies", "s-ave,greedy"}, &out), 2);
+  EXPECT_NE(out.find("unknown strategy 'greedy'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--out", "/tmp/x", "--jobs", "0"}, &out), 2);
+  EXPECT_NE(out.find("--jobs"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--help"}, &out), 0);
+  EXPECT_NE(out.find("results.csv"), std::string::npos) << out;
 }
 
 class NbvCliTest : public testing::TwoServersTest {};

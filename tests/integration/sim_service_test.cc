@@ -112,7 +112,9 @@ TEST_F(SimServiceTest, ACaptureThroughTheServiceEqualsTheLibrarys) {
   EXPECT_EQ(ids, expected.image.point_ids);
   // Every labelled id comes with its class.
   for (const uint32_t id : ids) {
-    if (id != 0) EXPECT_TRUE(first.chunk().instance_classes().count(id)) << id;
+    if (id != 0) {
+      EXPECT_TRUE(first.chunk().instance_classes().count(id)) << id;
+    }
   }
 }
 

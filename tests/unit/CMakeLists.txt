@@ -19,3 +19,4 @@ save_test(frontiers_test SOURCES frontiers_test.cc LIBS save_planner_core save_s
 target_compile_definitions(frontiers_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 save_test(frontier_goals_test SOURCES frontier_goals_test.cc LIBS save_planner_core LABELS unit)
 save_test(metrics_test SOURCES metrics_test.cc LIBS save_metrics LABELS unit)
+save_test(benchmark_report_test SOURCES benchmark_report_test.cc LIBS save_client LABELS unit)

@@ -1,0 +1,124 @@
+// What `save benchmark` writes from finished episodes: summaries read back, results.csv,
+// summary.md and the gnuplot scripts, on hand-made episode directories.
+#include "client/benchmark.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace save::client {
+namespace {
+
+class BenchmarkReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(::testing::TempDir()) / ("bench_report_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  /* An episode directory with a summary of the given final ORI and times. */
+  RunRecord Episode(const std::string& world, const std::string& strategy, int repeat, double ori, double sim, double wall) {
+    RunRecord r;
+    r.world = world;
+    r.strategy = strategy;
+    r.repeat = repeat;
+    r.dir = (dir_ / "runs" / world / strategy / ("r" + std::to_string(repeat))).string();
+    std::filesystem::create_directories(r.dir);
+    std::ofstream(r.dir + "/summary.json") << "{\n  \"world\": \"" << world << "\",\n  \"strategy\": \"" << strategy
+                                           << "\",\n  \"ori\": " << ori << ",\n  \"oni\": 1,\n  \"ori_achievable\": null,\n"
+                                           << "  \"sim_time_s\": " << sim << ",\n  \"wall_time_s\": " << wall
+                                           << ",\n  \"views_reached\": 4,\n  \"end_reason\": \"DONE_REASON_X\",\n"
+                                           << "  \"end_detail\": \"a \\\"quoted\\\", detail\"\n}\n";
+    LoadRun(&r);
+    return r;
+  }
+
+  std::string Read(const std::string& name) {
+    std::ifstream in(dir_ / name);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(BenchmarkReportTest, SummariesReadBackWithStringsNumbersAndNull) {
+  const RunRecord r = Episode("w", "s-ave", 1, 0.5, 100, 5);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.summary.at("world"), "w");
+  EXPECT_EQ(r.summary.at("end_detail"), "a \"quoted\", detail");
+  EXPECT_DOUBLE_EQ(r.Number("ori"), 0.5);
+  EXPECT_DOUBLE_EQ(r.Number("ori_achievable", -7.0), -7.0);   // null -> the fallback
+  std::map<std::string, std::string> fields;
+  std::string error;
+  std::ofstream(dir_ / "bad.json") << "{\"a\": 1,";
+  EXPECT_FALSE(ReadFlatJson((dir_ / "bad.json").string(), &fields, &error));
+  EXPECT_NE(error.find("bad.json"), std::string::npos) << error;
+  EXPECT_FALSE(ReadFlatJson((dir_ / "missing.json").string(), &fields, &error));
+}
+
+TEST_F(BenchmarkReportTest, ResultsAndSummaryAverageRepeatsAndNameTheBest) {
+  // Two S-AvE repeats (0.5 and 0.7: mean 0.600, range 0.500-0.700) against one AVE run
+  // (0.65) in w1; in w2 only AVE ran. Speeds 100 / 5 = 20x and 100 / 4 = 25x: the slowest
+  // is shown.
+  std::vector<RunRecord> runs = {Episode("w1", "s-ave", 1, 0.5, 100, 5), Episode("w1", "s-ave", 2, 0.7, 100, 4),
+                                 Episode("w1", "ave", 1, 0.65, 80, 8), Episode("w2", "ave", 1, 0.3, 50, 10)};
+  std::string error;
+  ASSERT_TRUE(WriteResultsCsv(runs, (dir_ / "results.csv").string(), &error)) << error;
+  std::istringstream csv(Read("results.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "world,strategy,repeat,ori,ori_achievable,oni,objects_detected,objects_total,sim_time_s,wall_time_s,"
+            "views_reached,views_failed,path_length_m,end_reason,speed,dir");
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("w1,s-ave,1,0.5,,1,,,100,5,4,,,DONE_REASON_X,20.0,", 0), 0u) << line;
+  int rows = 1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+
+  ASSERT_TRUE(WriteSummaryMarkdown(runs, {"w1", "w2"}, {"s-ave", "ave"}, (dir_ / "summary.md").string(), &error)) << error;
+  const std::string md = Read("summary.md");
+  EXPECT_NE(md.find("| S-AvE | 2 | 0.600 (0.500–0.700) | – | 1.00 | 100 | 4.0 | 4.5 (4.0–5.0) | 20.0x |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| w1 | 0.600 | 0.650 | AVE |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| w2 | – | 0.300 | AVE |"), std::string::npos) << md;
+}
+
+TEST_F(BenchmarkReportTest, PlotScriptsDrawEveryEpisodeFromItsTimelineColouredByStrategy) {
+  std::vector<RunRecord> runs = {Episode("w1", "s-ave", 1, 0.5, 100, 5), Episode("w1", "s-ave", 2, 0.7, 100, 4),
+                                 Episode("w1", "frontier", 1, 0.4, 80, 8)};
+  std::string bars;
+  const std::vector<PlotScript> scripts = PlotScripts(runs, {"w1", "w2"}, {"s-ave", "frontier"}, dir_.string(), &bars);
+  ASSERT_EQ(scripts.size(), 2u);   // w1 and the overview; w2 has no episodes
+  EXPECT_EQ(scripts[0].output, "ori_w1.png");
+  const std::string& w1 = scripts[0].text;
+  EXPECT_NE(w1.find("'runs/w1/s-ave/r1/timeline.csv' skip 1 using 1:3 with steps"), std::string::npos) << w1;
+  EXPECT_NE(w1.find("'runs/w1/s-ave/r2/timeline.csv' skip 1 using 1:3 with steps lw 2 lc rgb '#1f77b4' notitle"),
+            std::string::npos)
+      << w1;   // the repeat shares the colour, the strategy is named once
+  EXPECT_NE(w1.find("title 'FE'"), std::string::npos) << w1;
+  EXPECT_EQ(scripts[1].output, "overview.png");
+  EXPECT_EQ(bars, "# world S-AvE FE\nw1 0.6000 0.4000\nw2 NaN NaN\n");
+}
+
+TEST_F(BenchmarkReportTest, HumanRunsAreFoundByTheirStrategy) {
+  Episode("w1", "human", 1, 0.4, 100, 100);
+  Episode("w1", "s-ave", 1, 0.5, 100, 5);   // not a teleop run: ignored
+  std::string error;
+  const std::vector<RunRecord> human = FindHumanRuns(dir_.string(), &error);
+  ASSERT_EQ(human.size(), 1u) << error;
+  EXPECT_EQ(human[0].world, "w1");
+  EXPECT_EQ(StrategyLabel(human[0].strategy), "Human");
+  EXPECT_TRUE(FindHumanRuns((dir_ / "nothing").string(), &error).empty());
+  EXPECT_NE(error.find("not a directory"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace save::client
