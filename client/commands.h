@@ -12,5 +12,6 @@ int RunExplore(int argc, const char* const* argv);
 int RunNbv(int argc, const char* const* argv);
 int RunOracle(int argc, const char* const* argv);
 int RunBenchmark(int argc, const char* const* argv);
+int RunTeleop(int argc, const char* const* argv);
 
 }  // namespace save::client

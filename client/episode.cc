@@ -25,17 +25,23 @@ std::unique_ptr<grpc::ClientContext> Context(int seconds = 120) {
   return context;
 }
 
+}  // namespace
+
 class Episode {
  public:
   Episode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options, EpisodeResult* result,
           std::string* error)
       : planner_(planner), sim_(sim), options_(options), result_(*result), error_(*error) {}
 
-  bool Run(const std::function<void(const TimelineRow&)>& progress) {
+  bool Begin() {
     result_ = {};
     result_.world = options_.world;
     result_.strategy = options_.strategy;
-    if (!Start()) return false;
+    return Start();
+  }
+
+  bool Run(const std::function<void(const TimelineRow&)>& progress) {
+    if (!Begin()) return false;
     // Look around first: the camera sees the floor only from 1.4 m on, what stands around
     // the robot is seen in the turn.
     v1::ExecutePathRequest spin;
@@ -85,14 +91,15 @@ class Episode {
       *report.mutable_final_pose() = motion.final_pose();
       v1::ReportOutcomeResponse ack;
       if (!Check(planner_.ReportOutcome(Context().get(), report, &ack), "ReportOutcome")) return false;
+      const double asked_at = result_.timeline.back().sim_time_s;
       if (!Capture() || !Measure(progress)) return false;
+      Record(decision, motion, asked_at);
     }
     result_.end_reason = "MAX_STEPS";
     result_.end_detail = std::to_string(options_.max_steps) + " decisions without DONE";
     return Finish();
   }
 
- private:
   bool Stopped() {
     if (!options_.stop_requested || !options_.stop_requested()) return false;
     if (result_.end_reason.empty()) {
@@ -214,6 +221,48 @@ class Episode {
     return true;
   }
 
+  void Record(const v1::NextBestViewResponse& d, const v1::MotionResult& motion, double asked_at) {
+    DecisionRow row;
+    row.sim_time_s = asked_at;
+    row.goal_kind = v1::GoalKind_Name(d.goal_kind());
+    row.target_instance_id = d.target_instance_id();
+    row.target_class = d.target_class();
+    row.goal_x = d.goal().x();
+    row.goal_y = d.goal().y();
+    row.goal_yaw = d.goal().yaw();
+    row.candidates = static_cast<uint32_t>(d.candidates_size());
+    row.best_gain = d.candidates_size() > 0 ? d.candidates(0).gain() : 0.0;
+    if (d.has_correction()) {
+      const v1::TargetCorrection& c = d.correction();
+      row.ontology_used = c.ontology_used();
+      row.radius_m = c.radius_m();
+      row.distance_m = c.distance_m();
+      row.centre_x = c.centre().x();
+      row.centre_y = c.centre().y();
+      row.observed_x = c.observed_size().x();
+      row.observed_y = c.observed_size().y();
+      row.observed_z = c.observed_size().z();
+    }
+    row.outcome = v1::MotionOutcome_Name(motion.outcome());
+    row.travelled_m = motion.travelled_m();
+    row.ori_after = result_.timeline.back().ori;
+    result_.decisions.push_back(row);
+  }
+
+  /* A velocity command for `duration_s` of sim time (no captures on the way). */
+  bool Drive(double v, double w, double duration_s, v1::MotionResult* motion) {
+    v1::DriveRequest request;
+    request.set_linear_mps(v);
+    request.set_angular_radps(w);
+    request.set_duration_s(duration_s);
+    v1::DriveResponse response;
+    if (!Check(sim_.Drive(Context().get(), request, &response), "Drive")) return false;
+    *motion = response.result();
+    pose_ = motion->final_pose();
+    driven_m_ += motion->travelled_m();
+    return true;
+  }
+
   std::string Export(v1::MapFormat format) {
     v1::ExportMapRequest request;
     request.set_session_id(options_.session_id);
@@ -282,7 +331,7 @@ class Episode {
     result_.objects = scores;
     for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
     row.views_reached = stats.views_reached();
-    row.path_length_m = stats.path_length_m();
+    row.path_length_m = stats.path_length_m() + driven_m_;
     result_.views_failed = stats.views_failed();
     result_.timeline.push_back(row);
     if (progress) progress(row);
@@ -303,7 +352,10 @@ class Episode {
   std::vector<std::pair<uint32_t, std::vector<VoxelKey>>> truth_;
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
+  double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats
 };
+
+namespace {
 
 std::string JsonString(const std::string& s) {
   std::string out = "\"";
@@ -325,6 +377,19 @@ bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const Epis
   error->clear();
   return Episode(planner, sim, options, result, error).Run(progress);
 }
+
+EpisodeRunner::EpisodeRunner(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
+                             EpisodeResult* result, std::string* error)
+    : episode_(std::make_unique<Episode>(planner, sim, options, result, error)) {}
+EpisodeRunner::~EpisodeRunner() = default;
+bool EpisodeRunner::Start() { return episode_->Begin(); }
+bool EpisodeRunner::Capture() { return episode_->Capture(); }
+bool EpisodeRunner::Drive(double v, double w, double duration_s, v1::MotionResult* motion) {
+  return episode_->Drive(v, w, duration_s, motion);
+}
+bool EpisodeRunner::Measure(const std::function<void(const TimelineRow&)>& progress) { return episode_->Measure(progress); }
+bool EpisodeRunner::Finish() { return episode_->Finish(); }
+const v1::Pose2D& EpisodeRunner::pose() const { return episode_->pose_; }
 
 bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std::string* error) {
   std::error_code ec;
@@ -375,9 +440,21 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
             << o.perceived_voxels << ',' << o.Reconstruction() << ',' << o.visible_voxels << ',' << o.perceived_visible << ','
             << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << '\n';
   }
+  std::ofstream decisions(base / "decisions.csv");
+  decisions << "sim_time_s,goal_kind,target_instance_id,target_class,goal_x,goal_y,goal_yaw,best_gain,candidates,"
+               "ontology_used,radius_m,distance_m,centre_x,centre_y,observed_x,observed_y,observed_z,outcome,travelled_m,"
+               "ori_after\n"
+            << std::setprecision(6);
+  for (const DecisionRow& d : result.decisions) {
+    decisions << d.sim_time_s << ',' << d.goal_kind << ',' << d.target_instance_id << ',' << d.target_class << ',' << d.goal_x
+              << ',' << d.goal_y << ',' << d.goal_yaw << ',' << d.best_gain << ',' << d.candidates << ','
+              << (d.ontology_used ? 1 : 0) << ',' << d.radius_m << ',' << d.distance_m << ',' << d.centre_x << ','
+              << d.centre_y << ',' << d.observed_x << ',' << d.observed_y << ',' << d.observed_z << ',' << d.outcome << ','
+              << d.travelled_m << ',' << d.ori_after << '\n';
+  }
   std::ofstream map(base / "map.ot", std::ios::binary);
   map.write(result.map_ot.data(), static_cast<std::streamsize>(result.map_ot.size()));
-  if (!timeline || !summary || !objects || !map) {
+  if (!timeline || !summary || !objects || !decisions || !map) {
     *error = "cannot write the episode files in " + dir;
     return false;
   }

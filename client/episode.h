@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,23 @@ struct TimelineRow {
   double path_length_m = 0.0;
 };
 
+/* One NextBestView decision and what became of it: a row of decisions.csv. */
+struct DecisionRow {
+  double sim_time_s = 0.0;         // when it was asked
+  std::string goal_kind;           // GOAL_KIND_...
+  uint32_t target_instance_id = 0;
+  std::string target_class;
+  double goal_x = 0, goal_y = 0, goal_yaw = 0;
+  double best_gain = 0.0;
+  uint32_t candidates = 0;
+  bool ontology_used = false;
+  double radius_m = 0, distance_m = 0, centre_x = 0, centre_y = 0;
+  double observed_x = 0, observed_y = 0, observed_z = 0;   // the observed box's size
+  std::string outcome;             // MOTION_OUTCOME_...
+  double travelled_m = 0.0;
+  double ori_after = 0.0;
+};
+
 struct EpisodeResult {
   std::string world, strategy;
   uint32_t objects_total = 0;
@@ -67,6 +85,7 @@ struct EpisodeResult {
   std::string end_reason;              // DONE_REASON_..., MAX_STEPS, INTERRUPTED or ERROR
   std::string end_detail;
   std::string map_ot;                  // the final map, MAP_FORMAT_OT bytes
+  std::vector<DecisionRow> decisions;  // every decision that got a goal
   std::vector<ObjectScore> objects;    // per object at the last step
   std::vector<std::string> labels;     // "name,class" of each of `objects`
   std::string oracle_note;             // why ori_achievable is unknown, when it is
@@ -79,8 +98,32 @@ struct EpisodeResult {
 bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
                 const std::function<void(const TimelineRow&)>& progress, EpisodeResult* result, std::string* error);
 
-/* Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv (the last step per object)
-   and DIR/map.ot (creating DIR). */
+/* The steps of an episode for loops other than RunEpisode's (save teleop drives by
+   velocity commands): Start() loads the world, replaces the session, reads the ground
+   truth and integrates a first capture; Measure() appends a timeline row; Finish()
+   exports the final map into the result. Each returns false with `error` (and the result's
+   end_reason ERROR) when an RPC fails. The stubs, options and outputs must outlive it. */
+class Episode;
+class EpisodeRunner {
+ public:
+  EpisodeRunner(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options, EpisodeResult* result,
+                std::string* error);
+  ~EpisodeRunner();
+  bool Start();
+  /* One capture at the current pose, integrated. */
+  bool Capture();
+  /* Drive(linear, angular) for duration_s of sim time; the distance counts in path_length_m. */
+  bool Drive(double linear_mps, double angular_radps, double duration_s, v1::MotionResult* motion);
+  bool Measure(const std::function<void(const TimelineRow&)>& progress);
+  bool Finish();
+  const v1::Pose2D& pose() const;
+
+ private:
+  std::unique_ptr<Episode> episode_;
+};
+
+/* Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv (the last step per object),
+   DIR/decisions.csv (the goals chosen) and DIR/map.ot (creating DIR). */
 bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std::string* error);
 
 }  // namespace save::client

@@ -8,11 +8,10 @@
 #include <iostream>
 #include <memory>
 
-#include "client/channel.h"
 #include "client/commands.h"
 #include "client/episode.h"
+#include "client/episode_setup.h"
 #include "client/oracle.h"
-#include "client/server_process.h"
 #include "common/flags.h"
 
 namespace save::client {
@@ -91,49 +90,14 @@ int RunExplore(int argc, const char* const* argv) {
     std::cerr << "save explore: cannot create " << out << ": " << ec.message() << "\n";
     return 1;
   }
-  if (!no_oracle) {
-    OracleRequest request;
-    request.world = options.world;
-    request.worlds_dir = worlds_dir;
-    request.cache_dir = oracle_cache;
-    request.resolution_m = options.resolution_m;
-    OracleAnswer answer;
-    std::string error;
-    const bool live = isatty(STDERR_FILENO);
-    const auto progress = [&](uint64_t done, uint64_t total) {
-      if (live) std::cerr << "\rvisibility oracle (once per world): pose " << done << " / " << total << std::flush;
-    };
-    if (!LoadOrComputeOracle(request, progress, &answer, &error)) {
-      // Not fatal: the episode still runs, with ori_achievable unknown.
-      std::cerr << "save explore: no visibility oracle (" << error << "); ori_achievable will be null\n";
-    } else {
-      if (live && !answer.from_cache) std::cerr << "\n";
-      for (const sim::ObjectVisibility& o : answer.result.objects) {
-        VisibleVoxels v{o.instance_id, o.truth_voxels, {}};
-        for (const sim::VoxelKey& k : o.visible) v.keys.push_back({k[0], k[1], k[2]});
-        options.visible.push_back(std::move(v));
-      }
-    }
-  }
-  std::unique_ptr<ServerProcess> planner_process, sim_process;
-  if (planner_address.empty()) {
-    std::vector<std::string> sim_args;
-    if (!worlds_dir.empty()) sim_args = {"--worlds", worlds_dir};
-    planner_process = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", std::vector<std::string>{},
-                                                      out + "/planner.log");
-    sim_process = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, out + "/sim.log");
-    std::string error;
-    if (!planner_process->Start(std::chrono::seconds(30), &error) || !sim_process->Start(std::chrono::seconds(30), &error)) {
-      std::cerr << "save explore: cannot start the servers: " << error << " (logs: " << out << "/planner.log, " << out
-                << "/sim.log)\n";
-      return 1;
-    }
-    planner_address = planner_process->address();
-    sim_address = sim_process->address();
-  }
-  auto planner = v1::Planner::NewStub(MakeChannel(planner_address));
-  auto sim = v1::Simulator::NewStub(MakeChannel(sim_address));
   const bool live = isatty(STDERR_FILENO);
+  if (!no_oracle) AttachOracle(worlds_dir, oracle_cache, live, "save explore", &options);
+  EpisodeServers servers;
+  std::string connect_error;
+  if (!servers.Connect(planner_address, sim_address, worlds_dir, out, &connect_error)) {
+    std::cerr << "save explore: " << connect_error << "\n";
+    return 1;
+  }
   const auto progress = [&](const TimelineRow& r) {
     if (!live) return;
     std::cerr << "\r" << std::fixed << std::setprecision(1) << "sim " << r.sim_time_s << " s  objects seen "
@@ -148,13 +112,13 @@ int RunExplore(int argc, const char* const* argv) {
   options.stop_requested = [] { return g_stop.load(); };
   EpisodeResult result;
   std::string error;
-  const bool ok = RunEpisode(*planner, *sim, options, progress, &result, &error);
+  const bool ok = RunEpisode(servers.planner(), servers.sim(), options, progress, &result, &error);
   if (live) std::cerr << "\n";
   std::string write_error;
   const bool written = !result.timeline.empty() && WriteEpisodeFiles(result, out, &write_error);
   if (!ok) {
     std::cerr << "save explore: " << error << "\n";
-    if (planner_process) std::cerr << "server logs: " << out << "/planner.log, " << out << "/sim.log\n";
+    if (servers.embedded()) std::cerr << "server logs: " << out << "/planner.log, " << out << "/sim.log\n";
     if (written) std::cerr << "the steps so far are in " << out << "\n";
     return 1;
   }

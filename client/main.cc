@@ -17,6 +17,7 @@ constexpr Command kCommands[] = {
     {"health", "ask the planner and the simulator whether they are alive and ready", save::client::RunHealth},
     {"explore", "run one exploration episode and write its timeline, summary and map", save::client::RunExplore},
     {"benchmark", "run worlds x strategies x repeats in parallel; results.csv, summary.md, figures", save::client::RunBenchmark},
+    {"teleop", "drive the robot from the keyboard (the Human baseline), ORI live, same files", save::client::RunTeleop},
     {"nbv", "ask the planner for one NextBestView decision and print it", save::client::RunNbv},
     {"oracle", "compute (and cache) which truth voxels a reachable camera pose can see", save::client::RunOracle},
 };

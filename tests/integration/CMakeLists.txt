@@ -20,7 +20,7 @@ target_compile_definitions(nbv_integration_test PRIVATE SAVE_PLANNER_BIN="$<TARG
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(nbv_integration_test save-planner save-sim)
 
-save_test(explore_integration_test SOURCES explore_test.cc LIBS save_client save_dep_octomap LABELS integration)
+save_test(explore_integration_test SOURCES explore_test.cc LIBS save_client save_dep_octomap util LABELS integration)
 target_compile_definitions(explore_integration_test PRIVATE SAVE_CLI_BIN="$<TARGET_FILE:save>"
   SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>" SAVE_SIM_BIN="$<TARGET_FILE:save-sim>"
   SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")

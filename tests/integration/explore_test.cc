@@ -4,7 +4,12 @@
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <poll.h>
+#include <pty.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
 
 #include <filesystem>
 #include <fstream>
@@ -187,6 +192,16 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     ++object_rows;
   }
   EXPECT_EQ(object_rows, 3);
+  // decisions.csv: a row per goal driven to, each naming its kind and outcome.
+  std::istringstream decisions(ReadAll(dir / "decisions.csv"));
+  std::getline(decisions, line);
+  EXPECT_EQ(line.rfind("sim_time_s,goal_kind,target_instance_id,target_class,", 0), 0u) << line;
+  int decision_rows = 0;
+  while (std::getline(decisions, line)) {
+    EXPECT_TRUE(line.find(",GOAL_KIND_") != std::string::npos && line.find(",MOTION_OUTCOME_") != std::string::npos) << line;
+    ++decision_rows;
+  }
+  EXPECT_EQ(decision_rows, std::stoi(JsonValue(summary, "views_reached")) + std::stoi(JsonValue(summary, "views_failed")));
   EXPECT_GE(double(perceived_visible_all), 0.98 * double(perceived_all));
 }
 
@@ -194,12 +209,20 @@ TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures)
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("bench_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::string out;
+  // A human run first, for --human.
+  ASSERT_EQ(RunSave({"teleop", "--world", "unit_room", "--out", (dir / "human" / "drive1").string(), "--worlds", SAVE_WORLDS_DIR,
+                     "--oracle-cache", TestOracleCache(), "--script", "a:4,q"},
+                    &out),
+            0)
+      << out;
   ASSERT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--strategies", "s-ave,frontier", "--max-steps", "2", "--jobs", "2",
-                     "--out", dir.string(), "--worlds-dir", SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache()},
+                     "--out", dir.string(), "--worlds-dir", SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache(), "--human",
+                     (dir / "human").string()},
                     &out),
             0)
       << out;
   EXPECT_NE(out.find("ran 2 of 2 episodes"), std::string::npos) << out;
+  EXPECT_NE(out.find("human runs from"), std::string::npos) << out;
   EXPECT_NE(out.find("| unit_room |"), std::string::npos) << out;   // the final-ORI table on the terminal
   // results.csv: a row per episode, each with its ORI, ORI achievable and end reason.
   std::istringstream csv(ReadAll(dir / "results.csv"));
@@ -208,15 +231,21 @@ TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures)
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
+    if (line.rfind("unit_room,human,1,", 0) == 0) {
+      EXPECT_NE(line.find("QUIT"), std::string::npos) << line;
+      continue;
+    }
     EXPECT_TRUE(line.rfind("unit_room,s-ave,1,", 0) == 0 || line.rfind("unit_room,frontier,1,", 0) == 0) << line;
     EXPECT_NE(line.find("MAX_STEPS"), std::string::npos) << line;
     EXPECT_EQ(line.find(",,"), std::string::npos) << line;   // every value there, ori_achievable included
   }
-  EXPECT_EQ(rows, 2);
+  EXPECT_EQ(rows, 3);
   const std::string summary = ReadAll(dir / "summary.md");
   EXPECT_NE(summary.find("## unit_room"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| S-AvE | 1 |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| FE | 1 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| Human | 1 |"), std::string::npos) << summary;
+  EXPECT_NE(ReadAll(dir / "plots/ori_unit_room.gp").find("title 'Human'"), std::string::npos);
   // gnuplot drew the figures: PNG files.
   for (const char* png : {"ori_unit_room.png", "overview.png"}) {
     const std::string bytes = ReadAll(dir / png);
@@ -239,6 +268,92 @@ TEST(BenchmarkCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("--jobs"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--help"}, &out), 0);
   EXPECT_NE(out.find("results.csv"), std::string::npos) << out;
+}
+
+/* The Human baseline driven by a script through the real servers: a turn on the spot to
+   look around, then forward into the room. */
+TEST(TeleopCliTest, AScriptedDriveIntegratesCapturesAndWritesAHumanEpisode) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("teleop_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(RunSave({"teleop", "--world", "unit_room", "--out", dir.string(), "--worlds", SAVE_WORLDS_DIR, "--oracle-cache",
+                     TestOracleCache(), "--script", "a:12,stop:1,w:6,q"},
+                    &out),
+            0)
+      << out;
+  const std::string summary = ReadAll(dir / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "strategy"), "human");
+  EXPECT_EQ(JsonValue(summary, "end_reason"), "QUIT");
+  // 12 + 1 + 6 s of script in 0.5 s ticks: the clock ends at 19 s.
+  EXPECT_NEAR(std::stod(JsonValue(summary, "sim_time_s")), 19.0, 1e-6);
+  // Forward for 6 s in 12 commands of 0.5 s, each ramping to 0.12 m/s at 1 m/s^2 and down:
+  // 0.12 * (0.5 - 0.12) = 0.0456 m each, 0.5472 m.
+  const double path = std::stod(JsonValue(summary, "path_length_m"));
+  EXPECT_NEAR(path, 0.5472, 1e-3);
+  // The turn sees the table and the chair (the box hides behind the partition): measured
+  // ORI 0.369, ONI 2/3.
+  EXPECT_GT(std::stod(JsonValue(summary, "ori")), 0.25);
+  EXPECT_EQ(JsonValue(summary, "objects_detected"), "2");
+  EXPECT_NE(JsonValue(summary, "ori_achievable"), "null");
+  EXPECT_EQ(JsonValue(summary, "views_reached"), "0");
+  // A row per captured second: the timeline grows with the drive.
+  std::istringstream timeline(ReadAll(dir / "timeline.csv"));
+  std::string line;
+  int rows = -1;
+  while (std::getline(timeline, line)) ++rows;
+  EXPECT_GE(rows, 19);
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.ot"));
+  // Usage: the keyboard needs a terminal; a bad script names the key.
+  EXPECT_EQ(RunSave({"teleop", "--world", "unit_room", "--script", "w:1,jump"}, &out), 2);
+  EXPECT_NE(out.find("unknown key 'jump'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"teleop", "--world", "unit_room"}, &out), 2);
+  EXPECT_NE(out.find("needs a terminal"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"teleop"}, &out), 2);
+  EXPECT_NE(out.find("--world is required"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
+/* The keyboard path: save teleop on a pseudo-terminal, keys typed into it. */
+TEST(TeleopCliTest, KeysTypedOnATerminalDriveAndQQuits) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("teleop_tty_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out_dir = dir.string(), cache = TestOracleCache();
+    ::execl(SAVE_CLI_BIN, SAVE_CLI_BIN, "teleop", "--world", "unit_room", "--out", out_dir.c_str(), "--worlds", SAVE_WORLDS_DIR,
+            "--oracle-cache", cache.c_str(), "--speedup", "10", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Read what it prints until it asks for keys, then turn left (an arrow), speed down, quit.
+  std::string screen;
+  const auto read_until = [&](const std::string& text, int seconds) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    char buffer[4096];
+    while (screen.find(text) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+      pollfd fd{master, POLLIN, 0};
+      if (::poll(&fd, 1, 100) > 0) {
+        const ssize_t n = ::read(master, buffer, sizeof buffer);
+        if (n <= 0) break;
+        screen.append(buffer, static_cast<size_t>(n));
+      }
+    }
+    return screen.find(text) != std::string::npos;
+  };
+  ASSERT_TRUE(read_until("q quits", 120)) << screen;
+  ASSERT_EQ(::write(master, "\033[D-", 4), 4);   // left arrow, slower
+  ASSERT_TRUE(read_until("w 0.75 rad/s", 30)) << screen;   // turning at 75 % of 1 rad/s
+  ASSERT_EQ(::write(master, "q", 1), 1);
+  read_until("files:", 30);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ::close(master);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << screen;
+  const std::string summary = ReadAll(dir / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "strategy"), "human");
+  EXPECT_EQ(JsonValue(summary, "end_reason"), "QUIT");
+  std::filesystem::remove_all(dir);
 }
 
 class NbvCliTest : public testing::TwoServersTest {};

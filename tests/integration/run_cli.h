@@ -14,7 +14,7 @@ namespace save::testing {
 inline int RunSave(const std::vector<std::string>& args, std::string* output) {
   std::string command = SAVE_CLI_BIN;
   for (const auto& a : args) command += " '" + a + "'";
-  command += " 2>&1";
+  command += " 2>&1 </dev/null";   // no terminal: what CI sees, whoever runs the test
   FILE* pipe = ::popen(command.c_str(), "r");
   char buffer[512];
   output->clear();

@@ -1,0 +1,57 @@
+#include "client/episode_setup.h"
+
+#include <iostream>
+
+#include "client/channel.h"
+#include "client/oracle.h"
+
+namespace save::client {
+
+bool EpisodeServers::Connect(const std::string& planner_address, const std::string& sim_address,
+                             const std::string& worlds_dir, const std::string& log_dir, std::string* error) {
+  std::string planner_at = planner_address, sim_at = sim_address;
+  if (planner_at.empty()) {
+    std::vector<std::string> sim_args;
+    if (!worlds_dir.empty()) sim_args = {"--worlds", worlds_dir};
+    planner_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", std::vector<std::string>{},
+                                                       log_dir + "/planner.log");
+    sim_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, log_dir + "/sim.log");
+    if (!planner_process_->Start(std::chrono::seconds(30), error) || !sim_process_->Start(std::chrono::seconds(30), error)) {
+      *error = "cannot start the servers: " + *error + " (logs: " + log_dir + "/planner.log, " + log_dir + "/sim.log)";
+      return false;
+    }
+    planner_at = planner_process_->address();
+    sim_at = sim_process_->address();
+  }
+  planner_ = v1::Planner::NewStub(MakeChannel(planner_at));
+  sim_ = v1::Simulator::NewStub(MakeChannel(sim_at));
+  return true;
+}
+
+void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
+                  EpisodeOptions* options) {
+  OracleRequest request;
+  request.world = options->world;
+  request.worlds_dir = worlds_dir;
+  request.cache_dir = cache_dir;
+  request.resolution_m = options->resolution_m;
+  OracleAnswer answer;
+  std::string error;
+  const auto progress = [&](uint64_t done, uint64_t total) {
+    if (live) std::cerr << "\rvisibility oracle (once per world): pose " << done << " / " << total << std::flush;
+  };
+  if (!LoadOrComputeOracle(request, progress, &answer, &error)) {
+    // Not fatal: the episode still runs, with ori_achievable unknown.
+    std::cerr << command << ": no visibility oracle (" << error << "); ori_achievable will be null\n";
+    return;
+  }
+  if (live && !answer.from_cache) std::cerr << "\n";
+  options->visible.clear();
+  for (const sim::ObjectVisibility& o : answer.result.objects) {
+    VisibleVoxels v{o.instance_id, o.truth_voxels, {}};
+    for (const sim::VoxelKey& k : o.visible) v.keys.push_back({k[0], k[1], k[2]});
+    options->visible.push_back(std::move(v));
+  }
+}
+
+}  // namespace save::client

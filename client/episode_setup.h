@@ -1,0 +1,40 @@
+// What `save explore` and `save teleop` set up before an episode: the two servers (given
+// addresses, or save-planner and save-sim started as children) and the visibility oracle.
+//
+//   EpisodeServers servers;
+//   if (!servers.Connect(planner_address, sim_address, worlds_dir, out, &error)) ...
+//   AttachOracle(worlds_dir, cache, live, &options);
+//   RunEpisode(servers.planner(), servers.sim(), options, ...);
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "client/episode.h"
+#include "client/server_process.h"
+
+namespace save::client {
+
+class EpisodeServers {
+ public:
+  /* With both addresses empty, starts save-planner and save-sim (from this executable's
+     directory; the simulator with `worlds_dir` when given) on free loopback ports, their
+     logs in log_dir/{planner,sim}.log. False with `error` when they do not come up. */
+  bool Connect(const std::string& planner_address, const std::string& sim_address, const std::string& worlds_dir,
+               const std::string& log_dir, std::string* error);
+  bool embedded() const { return planner_process_ != nullptr; }
+  v1::Planner::Stub& planner() { return *planner_; }
+  v1::Simulator::Stub& sim() { return *sim_; }
+
+ private:
+  std::unique_ptr<ServerProcess> planner_process_, sim_process_;
+  std::unique_ptr<v1::Planner::Stub> planner_;
+  std::unique_ptr<v1::Simulator::Stub> sim_;
+};
+
+/* Loads (or computes and caches) the oracle of options->world into options->visible.
+   On failure the episode runs without it: a warning on stderr, ori_achievable null. */
+void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
+                  EpisodeOptions* options);
+
+}  // namespace save::client
