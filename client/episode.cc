@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -303,7 +304,11 @@ class Episode {
     v1::ListObjectsResponse objects;
     if (!Check(planner_.ListObjects(Context().get(), list, &objects), "ListObjects")) return false;
     std::set<uint32_t> known;
-    for (const auto& o : objects.objects()) known.insert(o.instance_id());
+    std::map<uint32_t, std::string> reasons;
+    for (const auto& o : objects.objects()) {
+      known.insert(o.instance_id());
+      reasons[o.instance_id()] = o.processed_reason();
+    }
     const auto occupied = [&](const VoxelKey& k) {
       const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k.x, k.y, k.z));
       return n != nullptr && tree.isNodeOccupied(n);
@@ -329,6 +334,8 @@ class Episode {
     row.oni = Oni(scores);
     if (!visible_.empty()) row.ori_achievable = OriAchievable(scores);
     result_.objects = scores;
+    result_.processed.clear();
+    for (const auto& [id, keys] : truth_) result_.processed.push_back(reasons.count(id) ? reasons[id] : "");
     for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
     row.views_reached = stats.views_reached();
     row.path_length_m = stats.path_length_m() + driven_m_;
@@ -367,6 +374,13 @@ std::string JsonString(const std::string& s) {
     }
     out += c;
   }
+  return out + "\"";
+}
+
+/* A free-text CSV field: quoted, inner quotes doubled. */
+std::string CsvText(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
 }
 
@@ -432,13 +446,14 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
   summary << "\n}\n";
   std::ofstream objects(base / "objects.csv");
   objects << "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
-             "achievable_reconstruction,detected\n"
+             "achievable_reconstruction,detected,processed_reason\n"
           << std::setprecision(6);
   for (size_t i = 0; i < result.objects.size(); ++i) {
     const ObjectScore& o = result.objects[i];
     objects << o.instance_id << ',' << (i < result.labels.size() ? result.labels[i] : ",") << ',' << o.truth_voxels << ','
             << o.perceived_voxels << ',' << o.Reconstruction() << ',' << o.visible_voxels << ',' << o.perceived_visible << ','
-            << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << '\n';
+            << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << ','
+            << CsvText(i < result.processed.size() ? result.processed[i] : "") << '\n';
   }
   std::ofstream decisions(base / "decisions.csv");
   decisions << "sim_time_s,goal_kind,target_instance_id,target_class,goal_x,goal_y,goal_yaw,best_gain,candidates,"

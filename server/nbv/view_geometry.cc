@@ -52,12 +52,16 @@ ViewCircle SaveCircle(const ObservedObject& object, const TypicalSize* typical, 
   const double dmin = std::max(dmin_top, dmin_bottom);
   c.distance_m = std::min(dmin, dmax_m);                           // d
   c.radius_m = c.distance_m + 0.5 * planar;                        // R
-  const double r_ave = AveRadius(object, params);                  // R'
+  // R': the same construction from the observed extent alone, at the same distance d, so
+  // that R - R' is the extent the observation is missing, not a difference of viewing
+  // distances (with AVE's 0.6 m clearance every target moved d - 0.6 m, up to 1.9 m, away
+  // from the robot even when fully seen).
+  const double r_observed = c.distance_m + 0.5 * std::max(c.observed_size.x(), c.observed_size.y());   // R'
   const Eigen::Vector2d eps = object.centroid.head<2>();
   const Eigen::Vector2d to_eps = eps - camera_xy;
   const double d_prime = to_eps.norm();                            // d'
   const double phi = std::atan2(to_eps.y(), to_eps.x());
-  const double l = c.radius_m - r_ave + d_prime;
+  const double l = c.radius_m - r_observed + d_prime;
   c.centre = camera_xy + l * Eigen::Vector2d(std::cos(phi), std::sin(phi));   // delta
   // The box the gain looks into: the corrected extent around delta, from the observed
   // bottom up to the corrected top.

@@ -12,10 +12,12 @@
 //   - Dmin_top = (H - H') / tan(beta + theta), Dmin_bottom = H' / tan(beta + theta),
 //     Dmin = max(Dmin_top, Dmin_bottom), d = min(Dmin, Dmax);
 //   - R = d + max(X, Y) / 2 (the corrected planar extent);
+//   - R' = d + max(observed x, observed y) / 2: the same construction from what was seen;
 //   - centre delta = sigma + l [cos phi, sin phi] with sigma the camera's position,
 //     phi = atan2(eps.y - sigma.y, eps.x - sigma.x), eps the centroid of the object's points,
-//     l = R - R' + d', d' = |eps - sigma| — shifted away from the robot when R > R' and
-//     towards it when R < R' (the original only ever did the second, its bug 1).
+//     l = R - R' + d', d' = |eps - sigma| — the centroid moved away from the robot by half
+//     the extent the observation is missing (the original only ever moved it towards the
+//     robot, its bug 1); a fully seen object keeps its centroid.
 // A class the ontology does not know falls back to AVE.
 #pragma once
 

@@ -173,7 +173,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::istringstream objects(ReadAll(dir / "objects.csv"));
   std::getline(objects, line);
   EXPECT_EQ(line, "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
-                  "achievable_reconstruction,detected");
+                  "achievable_reconstruction,detected,processed_reason");
   uint64_t perceived_all = 0, perceived_visible_all = 0;
   int object_rows = 0;
   while (std::getline(objects, line)) {

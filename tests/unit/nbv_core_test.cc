@@ -40,21 +40,35 @@ TEST(ViewGeometryTest, SaveDistanceRadiusAndCentreShiftAway) {
   // d = min(max(...), 2.5) = 1.3856406; R = d + max(1.5, 0.8) / 2 = 2.1356406.
   EXPECT_NEAR(c.distance_m, 1.3856406, 1e-6);
   EXPECT_NEAR(c.radius_m, 2.1356406, 1e-6);
-  // R' = 1.3315874, d' = |eps - sigma| = 1.5008331, l = R - R' + d' = 2.3048863 > d':
-  // the centre moves away from the robot along phi: delta = l (1.3, -0.75) / d'.
-  EXPECT_NEAR(c.centre.x(), 1.9964593, 1e-6);
-  EXPECT_NEAR(c.centre.y(), -1.1518035, 1e-6);
+  // R' = d + max(0.65, 0.3) / 2 = 1.7106406, d' = |eps - sigma| = 1.5008331,
+  // l = R - R' + d' = 1.9258331 > d': the centre moves away from the robot along phi by
+  // (1.5 - 0.65) / 2 = 0.425 m, the missing half extent: delta = l (1.3, -0.75) / d'.
+  EXPECT_NEAR(c.centre.x(), 1.6681289, 1e-6);
+  EXPECT_NEAR(c.centre.y(), -0.9623820, 1e-6);
   EXPECT_TRUE(c.ontology_used);
   EXPECT_EQ(c.typical_size, Eigen::Vector3d(1.5, 0.8, 1.1));
   // The gain's box: the corrected 1.5 m square around delta, up to the typical top 1.1 m.
   EXPECT_NEAR(c.box_max.x() - c.box_min.x(), 1.5, 1e-9);
   EXPECT_NEAR(c.box_max.z(), 1.1, 1e-9);
-  // With a 2 m clearance R' = hypot(2.425, 2.25) = 3.3080392 exceeds R, so l = 2.1356406 -
-  // 3.3080392 + 1.5008331 = 0.3284345 < d': the centre moves towards the robot.
+  // AVE's clearance plays no part in S-AvE's centre.
   AveParams wide;
   wide.clearance_m = 2.0;
-  const ViewCircle towards = SaveCircle(Desk(), &desk, CameraModel{}, {0.0, 0.0}, wide, 2.5);
-  EXPECT_NEAR(towards.centre.norm(), 0.3284345, 1e-6);
+  const ViewCircle same = SaveCircle(Desk(), &desk, CameraModel{}, {0.0, 0.0}, wide, 2.5);
+  EXPECT_NEAR((same.centre - c.centre).norm(), 0.0, 1e-12);
+}
+
+TEST(ViewGeometryTest, AFullySeenObjectKeepsItsCentroidWhateverTheDistance) {
+  // Seen as large as its class (1.5 x 0.8): R = R' = d + 0.75, l = d': delta = eps, for a
+  // low desk (d = 1.3856) and a tall one (d capped at 2.5) alike.
+  ObservedObject desk = Desk();
+  desk.box_max.x() = desk.box_min.x() + 1.5;
+  desk.box_max.y() = desk.box_min.y() + 0.8;
+  for (const double top : {1.1, 2.2}) {
+    const TypicalSize typical{1.5, 0.8, top};
+    const ViewCircle c = SaveCircle(desk, &typical, CameraModel{}, {0.0, 0.0}, AveParams{}, 2.5);
+    EXPECT_NEAR(c.centre.x(), 1.3, 1e-9) << top;
+    EXPECT_NEAR(c.centre.y(), -0.75, 1e-9) << top;
+  }
 }
 
 TEST(ViewGeometryTest, SaveDistanceIsCappedAndTiltChangesIt) {
@@ -70,9 +84,9 @@ TEST(ViewGeometryTest, SaveDistanceIsCappedAndTiltChangesIt) {
   EXPECT_NEAR(c.distance_m, 2.5, 1e-12);
   // The observed 1.4 m is wider than typical: kept. R = 2.5 + 0.7 = 3.2.
   EXPECT_NEAR(c.radius_m, 3.2, 1e-12);
-  // R' = hypot(0.7 + 0.7, 0.25 + 0.7) = hypot(1.4, 0.95) = 1.6918924; d' = hypot(1.7, 0.75)
-  // = 1.8580904; l = 3.2 - 1.6918924 + 1.8580904 = 3.366198.
-  EXPECT_NEAR(c.centre.norm(), 3.366198, 1e-6);
+  // R' = 2.5 + 1.4 / 2 = 3.2 = R: nothing is missing, l = d' = hypot(1.7, 0.75) = 1.8580904:
+  // the centre stays at the centroid.
+  EXPECT_NEAR(c.centre.norm(), 1.8580904, 1e-6);
   // A camera tilted 0.2 rad up (pitch -0.2): beta + theta = atan(0.4330127) + 0.2.
   CameraModel tilted;
   tilted.pitch_rad = -0.2;
