@@ -1,6 +1,6 @@
-// What `save benchmark` makes of finished episodes, with no gRPC and no processes in it:
-// reading their summary.json files, results.csv, summary.md and the gnuplot scripts of
-// the ORI-over-time figures (docs/benchmark.md).
+// What `save benchmark` makes of finished episodes, with no gRPC in it: reading their
+// summary.json files, results.csv, summary.md and the gnuplot scripts of the
+// ORI-over-time figures (docs/benchmark.md); DrawFigures (client/figures.cc) runs gnuplot.
 //
 //   std::vector<RunRecord> runs = ...;   // one per episode directory
 //   WriteResultsCsv(runs, "out/results.csv", &error);
@@ -65,5 +65,13 @@ struct PlotScript {
 std::vector<PlotScript> PlotScripts(const std::vector<RunRecord>& runs, const std::vector<std::string>& worlds,
                                     const std::vector<std::string>& strategies, const std::string& base_dir,
                                     std::string* final_ori_data);
+
+/* Writes the scripts under base_dir/plots/ and runs gnuplot on each in base_dir; the PNGs
+   land in base_dir. `with_overview` false draws the per-world figures only. False with
+   `error` naming the failed script (the others are still drawn); `pngs` gets the paths of
+   the figures drawn. */
+bool DrawFigures(const std::vector<RunRecord>& runs, const std::vector<std::string>& worlds,
+                 const std::vector<std::string>& strategies, const std::string& base_dir, bool with_overview,
+                 std::vector<std::string>* pngs, std::string* error);
 
 }  // namespace save::client

@@ -256,30 +256,17 @@ int RunBenchmark(int argc, const char* const* argv) {
     return 1;
   }
   bool plots_ok = true;
-  std::string figures;
-  if (!no_plots) {
-    std::string bars;
-    const std::vector<PlotScript> scripts = PlotScripts(runs, worlds, shown, base, &bars);
-    std::filesystem::create_directories(base + "/plots", ec);
-    std::ofstream(base + "/plots/final_ori.dat") << bars;
-    for (const PlotScript& p : scripts) {
-      const std::string script = base + "/plots/" + p.name + ".gp";
-      std::ofstream(script) << p.text;
-      const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", script}, base + "/plots/" + p.name + ".log", base, &error);
-      int status = 0;
-      if (pid < 0 || ::waitpid(pid, &status, 0) != pid || DecodeExitStatus(status) != 0) {
-        std::cerr << "save benchmark: gnuplot failed on " << script << " (see " << base << "/plots/" << p.name
-                  << ".log; scripts/bootstrap installs gnuplot-nox)\n";
-        plots_ok = false;
-      } else {
-        figures += "\n  " + base + "/" + p.output;
-      }
-    }
+  std::vector<std::string> figures;
+  if (!no_plots && !DrawFigures(runs, worlds, shown, base, true, &figures, &error)) {
+    std::cerr << "save benchmark: " << error << "\n";
+    plots_ok = false;
   }
   std::cout << "ran " << finished << " of " << matrix.size() << " episodes in " << Clock(elapsed()) << (failed ? ", " : "")
             << (failed ? std::to_string(failed) + " failed" : "") << (stopping ? " (stopped on request)" : "") << "\n"
             << "results: " << base << "/results.csv\nsummary: " << base << "/summary.md\n";
-  if (!figures.empty()) std::cout << "figures:" << figures << "\n";
+  if (!figures.empty()) std::cout << "figures:";
+  for (const std::string& f : figures) std::cout << "\n  " << f;
+  if (!figures.empty()) std::cout << "\n";
   std::ifstream summary(base + "/summary.md");
   std::string line;
   bool in_final = false;

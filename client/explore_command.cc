@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "client/benchmark.h"
 #include "client/commands.h"
 #include "client/episode.h"
 #include "client/episode_setup.h"
@@ -25,7 +26,7 @@ extern "C" void OnStopSignal(int) { g_stop = true; }
 int RunExplore(int argc, const char* const* argv) {
   EpisodeOptions options;
   std::string out, planner_address, sim_address, worlds_dir, oracle_cache;
-  bool no_oracle = false;
+  bool no_oracle = false, plot = false;
   double budget_sim_s = 0.0;
   int64_t seed = 0, max_steps = options.max_steps;
   FlagParser flags("save explore",
@@ -45,6 +46,7 @@ int RunExplore(int argc, const char* const* argv) {
                   "(default: " + DefaultWorldsDir() + ")");
   flags.AddString("oracle-cache", &oracle_cache, "DIR", "visibility oracle cache (default: " + DefaultOracleCacheDir() + ")");
   flags.AddBool("no-oracle", &no_oracle, "skip the visibility oracle: ori_achievable is written as null");
+  flags.AddBool("plot", &plot, "draw DIR/ori_WORLD.png, ORI over sim time, with gnuplot");
   flags.AddString("session", &options.session_id, "ID", "planner session to use; replaced if it exists (default explore)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
   flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
@@ -59,7 +61,7 @@ int RunExplore(int argc, const char* const* argv) {
       "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
       "INTERRUPTED and the servers it started are stopped. When a server fails mid-episode the\n"
       "files hold the steps so far, end_reason ERROR.\n"
-      "Exit codes: 0 when the episode ran to its end (or was interrupted), 1 when a server\n"
+      "Exit codes: 0 when the episode ran to its end (or was interrupted), 1 when a server or --plot\n"
       "failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   const auto usage = [](const std::string& message) {
@@ -135,6 +137,20 @@ int RunExplore(int argc, const char* const* argv) {
             << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
             << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,map.ot}\n";
   if (!result.oracle_note.empty()) std::cerr << "save explore: " << result.oracle_note << "\n";
+  if (plot) {
+    RunRecord run;
+    run.world = result.world;
+    run.strategy = result.strategy;
+    run.dir = std::filesystem::absolute(out).lexically_normal().string();
+    LoadRun(&run);
+    std::vector<std::string> pngs;
+    std::string plot_error;
+    if (!DrawFigures({run}, {run.world}, {run.strategy}, run.dir, false, &pngs, &plot_error)) {
+      std::cerr << "save explore: " << plot_error << "\n";
+      return 1;
+    }
+    for (const std::string& png : pngs) std::cout << "plot: " << png << "\n";
+  }
   return 0;
 }
 

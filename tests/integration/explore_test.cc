@@ -95,12 +95,14 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"explore", "--world", "unit_room", "--strategy", "s-ave", "--out", dir.string(), "--worlds",
-                     SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache()},
+                     SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache(), "--plot"},
                     &out),
             0)
       << out;
   const std::string summary = ReadAll(dir / "summary.json");
   EXPECT_EQ(JsonValue(summary, "world"), "unit_room");
+  EXPECT_NE(out.find("plot: "), std::string::npos) << out;
+  EXPECT_EQ(ReadAll(dir / "ori_unit_room.png").substr(1, 3), "PNG");
   EXPECT_EQ(JsonValue(summary, "strategy"), "s-ave");
   EXPECT_EQ(JsonValue(summary, "objects_total"), "3");
   EXPECT_EQ(JsonValue(summary, "objects_detected"), "3");   // the partition's box through the frontier fallback

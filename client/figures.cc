@@ -1,0 +1,39 @@
+// DrawFigures: the one place that runs gnuplot (save benchmark, save explore --plot).
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "client/benchmark.h"
+#include "client/server_process.h"
+
+namespace save::client {
+
+bool DrawFigures(const std::vector<RunRecord>& runs, const std::vector<std::string>& worlds,
+                 const std::vector<std::string>& strategies, const std::string& base_dir, bool with_overview,
+                 std::vector<std::string>* pngs, std::string* error) {
+  std::string bars;
+  const std::vector<PlotScript> scripts = PlotScripts(runs, worlds, strategies, base_dir, &bars);
+  std::error_code ec;
+  std::filesystem::create_directories(base_dir + "/plots", ec);
+  if (with_overview) std::ofstream(base_dir + "/plots/final_ori.dat") << bars;
+  bool ok = true;
+  for (const PlotScript& p : scripts) {
+    if (!with_overview && p.name == "overview") continue;
+    const std::string script = base_dir + "/plots/" + p.name + ".gp";
+    std::ofstream(script) << p.text;
+    const std::string log = base_dir + "/plots/" + p.name + ".log";
+    std::string spawn_error;
+    const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", script}, log, base_dir, &spawn_error);
+    int status = 0;
+    if (pid < 0 || ::waitpid(pid, &status, 0) != pid || DecodeExitStatus(status) != 0) {
+      if (ok) *error = "gnuplot failed on " + script + " (see " + log + "; scripts/bootstrap installs gnuplot-nox)";
+      ok = false;
+      continue;
+    }
+    pngs->push_back(base_dir + "/" + p.output);
+  }
+  return ok;
+}
+
+}  // namespace save::client
