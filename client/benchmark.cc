@@ -1,5 +1,7 @@
 #include "client/benchmark.h"
 
+#include "client/csv.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -63,13 +65,6 @@ std::string Quote(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 }  // namespace

@@ -128,7 +128,10 @@ int RunBenchmark(int argc, const char* const* argv) {
     };
     if (!LoadOrComputeOracle(request, progress, &answer, &error)) {
       std::cerr << (live ? "\n" : "") << "save benchmark: " << error << "\n";
-      return 1;   // an unknown world: nothing would run
+      return 1;   // an unknown world or a world file that does not load: its episodes could not run
+    }
+    if (!answer.cache_warning.empty()) {
+      std::cerr << (live ? "\n" : "") << "save benchmark: " << answer.cache_warning << "; each episode computes it again\n";
     }
     if (!answer.from_cache) {
       std::cerr << (live ? "\n" : "") << "visibility oracle of " << world << ": " << std::fixed << std::setprecision(1)
@@ -172,15 +175,28 @@ int RunBenchmark(int argc, const char* const* argv) {
     std::cerr << "\r\033[K[" << std::string(filled, '#') << std::string(kWidth - filled, '-') << "] " << finished << "/"
               << matrix.size() << "  " << Clock(elapsed()) << "  " << describe_running() << std::flush;
   };
+  std::chrono::steady_clock::time_point stop_sent;
+  bool killed = false;
   while (finished < matrix.size()) {
     if (g_stop && !stopping) {
       stopping = true;
+      stop_sent = std::chrono::steady_clock::now();
       for (Job& j : matrix) {
         if (j.pid > 0 && !j.done) ::kill(j.pid, SIGTERM);   // each writes its files, INTERRUPTED
+      }
+      std::cerr << (live ? "\n" : "") << "stopping the running episodes (Ctrl-C again to kill them)\n";
+      g_stop = false;
+    }
+    if (stopping && !killed && (g_stop || std::chrono::steady_clock::now() - stop_sent > std::chrono::seconds(60))) {
+      killed = true;   // a second Ctrl-C, or a child that does not stop
+      for (Job& j : matrix) {
+        if (j.pid > 0 && !j.done) ::kill(-j.pid, SIGKILL);   // its process group: explore and its servers
       }
     }
     while (!stopping && running < static_cast<size_t>(jobs) && next < matrix.size()) {
       Job& job = matrix[next++];
+      // A fresh directory: files of an earlier benchmark must not pass for this episode's.
+      std::filesystem::remove_all(job.run.dir, ec);
       std::filesystem::create_directories(job.run.dir, ec);
       std::vector<std::string> args = {save_binary, "explore", "--world", job.run.world, "--strategy", job.run.strategy, "--out",
                                        job.run.dir, "--seed", std::to_string(job.run.repeat), "--max-steps",
@@ -215,9 +231,13 @@ int RunBenchmark(int argc, const char* const* argv) {
       --running;
       ++finished;
       LoadRun(&j.run);
-      if (j.exit_code != 0 || !j.run.ok) {
+      // Only episodes that ran to their end count in the tables and figures.
+      const std::string end = j.run.ok ? j.run.summary["end_reason"] : "";
+      if (j.exit_code != 0 || !j.run.ok || end == "ERROR" || end == "INTERRUPTED") {
         ++failed;
+        if (j.run.ok) j.run.error = "save explore exited with " + std::to_string(j.exit_code) + ", end_reason " + end;
         if (j.run.error.empty()) j.run.error = "save explore exited with " + std::to_string(j.exit_code);
+        j.run.ok = false;
       }
       std::ostringstream line;
       line << "[" << finished << "/" << matrix.size() << "] " << j.run.world << " " << StrategyLabel(j.run.strategy) << " r"

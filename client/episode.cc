@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "client/csv.h"
 #include "client/metrics.h"
 #include "client/relay.h"
 
@@ -147,7 +148,8 @@ class Episode {
       std::vector<VoxelKey> keys;
       if (!UnpackKeys(t.keys(), &keys, &error_)) return false;
       truth_.emplace_back(t.instance_id(), std::move(keys));
-      result_.labels.push_back(t.name() + "," + t.class_name());
+      result_.names.push_back(t.name());
+      result_.classes.push_back(t.class_name());
     }
     result_.objects_total = static_cast<uint32_t>(truth_.size());
     if (!options_.visible.empty()) UseOracle();
@@ -377,13 +379,6 @@ std::string JsonString(const std::string& s) {
   return out + "\"";
 }
 
-/* A free-text CSV field: quoted, inner quotes doubled. */
-std::string CsvText(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return out + "\"";
-}
-
 }  // namespace
 
 bool RunEpisode(v1::Planner::Stub& planner, v1::Simulator::Stub& sim, const EpisodeOptions& options,
@@ -450,10 +445,11 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
           << std::setprecision(6);
   for (size_t i = 0; i < result.objects.size(); ++i) {
     const ObjectScore& o = result.objects[i];
-    objects << o.instance_id << ',' << (i < result.labels.size() ? result.labels[i] : ",") << ',' << o.truth_voxels << ','
+    objects << o.instance_id << ',' << CsvField(i < result.names.size() ? result.names[i] : "") << ','
+            << CsvField(i < result.classes.size() ? result.classes[i] : "") << ',' << o.truth_voxels << ','
             << o.perceived_voxels << ',' << o.Reconstruction() << ',' << o.visible_voxels << ',' << o.perceived_visible << ','
             << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << ','
-            << CsvText(i < result.processed.size() ? result.processed[i] : "") << '\n';
+            << CsvField(i < result.processed.size() ? result.processed[i] : "") << '\n';
   }
   std::ofstream decisions(base / "decisions.csv");
   decisions << "sim_time_s,goal_kind,target_instance_id,target_class,goal_x,goal_y,goal_yaw,best_gain,candidates,"
@@ -461,7 +457,7 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
                "ori_after\n"
             << std::setprecision(6);
   for (const DecisionRow& d : result.decisions) {
-    decisions << d.sim_time_s << ',' << d.goal_kind << ',' << d.target_instance_id << ',' << d.target_class << ',' << d.goal_x
+    decisions << d.sim_time_s << ',' << d.goal_kind << ',' << d.target_instance_id << ',' << CsvField(d.target_class) << ',' << d.goal_x
               << ',' << d.goal_y << ',' << d.goal_yaw << ',' << d.best_gain << ',' << d.candidates << ','
               << (d.ontology_used ? 1 : 0) << ',' << d.radius_m << ',' << d.distance_m << ',' << d.centre_x << ','
               << d.centre_y << ',' << d.observed_x << ',' << d.observed_y << ',' << d.observed_z << ',' << d.outcome << ','

@@ -87,7 +87,7 @@ struct EpisodeResult {
   std::string map_ot;                  // the final map, MAP_FORMAT_OT bytes
   std::vector<DecisionRow> decisions;  // every decision that got a goal
   std::vector<ObjectScore> objects;    // per object at the last step
-  std::vector<std::string> labels;     // "name,class" of each of `objects`
+  std::vector<std::string> names, classes;   // of each of `objects`, from the ground truth
   std::vector<std::string> processed;  // the planner's processed_reason of each (empty: unprocessed or unseen)
   std::string oracle_note;             // why ori_achievable is unknown, when it is
 };

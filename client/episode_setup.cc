@@ -46,6 +46,7 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
     return;
   }
   if (live && !answer.from_cache) std::cerr << "\n";
+  if (!answer.cache_warning.empty()) std::cerr << command << ": " << answer.cache_warning << "\n";
   options->visible.clear();
   for (const sim::ObjectVisibility& o : answer.result.objects) {
     VisibleVoxels v{o.instance_id, o.truth_voxels, {}};

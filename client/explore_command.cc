@@ -33,7 +33,8 @@ int RunExplore(int argc, const char* const* argv) {
                    "Runs one exploration episode: capture, IntegrateScan, NextBestView, ExecutePath,\n"
                    "ReportOutcome until the planner answers DONE. Without --planner/--sim it starts\n"
                    "save-planner and save-sim itself on free loopback ports and stops them at the end.\n"
-                   "Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv and DIR/map.ot\n"
+                   "Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv, DIR/decisions.csv and\n"
+                   "DIR/map.ot "
                    "(docs/metrics.md). ori_achievable comes from the visibility oracle of the world\n"
                    "(save oracle), computed on first use and cached.");
   flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
@@ -92,6 +93,12 @@ int RunExplore(int argc, const char* const* argv) {
     std::cerr << "save explore: cannot create " << out << ": " << ec.message() << "\n";
     return 1;
   }
+  // Ctrl-C or SIGTERM from here on ends the episode with its files (INTERRUPTED).
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   const bool live = isatty(STDERR_FILENO);
   if (!no_oracle) AttachOracle(worlds_dir, oracle_cache, live, "save explore", &options);
   EpisodeServers servers;
@@ -106,11 +113,6 @@ int RunExplore(int argc, const char* const* argv) {
               << r.objects_detected << "  views " << r.views_reached << "  ORI " << std::setprecision(3) << r.ori
               << "  ONI " << r.oni << "   " << std::flush;
   };
-  struct sigaction action = {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
   options.stop_requested = [] { return g_stop.load(); };
   EpisodeResult result;
   std::string error;
@@ -135,7 +137,7 @@ int RunExplore(int argc, const char* const* argv) {
             << (last.ori_achievable >= 0 ? std::to_string(last.ori_achievable).substr(0, 5) : std::string("unknown")) << ", "
             << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
             << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
-            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,map.ot}\n";
+            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot}\n";
   if (!result.oracle_note.empty()) std::cerr << "save explore: " << result.oracle_note << "\n";
   if (plot) {
     RunRecord run;

@@ -50,9 +50,12 @@ bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(
   answer->cache_path = cache_dir + "/" + request.world + name;
   answer->from_cache = false;
   answer->seconds = 0.0;
+  answer->cache_warning.clear();
   if (!request.recompute) {
+    std::error_code size_error;
+    const auto size = std::filesystem::file_size(answer->cache_path, size_error);
     std::ifstream in(answer->cache_path, std::ios::binary);
-    if (in) {
+    if (in && !size_error && size < (256u << 20)) {   // a damaged huge file is recomputed, not read
       std::ostringstream text;
       text << in.rdbuf();
       std::string parse_error;
@@ -74,19 +77,20 @@ bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(
   std::error_code ec;
   std::filesystem::create_directories(cache_dir, ec);
   const std::string temp = answer->cache_path + ".tmp" + std::to_string(getpid());
+  // The result stands even when it cannot be cached; the caller says so.
   {
     std::ofstream out(temp, std::ios::binary);
     out << sim::SerializeVisibility(answer->result, fingerprint);
     if (!out) {
-      *error = "cannot write the oracle cache " + temp + " (give another --oracle-cache)";
+      answer->cache_warning = "cannot write the oracle cache " + temp + " (give another cache directory)";
       std::filesystem::remove(temp, ec);
-      return false;
+      return true;
     }
   }
   std::filesystem::rename(temp, answer->cache_path, ec);
   if (ec) {
-    *error = "cannot write the oracle cache " + answer->cache_path + ": " + ec.message();
-    return false;
+    answer->cache_warning = "cannot write the oracle cache " + answer->cache_path + ": " + ec.message();
+    std::filesystem::remove(temp, ec);
   }
   return true;
 }

@@ -37,11 +37,13 @@ struct OracleAnswer {
   bool from_cache = false;
   double seconds = 0.0;      // wall time of the computation (0 when cached)
   std::map<uint32_t, std::string> labels;   // instance id -> "name (class)", from the world file
+  std::string cache_warning;                // set when the result could not be cached (it is still valid)
 };
 
 /* Finds the world by name in the world directory, then reads the cache or computes and
    writes it (atomically: concurrent runs never see half a file). `progress` as
-   ComputeVisibility's. False with `error` when the world is unknown or does not load. */
+   ComputeVisibility's. False with `error` when the world is unknown or does not load; a
+   cache that cannot be written only sets `cache_warning`. */
 bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(uint64_t, uint64_t)>& progress,
                          OracleAnswer* answer, std::string* error);
 

@@ -17,8 +17,10 @@ int RunOracle(int argc, const char* const* argv) {
                    "Computes which ground-truth voxels of each object the robot's camera can see from\n"
                    "at least one reachable pose (the bound behind ori_achievable, docs/metrics.md):\n"
                    "poses on a lattice over the floor reachable from the spawn, every yaw step,\n"
-                   "rendered noise-free. The result is cached per world, resolution and fingerprint;\n"
-                   "save explore and save benchmark read the same cache.");
+                   "rendered noise-free. The result is cached per world, resolution and fingerprint\n"
+                   "(which includes the sampling options); save explore, save teleop and save benchmark\n"
+                   "read the entry of the default options at 0.05 m, so other options only make\n"
+                   "separate entries for study.");
   flags.AddString("world", &request.world, "NAME", "world to analyse (required)");
   flags.AddString("worlds", &request.worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
   flags.AddString("cache", &request.cache_dir, "DIR", "cache directory (default: " + DefaultOracleCacheDir() + ")");
@@ -55,6 +57,7 @@ int RunOracle(int argc, const char* const* argv) {
     std::cerr << "save oracle: " << error << "\n";
     return 1;
   }
+  if (!answer.cache_warning.empty()) std::cerr << "save oracle: " << answer.cache_warning << "\n";
   const sim::VisibilityResult& r = answer.result;
   std::cout << "world " << r.world << " at " << r.resolution_m << " m: " << r.reachable_cells << " reachable floor cells, "
             << r.poses << " camera poses";

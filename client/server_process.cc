@@ -39,29 +39,43 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
     *error = "cannot write " + log_path + ": " + std::strerror(errno);
     return -1;
   }
+  // SIGINT and SIGTERM stay blocked from before the fork until the child has its default
+  // handlers back: one sent in between is delivered then, not to the parent's handler.
+  sigset_t stop_signals, saved;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop_signals, &saved);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
-    // Child: the parent may have blocked SIGINT/SIGTERM for its own sigwait; start from
-    // an empty mask and the default handlers.
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
     // Its own process group: a Ctrl-C on the terminal reaches the owner, which stops the
-    // child in order; and the child is told if the owner dies without stopping it.
+    // child in order; and the child is told if the owner dies without stopping it (or
+    // already has, before the request).
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
+    // The parent may have blocked signals for its own sigwait: start from an empty mask.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) {
-      std::fprintf(stderr, "cannot enter %s: %s\n", cwd.c_str(), std::strerror(errno));
+    const auto die = [](const char* what, const char* path) {
+      // Only async-signal-safe calls between fork and exec.
+      const char* reason = std::strerror(errno);
+      for (const char* part : {what, path, ": ", reason, "\n"}) {
+        if (::write(STDERR_FILENO, part, std::strlen(part)) < 0) break;
+      }
       ::_exit(127);
-    }
+    };
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) die("cannot enter ", cwd.c_str());
     ::execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot execute %s: %s\n", argv[0], std::strerror(errno));
-    ::_exit(127);
+    die("cannot execute ", argv[0]);
   }
+  sigprocmask(SIG_SETMASK, &saved, nullptr);
   ::close(log_fd);
   if (pid < 0) *error = std::string("fork failed: ") + std::strerror(errno);
   return pid;

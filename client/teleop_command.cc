@@ -51,8 +51,13 @@ class RawTerminal {
     char c = 0;
     if (read(STDIN_FILENO, &c, 1) != 1) return Key::kNone;
     if (c == '\033') {
+      // An arrow is ESC [ A..D; over a slow link its bytes may come apart: wait a little.
       char seq[2] = {0, 0};
-      if (read(STDIN_FILENO, &seq[0], 1) != 1 || read(STDIN_FILENO, &seq[1], 1) != 1 || seq[0] != '[') return Key::kNone;
+      for (char& part : seq) {
+        pollfd more{STDIN_FILENO, POLLIN, 0};
+        if (poll(&more, 1, 50) <= 0 || read(STDIN_FILENO, &part, 1) != 1) return Key::kNone;
+      }
+      if (seq[0] != '[') return Key::kNone;
       switch (seq[1]) {
         case 'A': return Key::kForward;
         case 'B': return Key::kBackward;
@@ -66,10 +71,11 @@ class RawTerminal {
 
   static Key FromChar(char c) {
     switch (c) {
+      // Upper-case A-D stay unmapped: they are the tails of arrow sequences.
       case 'w': case 'W': return Key::kForward;
       case 's': case 'S': return Key::kBackward;
-      case 'a': case 'A': return Key::kLeft;
-      case 'd': case 'D': return Key::kRight;
+      case 'a': return Key::kLeft;
+      case 'd': return Key::kRight;
       case ' ': case 'x': case 'X': return Key::kStop;
       case '+': case '=': return Key::kFaster;
       case '-': case '_': return Key::kSlower;
@@ -231,7 +237,7 @@ int RunTeleop(int argc, const char* const* argv) {
       break;
     }
     if (budget_sim_s > 0 && sim_time >= budget_sim_s) {
-      end_reason = "BUDGET_EXHAUSTED";
+      end_reason = "DONE_REASON_BUDGET_EXHAUSTED";   // as save explore names it
       end_detail = "the sim-time budget ran out";
       break;
     }
@@ -278,7 +284,9 @@ int RunTeleop(int argc, const char* const* argv) {
     }
     sim_time = motion.sim_time_s();
     if (motion.outcome() == v1::MOTION_OUTCOME_COLLISION) {
-      forward = 0;
+      // The command ends at the contact and the clock with it; the robot stops, so the
+      // next tick's clock runs again.
+      forward = turn = 0;
       last_event = "bump: " + motion.detail();
     } else if (forward != 0 || turn != 0) {
       last_event.clear();
@@ -301,7 +309,7 @@ int RunTeleop(int argc, const char* const* argv) {
   terminal.reset();
   if (live) std::cerr << "\n";
   if (ok) ok = runner.Capture() && runner.Measure(nullptr) && runner.Finish();
-  if (!end_reason.empty()) {
+  if (ok && !end_reason.empty()) {   // a failure keeps its ERROR
     result.end_reason = end_reason;
     result.end_detail = end_detail;
   }
@@ -320,7 +328,7 @@ int RunTeleop(int argc, const char* const* argv) {
   std::cout << std::fixed << std::setprecision(3) << "world " << result.world << ", human: ORI " << last.ori << ", ONI "
             << last.oni << " (" << last.objects_detected << " of " << result.objects_total << " objects), "
             << std::setprecision(1) << last.path_length_m << " m, sim " << last.sim_time_s << " s; ended "
-            << result.end_reason << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,map.ot}\n";
+            << result.end_reason << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot}\n";
   return 0;
 }
 

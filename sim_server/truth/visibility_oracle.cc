@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -102,16 +103,21 @@ Reach ReachableFloor(const WorldSpec& world, const VisibilityOptions& options) {
   int sy = std::clamp(static_cast<int>(std::floor((spawn.y - bounds.min.y()) / step)), 0, ny - 1);
   // The spawn's cell centre may touch what the spawn does not: take the nearest free cell.
   if (cell_state(sx, sy) != 1) {
-    bool found = false;
-    for (int r = 1; r <= 4 && !found; ++r) {
-      for (int dy = -r; dy <= r && !found; ++dy) {
-        for (int dx = -r; dx <= r && !found; ++dx) {
-          const int x = sx + dx, y = sy + dy;
-          if (x >= 0 && y >= 0 && x < nx && y < ny && cell_state(x, y) == 1) sx = x, sy = y, found = true;
-        }
+    // The free cell whose centre is nearest the spawn, within 4 cells.
+    double best = std::numeric_limits<double>::infinity();
+    int bx = -1, by = -1;
+    for (int dy = -4; dy <= 4; ++dy) {
+      for (int dx = -4; dx <= 4; ++dx) {
+        const int x = sx + dx, y = sy + dy;
+        if (x < 0 || y < 0 || x >= nx || y >= ny || cell_state(x, y) != 1) continue;
+        const Pose2D c = centre(x, y);
+        const double d = std::hypot(c.x - spawn.x, c.y - spawn.y);
+        if (d < best) best = d, bx = x, by = y;
       }
     }
-    if (!found) throw std::runtime_error("no free cell around the spawn of world '" + world.name + "'");
+    if (bx < 0) throw std::runtime_error("no free cell around the spawn of world '" + world.name + "'");
+    sx = bx;
+    sy = by;
   }
   Reach reach;
   std::deque<std::pair<int, int>> queue{{sx, sy}};
@@ -315,6 +321,7 @@ bool ParseVisibility(const std::string& text, uint64_t expected_fingerprint, Vis
     if (!(in >> o.instance_id >> o.truth_voxels >> visible) || visible > o.truth_voxels || o.truth_voxels > (1u << 26)) {
       return fail("object line " + std::to_string(i + 1) + " is malformed");
     }
+    if (visible > text.size() / 6) return fail("object line " + std::to_string(i + 1) + " claims more keys than the file holds");
     o.visible.resize(visible);
     for (VoxelKey& k : o.visible) {
       unsigned x = 0, y = 0, z = 0;

@@ -102,6 +102,11 @@ TEST(VisibilityOracleTest, TheCacheFileRoundTripsAndRejectsAnotherFingerprintOrD
   EXPECT_NE(error.find("fingerprint"), std::string::npos) << error;
   EXPECT_FALSE(ParseVisibility(text.substr(0, text.size() - 8), 0xabcdef0123456789ull, &back, &error));
   EXPECT_FALSE(ParseVisibility("hello", 0xabcdef0123456789ull, &back, &error));
+  // A count the file cannot hold is refused before anything is allocated for it.
+  std::string huge = text.substr(0, text.find("objects "));
+  huge += "objects 1\n1 67000000 60000000 1 2 3\n";
+  EXPECT_FALSE(ParseVisibility(huge, 0xabcdef0123456789ull, &back, &error));
+  EXPECT_NE(error.find("more keys than the file holds"), std::string::npos) << error;
 }
 
 TEST(VisibilityOracleTest, TheFingerprintFollowsTheGeometryAndTheOptions) {
