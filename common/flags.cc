@@ -144,10 +144,14 @@ std::string FlagParser::Usage() const {
     if (!flag.value_name.empty()) left += " " + flag.value_name;
     out << left;
     out << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << flag.help;
-    if (!flag.default_text.empty()) out << " (default: " << flag.default_text << ")";
+    // A help text that states its default in words ("default: none", "default 640") is not
+    // followed by the raw value as well.
+    if (!flag.default_text.empty() && flag.help.find("(default") == std::string::npos) {
+      out << " (default: " << flag.default_text << ")";
+    }
     out << "\n";
   }
-  out << "  --help" << std::string(24, ' ') << "show this help and exit\n";
+  out << "  --help" << std::string(22, ' ') << "show this help and exit\n";
   if (!epilog_.empty()) out << "\n" << epilog_;
   if (!epilog_.empty() && epilog_.back() != '\n') out << "\n";
   return out.str();

@@ -68,6 +68,18 @@ TEST(FlagParserTest, HelpIsRecognisedAndUsageListsEveryFlagWithItsDefault) {
   EXPECT_NE(usage.find("--help"), std::string::npos);
 }
 
+TEST(FlagParserTest, AHelpTextThatStatesItsDefaultIsNotFollowedByTheRawValue) {
+  double budget = 0.0;
+  int64_t steps = 200;
+  FlagParser parser("prog", "test");
+  parser.AddDouble("budget", &budget, "S", "stop after this much time (default: no limit)");
+  parser.AddInt("steps", &steps, "N", "decisions at most");
+  const std::string usage = parser.Usage();
+  EXPECT_NE(usage.find("(default: no limit)\n"), std::string::npos) << usage;
+  EXPECT_EQ(usage.find("(default: 0)"), std::string::npos) << usage;
+  EXPECT_NE(usage.find("decisions at most (default: 200)"), std::string::npos) << usage;
+}
+
 TEST(FlagParserTest, ParseOrExitGivesTheDocumentedCodes) {
   Fixture f;
   const char* bad[] = {"prog", "--bogus"};
