@@ -3,6 +3,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/memory.h"
 #include "client/commands.h"
 
 namespace {
@@ -33,6 +34,7 @@ void PrintUsage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  save::ReuseLargeAllocations();
   if (argc < 2) {
     PrintUsage(std::cerr);
     return 2;

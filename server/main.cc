@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "common/memory.h"
 #include "common/flags.h"
 #include "common/log.h"
 #include "common/rpc/service_host.h"
@@ -32,6 +33,7 @@ void ReadPlannerLimits(const save::YamlFile& file, save::planner::PlannerLimits*
 }  // namespace
 
 int main(int argc, char** argv) {
+  save::ReuseLargeAllocations();
   save::rpc::BlockShutdownSignals();
   save::rpc::ServerOptions options;
   options.listen = kDefaultListen;

@@ -1,6 +1,7 @@
 // save-sim: the simulation server. Serves save.v1.Simulator, health and reflection.
 #include <iostream>
 
+#include "common/memory.h"
 #include "common/flags.h"
 #include "common/log.h"
 #include "common/rpc/service_host.h"
@@ -13,6 +14,7 @@ constexpr const char* kDefaultListen = "127.0.0.1:50052";
 }  // namespace
 
 int main(int argc, char** argv) {
+  save::ReuseLargeAllocations();
   save::rpc::BlockShutdownSignals();
   save::rpc::ServerOptions options;
   options.listen = kDefaultListen;

@@ -3,6 +3,9 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <mutex>
 
 #include <cmath>
 
@@ -16,6 +19,10 @@ namespace og = ompl::geometric;
 PlannedPath PlanPath(const GridReach& grid, const SemanticMap& map, const Pose2D& start, const Pose2D& goal,
                      std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);   // a server logs its own way
+  // OMPL seeds its generators from the clock unless told otherwise: with a fixed seed the
+  // same requests in the same order give the same paths, so an episode can be repeated.
+  static std::once_flag seeded;
+  std::call_once(seeded, [] { ompl::RNG::setSeed(1); });
   PlannedPath result;
   auto space = std::make_shared<ob::SE2StateSpace>();
   // Bounds: the box around start and goal grown by 3 m, which holds any sensible detour.

@@ -1,0 +1,20 @@
+// Process-wide allocator settings for the programs that move multi-megabyte messages.
+#pragma once
+
+#include <malloc.h>
+
+namespace save {
+
+/* Every capture is a few megabytes (640 x 480 points) allocated and freed several times on
+   its way from the camera to the map. glibc serves blocks that large with mmap and gives
+   them back with munmap, so each capture page-faults its buffers in again — on this
+   virtual machine a quarter of an episode's CPU time went to those faults. Serving them
+   from the heap and keeping freed memory for reuse makes episodes about 1.6 times faster
+   (apartment_4: 15-16 to 24-25 sim seconds per wall second). The cost: memory freed
+   after a peak stays with the process. Call once, at the start of main(). */
+inline void ReuseLargeAllocations() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);   // blocks below 256 MiB come from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);     // and freed heap memory is kept up to 1 GiB
+}
+
+}  // namespace save
