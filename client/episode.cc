@@ -307,9 +307,11 @@ class Episode {
     if (!Check(planner_.ListObjects(Context().get(), list, &objects), "ListObjects")) return false;
     std::set<uint32_t> known;
     std::map<uint32_t, std::string> reasons;
+    uint32_t processed = 0;
     for (const auto& o : objects.objects()) {
       known.insert(o.instance_id());
       reasons[o.instance_id()] = o.processed_reason();
+      processed += o.state() == v1::OBJECT_STATE_PROCESSED ? 1 : 0;
     }
     const auto occupied = [&](const VoxelKey& k) {
       const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k.x, k.y, k.z));
@@ -339,6 +341,7 @@ class Episode {
     result_.processed.clear();
     for (const auto& [id, keys] : truth_) result_.processed.push_back(reasons.count(id) ? reasons[id] : "");
     for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
+    row.objects_processed = processed;
     row.views_reached = stats.views_reached();
     row.path_length_m = stats.path_length_m() + driven_m_;
     result_.views_failed = stats.views_failed();

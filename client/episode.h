@@ -56,6 +56,7 @@ struct TimelineRow {
   double oni = 0.0;
   double ori_achievable = -1.0;   // < 0: no oracle
   uint32_t objects_detected = 0;
+  uint32_t objects_processed = 0;   // the planner is done with them (shown live, not in the CSV)
   uint32_t views_reached = 0;
   double path_length_m = 0.0;
 };

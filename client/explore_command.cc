@@ -109,9 +109,11 @@ int RunExplore(int argc, const char* const* argv) {
   }
   const auto progress = [&](const TimelineRow& r) {
     if (!live) return;
-    std::cerr << "\r" << std::fixed << std::setprecision(1) << "sim " << r.sim_time_s << " s  objects seen "
-              << r.objects_detected << "  views " << r.views_reached << "  ORI " << std::setprecision(3) << r.ori
-              << "  ONI " << r.oni << "   " << std::flush;
+    std::cerr << "\r\033[K" << std::fixed << std::setprecision(1) << "sim " << r.sim_time_s << " s  objects seen "
+              << r.objects_detected << ", processed " << r.objects_processed << "  views " << r.views_reached << "  ORI "
+              << std::setprecision(3) << r.ori;
+    if (r.ori_achievable >= 0) std::cerr << " (of achievable " << r.ori_achievable << ")";
+    std::cerr << "  ONI " << r.oni << std::flush;
   };
   options.stop_requested = [] { return g_stop.load(); };
   EpisodeResult result;

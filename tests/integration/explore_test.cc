@@ -107,7 +107,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   EXPECT_EQ(JsonValue(summary, "objects_total"), "3");
   EXPECT_EQ(JsonValue(summary, "objects_detected"), "3");   // the partition's box through the frontier fallback
   EXPECT_DOUBLE_EQ(std::stod(JsonValue(summary, "oni")), 1.0);
-  // Measured 0.52 on this machine: the three objects' floor faces and hidden sides are
+  // Measured 0.546 on this machine: the three objects' floor faces and hidden sides are
   // never seen, so 1 is out of reach; 0.4 leaves room for noise, not for a broken map.
   EXPECT_GE(std::stod(JsonValue(summary, "ori")), 0.4) << summary;
   EXPECT_GE(std::stoi(JsonValue(summary, "views_reached")), 2);
@@ -133,7 +133,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     ++rows;
   }
   EXPECT_GE(rows, 3);
-  EXPECT_GT(last_ori, first_ori + 0.1);   // measured 0.22 after the look-around, 0.52 at the end
+  EXPECT_GT(last_ori, first_ori + 0.1);   // measured 0.22 after the look-around, 0.546 at the end
 
   // map.ot is a full OctoMap file octomap itself reads.
   std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read((dir / "map.ot").string()));
@@ -167,7 +167,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   EXPECT_NEAR(last_ori, std::stod(JsonValue(summary, "ori")), 1e-5);   // the timeline ends where the summary does
 
   // Against the oracle: the visible voxels are a subset of the truth, so the index is at
-  // least ORI (measured 0.77 against 0.52). Every voxel the robot perceived lies in the
+  // least ORI (measured 0.788 against 0.546). Every voxel the robot perceived lies in the
   // oracle's visible set (measured: all of them) — the oracle misses nothing it saw.
   const double achievable = std::stod(JsonValue(summary, "ori_achievable"));
   EXPECT_GE(achievable, std::stod(JsonValue(summary, "ori")));
