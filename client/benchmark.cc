@@ -162,6 +162,11 @@ std::vector<RunRecord> FindHumanRuns(const std::string& dir, std::string* error)
     if (!r.ok || r.summary["strategy"] != "human") continue;
     r.world = r.summary["world"];
     r.strategy = "human";
+    const std::string end = r.summary["end_reason"];
+    if (end == "ERROR" || end == "INTERRUPTED") {   // listed, not counted
+      r.ok = false;
+      r.error = "end_reason " + end;
+    }
     r.repeat = ++per_world[r.world];
     runs.push_back(std::move(r));
   }
@@ -242,7 +247,7 @@ bool WriteSummaryMarkdown(const std::vector<RunRecord>& runs, const std::vector<
     }
     out << ' ' << (best.empty() ? "–" : StrategyLabel(best)) << " |\n";
   }
-  out << "\nEpisodes whose summary could not be read:";
+  out << "\nEpisodes left out (no readable summary, failed or interrupted):";
   bool any = false;
   for (const RunRecord& r : runs) {
     if (r.ok) continue;

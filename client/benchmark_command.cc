@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -97,6 +98,14 @@ int RunBenchmark(int argc, const char* const* argv) {
   for (const std::string& s : strategies) {
     if (s != "s-ave" && s != "ave" && s != "frontier") return usage("--strategies: unknown strategy '" + s + "'");
   }
+  // A name twice would give two episodes one directory.
+  for (const auto* list : {&worlds, &strategies}) {
+    for (size_t i = 0; i < list->size(); ++i) {
+      if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i) {
+        return usage(std::string(list == &worlds ? "--worlds" : "--strategies") + " names '" + (*list)[i] + "' twice");
+      }
+    }
+  }
   if (jobs < 1 || jobs > 64) return usage("--jobs must be in [1, 64]");
   if (repeats < 1 || repeats > 100) return usage("--repeats must be in [1, 100]");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
@@ -178,19 +187,18 @@ int RunBenchmark(int argc, const char* const* argv) {
   std::chrono::steady_clock::time_point stop_sent;
   bool killed = false;
   while (finished < matrix.size()) {
-    if (g_stop && !stopping) {
+    if (!stopping && g_stop.exchange(false)) {
       stopping = true;
       stop_sent = std::chrono::steady_clock::now();
       for (Job& j : matrix) {
         if (j.pid > 0 && !j.done) ::kill(j.pid, SIGTERM);   // each writes its files, INTERRUPTED
       }
       std::cerr << (live ? "\n" : "") << "stopping the running episodes (Ctrl-C again to kill them)\n";
-      g_stop = false;
     }
     if (stopping && !killed && (g_stop || std::chrono::steady_clock::now() - stop_sent > std::chrono::seconds(60))) {
       killed = true;   // a second Ctrl-C, or a child that does not stop
       for (Job& j : matrix) {
-        if (j.pid > 0 && !j.done) ::kill(-j.pid, SIGKILL);   // its process group: explore and its servers
+        if (j.pid > 0 && !j.done) ::kill(-j.pid, SIGKILL);   // its servers follow: their death signal is SIGKILL
       }
     }
     while (!stopping && running < static_cast<size_t>(jobs) && next < matrix.size()) {
@@ -292,7 +300,7 @@ int RunBenchmark(int argc, const char* const* argv) {
   bool in_final = false;
   while (std::getline(summary, line)) {   // the side-by-side table, for the terminal
     if (line == "## Final ORI") in_final = true;
-    if (in_final && line.rfind("Episodes whose", 0) == 0) break;
+    if (in_final && line.rfind("Episodes left out", 0) == 0) break;
     if (in_final) std::cout << line << "\n";
   }
   return failed == 0 && plots_ok && !stopping ? 0 : 1;

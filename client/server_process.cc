@@ -2,6 +2,8 @@
 
 #include <sys/prctl.h>
 
+#include <pthread.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -29,7 +31,7 @@ ServerProcess::~ServerProcess() {
 }
 
 pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::string& log_path, const std::string& cwd,
-                   std::string* error) {
+                   std::string* error, int parent_death_signal) {
   std::vector<std::string> copy = argv_strings;
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
@@ -45,7 +47,7 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
-  sigprocmask(SIG_BLOCK, &stop_signals, &saved);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, &saved);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -55,7 +57,7 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
     // child in order; and the child is told if the owner dies without stopping it (or
     // already has, before the request).
     ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::prctl(PR_SET_PDEATHSIG, parent_death_signal);
     if (::getppid() != parent) ::_exit(127);
     // The parent may have blocked signals for its own sigwait: start from an empty mask.
     sigset_t none;
@@ -64,9 +66,14 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     const auto die = [](const char* what, const char* path) {
-      // Only async-signal-safe calls between fork and exec.
-      const char* reason = std::strerror(errno);
-      for (const char* part : {what, path, ": ", reason, "\n"}) {
+      // Only async-signal-safe calls between fork and exec: the errno as digits.
+      char digits[16];
+      int n = 0;
+      for (int e = errno; n < 15 && (e > 0 || n == 0); e /= 10) digits[n++] = static_cast<char>('0' + e % 10);
+      char code[20] = "errno ";
+      for (int i = 0; i < n; ++i) code[6 + i] = digits[n - 1 - i];
+      code[6 + n] = '\0';
+      for (const char* part : {what, path, ": ", static_cast<const char*>(code), "\n"}) {
         if (::write(STDERR_FILENO, part, std::strlen(part)) < 0) break;
       }
       ::_exit(127);
@@ -75,7 +82,7 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
     ::execv(argv[0], argv.data());
     die("cannot execute ", argv[0]);
   }
-  sigprocmask(SIG_SETMASK, &saved, nullptr);
+  pthread_sigmask(SIG_SETMASK, &saved, nullptr);
   ::close(log_fd);
   if (pid < 0) *error = std::string("fork failed: ") + std::strerror(errno);
   return pid;
@@ -86,7 +93,8 @@ bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error)
   ::unlink(port_file_.c_str());
   std::vector<std::string> argv = {binary_, "--listen", "127.0.0.1:0", "--port-file", port_file_};
   argv.insert(argv.end(), args_.begin(), args_.end());
-  pid_ = SpawnProcess(argv, log_path_, "", error);
+  // A server whose owner died has nobody to drain for: SIGKILL, so it cannot linger.
+  pid_ = SpawnProcess(argv, log_path_, "", error, SIGKILL);
   if (pid_ < 0) return false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {

@@ -14,6 +14,8 @@
 
 #include <sys/types.h>
 
+#include <csignal>
+
 #include <chrono>
 #include <string>
 #include <vector>
@@ -50,9 +52,10 @@ class ServerProcess {
 
 /* Forks and executes argv[0] with `argv`, stdout and stderr written to `log_path`
    (truncated), in `cwd` when not empty, in its own process group, and sent
-   SIGTERM when the calling thread's process dies. Returns the pid, or -1 with `error`. */
+   `parent_death_signal` when the calling thread's process dies. Returns the pid, or -1
+   with `error`. */
 pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log_path, const std::string& cwd,
-                   std::string* error);
+                   std::string* error, int parent_death_signal = SIGTERM);
 
 /* A waitpid status as `save` reports it: the exit code, or 128 + signal. */
 int DecodeExitStatus(int status);

@@ -71,11 +71,11 @@ class RawTerminal {
 
   static Key FromChar(char c) {
     switch (c) {
-      // Upper-case A-D stay unmapped: they are the tails of arrow sequences.
+      // (An arrow's tail "[A" cannot arrive alone: Read waits for a sequence's bytes.)
       case 'w': case 'W': return Key::kForward;
       case 's': case 'S': return Key::kBackward;
-      case 'a': return Key::kLeft;
-      case 'd': return Key::kRight;
+      case 'a': case 'A': return Key::kLeft;
+      case 'd': case 'D': return Key::kRight;
       case ' ': case 'x': case 'X': return Key::kStop;
       case '+': case '=': return Key::kFaster;
       case '-': case '_': return Key::kSlower;

@@ -18,7 +18,8 @@
 namespace save::sim {
 namespace {
 
-constexpr char kMagic[] = "save-visibility 1";
+// Bumped whenever the computation changes, so older cache entries no longer match.
+constexpr char kMagic[] = "save-visibility 2";
 
 uint64_t Pack(const VoxelKey& k) { return (uint64_t{k[0]} << 32) | (uint64_t{k[1]} << 16) | k[2]; }
 

@@ -10,11 +10,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -266,6 +268,8 @@ TEST(BenchmarkCliTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("--out is required"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--out", "/tmp/x", "--strategies", "s-ave,greedy"}, &out), 2);
   EXPECT_NE(out.find("unknown strategy 'greedy'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--out", "/tmp/x", "--worlds", "unit_room,unit_room"}, &out), 2);
+  EXPECT_NE(out.find("--worlds names 'unit_room' twice"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--out", "/tmp/x", "--jobs", "0"}, &out), 2);
   EXPECT_NE(out.find("--jobs"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--help"}, &out), 0);
@@ -328,6 +332,16 @@ TEST(TeleopCliTest, KeysTypedOnATerminalDriveAndQQuits) {
             "--oracle-cache", cache.c_str(), "--speedup", "10", static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  // Whatever fails below, the child does not outlive the test.
+  struct KillOnExit {
+    pid_t pid;
+    ~KillOnExit() {
+      if (pid > 0 && ::kill(pid, 0) == 0) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+      }
+    }
+  } guard{pid};
   // Read what it prints until it asks for keys, then turn left (an arrow), speed down, quit.
   std::string screen;
   const auto read_until = [&](const std::string& text, int seconds) {
@@ -349,7 +363,11 @@ TEST(TeleopCliTest, KeysTypedOnATerminalDriveAndQQuits) {
   ASSERT_EQ(::write(master, "q", 1), 1);
   read_until("files:", 30);
   int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  for (int i = 0; i < 300 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(WIFEXITED(status) || WIFSIGNALED(status)) << "save teleop did not end: " << screen;
+  guard.pid = -1;
   ::close(master);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << screen;
   const std::string summary = ReadAll(dir / "summary.json");
