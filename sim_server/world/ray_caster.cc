@@ -362,15 +362,21 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
     }
   }
   if (nodes_.empty()) return best;
-  // Each entry: a node and the distance at which the ray enters its box; nodes entered
-  // beyond the best hit so far are skipped without another box test.
+  // Each entry: a node and the distance at which the ray enters its box, tested when its
+  // parent was visited; entries beyond the best hit so far are dropped without a test.
   int stack[64];
+  float stack_t[64];
   int top = 0;
-  stack[top++] = 0;
+  const float t_root = SlabEntry(nodes_[0].min, nodes_[0].max, origin, inv, best_t);
+  if (t_root <= best_t) {
+    stack[top] = 0;
+    stack_t[top++] = t_root;
+  }
   while (top > 0) {
-    const int index = stack[--top];
+    --top;
+    if (stack_t[top] > best_t) continue;
+    const int index = stack[top];
     const Node& node = nodes_[index];
-    if (SlabEntry(node.min, node.max, origin, inv, best_t) > best_t) continue;
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
         const float t = Intersect(primitives_[i], origin, direction, inv, best_t);
@@ -386,12 +392,16 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
     const int right = node.first;
     const float t_left = SlabEntry(nodes_[left].min, nodes_[left].max, origin, inv, best_t);
     const float t_right = SlabEntry(nodes_[right].min, nodes_[right].max, origin, inv, best_t);
-    if (t_left <= t_right) {
-      if (t_right <= best_t) stack[top++] = right;
-      if (t_left <= best_t) stack[top++] = left;
-    } else {
-      if (t_left <= best_t) stack[top++] = left;
-      if (t_right <= best_t) stack[top++] = right;
+    const bool left_first = t_left <= t_right;
+    const int near = left_first ? left : right, far = left_first ? right : left;
+    const float t_near = left_first ? t_left : t_right, t_far = left_first ? t_right : t_left;
+    if (t_far <= best_t) {
+      stack[top] = far;
+      stack_t[top++] = t_far;
+    }
+    if (t_near <= best_t) {
+      stack[top] = near;
+      stack_t[top++] = t_near;
     }
   }
   return best;
