@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "client/benchmark.h"
 #include "client/commands.h"
@@ -20,6 +21,12 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void OnStopSignal(int) { g_stop = true; }
+
+std::string Rounded(double v) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << v;
+  return s.str();
+}
 
 }  // namespace
 
@@ -136,7 +143,7 @@ int RunExplore(int argc, const char* const* argv) {
   std::cout << std::fixed << std::setprecision(3) << "world " << result.world << ", strategy " << result.strategy << ": ORI "
             << last.ori << ", ONI " << last.oni << " (" << last.objects_detected << " of " << result.objects_total
             << " objects), ORI achievable "
-            << (last.ori_achievable >= 0 ? std::to_string(last.ori_achievable).substr(0, 5) : std::string("unknown")) << ", "
+            << (last.ori_achievable >= 0 ? Rounded(last.ori_achievable) : std::string("unknown")) << ", "
             << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
             << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
             << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot}\n";
