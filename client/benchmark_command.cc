@@ -21,9 +21,6 @@
 namespace save::client {
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void OnBenchmarkSignal(int) { g_stop = true; }
-
 const std::vector<std::string> kPaperWorlds = {"prof_office", "phd_office", "apartment_4", "rococolab", "test_apartment_2"};
 
 std::vector<std::string> SplitList(const std::string& s) {
@@ -161,11 +158,7 @@ int RunBenchmark(int argc, const char* const* argv) {
       }
     }
   }
-  struct sigaction action = {};
-  action.sa_handler = OnBenchmarkSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  CatchStopSignals();
 
   const std::string save_binary = ExecutableDir() + "/save";
   size_t next = 0, running = 0, finished = 0, failed = 0;
@@ -187,7 +180,7 @@ int RunBenchmark(int argc, const char* const* argv) {
   std::chrono::steady_clock::time_point stop_sent;
   bool killed = false;
   while (finished < matrix.size()) {
-    if (!stopping && g_stop.exchange(false)) {
+    if (!stopping && TakeStopRequest()) {
       stopping = true;
       stop_sent = std::chrono::steady_clock::now();
       for (Job& j : matrix) {
@@ -195,7 +188,7 @@ int RunBenchmark(int argc, const char* const* argv) {
       }
       std::cerr << (live ? "\n" : "") << "stopping the running episodes (Ctrl-C again to kill them)\n";
     }
-    if (stopping && !killed && (g_stop || std::chrono::steady_clock::now() - stop_sent > std::chrono::seconds(60))) {
+    if (stopping && !killed && (TakeStopRequest() || std::chrono::steady_clock::now() - stop_sent > std::chrono::seconds(60))) {
       killed = true;   // a second Ctrl-C, or a child that does not stop
       for (Job& j : matrix) {
         if (j.pid > 0 && !j.done) ::kill(-j.pid, SIGKILL);   // its servers follow: their death signal is SIGKILL

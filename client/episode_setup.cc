@@ -55,4 +55,11 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
   }
 }
 
+bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
+                    std::string* error) {
+  CatchStopSignals();
+  if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
+  return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error);
+}
+
 }  // namespace save::client

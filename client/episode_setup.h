@@ -37,4 +37,16 @@ class EpisodeServers {
 void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
                   EpisodeOptions* options);
 
+/* What `save explore` and `save teleop` do before their loop: catch SIGINT/SIGTERM (they
+   end the episode in order), attach the oracle unless `no_oracle`, connect or start the
+   servers (logs in `out`). False with `error` when the servers do not come up. */
+struct EpisodeSetup {
+  std::string command;                     // "save explore", for messages
+  std::string planner_address, sim_address;  // both empty: start them
+  std::string worlds_dir, oracle_cache, out;
+  bool no_oracle = false;
+};
+bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
+                    std::string* error);
+
 }  // namespace save::client

@@ -19,9 +19,6 @@
 namespace save::client {
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void OnStopSignal(int) { g_stop = true; }
-
 std::string Rounded(double v) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(3) << v;
@@ -101,16 +98,11 @@ int RunExplore(int argc, const char* const* argv) {
     return 1;
   }
   // Ctrl-C or SIGTERM from here on ends the episode with its files (INTERRUPTED).
-  struct sigaction action = {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
   const bool live = isatty(STDERR_FILENO);
-  if (!no_oracle) AttachOracle(worlds_dir, oracle_cache, live, "save explore", &options);
   EpisodeServers servers;
   std::string connect_error;
-  if (!servers.Connect(planner_address, sim_address, worlds_dir, out, &connect_error)) {
+  if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle}, live, &options,
+                      &servers, &connect_error)) {
     std::cerr << "save explore: " << connect_error << "\n";
     return 1;
   }
@@ -122,7 +114,7 @@ int RunExplore(int argc, const char* const* argv) {
     if (r.ori_achievable >= 0) std::cerr << " (of achievable " << r.ori_achievable << ")";
     std::cerr << "  ONI " << r.oni << std::flush;
   };
-  options.stop_requested = [] { return g_stop.load(); };
+  options.stop_requested = StopRequested;
   EpisodeResult result;
   std::string error;
   const bool ok = RunEpisode(servers.planner(), servers.sim(), options, progress, &result, &error);

@@ -57,6 +57,12 @@ class ServerProcess {
 pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log_path, const std::string& cwd,
                    std::string* error, int parent_death_signal = SIGTERM);
 
+/* From now on SIGINT and SIGTERM only set a flag, read by StopRequested (and cleared by
+   TakeStopRequest): commands end in order, writing their files, instead of dying. */
+void CatchStopSignals();
+bool StopRequested();
+bool TakeStopRequest();
+
 /* A waitpid status as `save` reports it: the exit code, or 128 + signal. */
 int DecodeExitStatus(int status);
 

@@ -22,9 +22,6 @@
 namespace save::client {
 namespace {
 
-std::atomic<bool> g_teleop_stop{false};
-extern "C" void OnTeleopSignal(int) { g_teleop_stop = true; }
-
 enum class Key { kNone, kForward, kBackward, kLeft, kRight, kStop, kFaster, kSlower, kQuit };
 
 /* The terminal in raw mode (no line buffering, no echo) while it lives. */
@@ -186,18 +183,13 @@ int RunTeleop(int argc, const char* const* argv) {
     return 1;
   }
   const bool live = isatty(STDERR_FILENO);
-  if (!no_oracle) AttachOracle(worlds_dir, oracle_cache, live, "save teleop", &options);
   EpisodeServers servers;
   std::string error;
-  if (!servers.Connect(planner_address, sim_address, worlds_dir, out, &error)) {
+  if (!PrepareEpisode({"save teleop", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle}, live, &options,
+                      &servers, &error)) {
     std::cerr << "save teleop: " << error << "\n";
     return 1;
   }
-  struct sigaction action = {};
-  action.sa_handler = OnTeleopSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
 
   EpisodeResult result;
   EpisodeRunner runner(servers.planner(), servers.sim(), options, &result, &error);
@@ -231,7 +223,7 @@ int RunTeleop(int argc, const char* const* argv) {
   double script_wait_until = 0.0, sim_time = ok ? last_row.sim_time_s : 0.0, last_capture = sim_time;
   auto tick_start = std::chrono::steady_clock::now();
   while (ok) {
-    if (g_teleop_stop) {
+    if (StopRequested()) {
       end_reason = "INTERRUPTED";
       end_detail = "stopped on request";
       break;

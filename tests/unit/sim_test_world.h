@@ -38,6 +38,16 @@ class TempWorldDir {
   std::filesystem::path dir_;
 };
 
+/* The walls of a room 6 x 4 m, inner faces at x = -2, 4 and y = -2, 2 (0.15 m thick). */
+inline std::string SixByFourRoomWalls() {
+  return "walls:\n"
+         "  segments:\n"
+         "    - {from: [-2.075, -2.075], to: [4.075, -2.075]}\n"
+         "    - {from: [4.075, -2.075], to: [4.075, 2.075]}\n"
+         "    - {from: [4.075, 2.075], to: [-2.075, 2.075]}\n"
+         "    - {from: [-2.075, 2.075], to: [-2.075, -2.075]}\n";
+}
+
 /* A 1 m cube model and a room 6 x 4 m with the cube's face 2 m in front of the spawn:
    the cube (id 7) spans x [2, 3], y [-0.5, 0.5], z [0, 1]. */
 inline std::string WriteCubeRoom(const TempWorldDir& dir) {
@@ -46,14 +56,9 @@ inline std::string WriteCubeRoom(const TempWorldDir& dir) {
             "parts:\n  - {box: {min: [-0.5, -0.5, 0.0], max: [0.5, 0.5, 1.0]}}\n");
   return dir.Write("cube_room.yaml",
                    "name: cube_room\n"
-                   "description: a cube in a room\n"
-                   "walls:\n"
-                   "  segments:\n"
-                   "    - {from: [-2.075, -2.075], to: [4.075, -2.075]}\n"
-                   "    - {from: [4.075, -2.075], to: [4.075, 2.075]}\n"
-                   "    - {from: [4.075, 2.075], to: [-2.075, 2.075]}\n"
-                   "    - {from: [-2.075, 2.075], to: [-2.075, -2.075]}\n"
-                   "objects:\n"
+                   "description: a cube in a room\n" +
+                       SixByFourRoomWalls() +
+                       "objects:\n"
                    "  - {id: 7, name: the_cube, model: cube, pose: [2.5, 0.0, 0.0, 0.0]}\n");
 }
 

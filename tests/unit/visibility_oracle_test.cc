@@ -17,15 +17,9 @@ WorldSpec CrateRoom(const testing::TempWorldDir& dir) {
             "model: crate\nclass: crate\nbox: {min: [-0.5, -0.5, 0.0], max: [0.5, 0.5, 0.99]}\n"
             "parts:\n  - {box: {min: [-0.5, -0.5, 0.0], max: [0.5, 0.5, 0.99]}}\n");
   return LoadWorldFile(dir.Write("crate_room.yaml",
-                                 "name: crate_room\n"
-                                 "description: a crate in a room\n"
-                                 "walls:\n"
-                                 "  segments:\n"
-                                 "    - {from: [-2.075, -2.075], to: [4.075, -2.075]}\n"
-                                 "    - {from: [4.075, -2.075], to: [4.075, 2.075]}\n"
-                                 "    - {from: [4.075, 2.075], to: [-2.075, 2.075]}\n"
-                                 "    - {from: [-2.075, 2.075], to: [-2.075, -2.075]}\n"
-                                 "objects:\n"
+                                 std::string("name: crate_room\n"
+                                             "description: a crate in a room\n") +
+                                     testing::SixByFourRoomWalls() + "objects:\n"
                                  "  - {id: 3, name: the_crate, model: crate, pose: [2.52, 0.02, 0.0, 0.0]}\n"));
 }
 
