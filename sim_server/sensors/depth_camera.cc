@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <thread>
 
 namespace save::sim {
@@ -56,6 +57,13 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   std::vector<uint8_t>& kind = pixel_kind_scratch_;
   kind.assign(n, 0);
 
+  // Against a Scene, only what the camera's pyramid holds: the same hits, fewer boxes.
+  std::optional<Scene> visible;
+  if (const auto* scene = dynamic_cast<const Scene*>(&caster)) {
+    const float f = static_cast<float>(model_.FocalPx());
+    visible = scene->Visible(X_WC, 0.5f * model_.width_px / f, 0.5f * model_.height_px / f, range_max);
+  }
+  const RayCaster& target = visible ? static_cast<const RayCaster&>(*visible) : caster;
   const auto render_rows = [&](int row_begin, int row_end) {
     std::normal_distribution<float> noise(0.0f, static_cast<float>(model_.depth_noise_stddev_m));
     for (int v = row_begin; v < row_end; ++v) {
@@ -64,7 +72,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
         const Eigen::Vector3f& d_C = directions_C_[i];
         const Eigen::Vector3f d_W = R_WC * d_C;
         const float cos_axis = d_C.x();   // the ray's component along the optical axis
-        const RayHit hit = caster.Cast(origin, d_W, range_max / cos_axis);
+        const RayHit hit = target.Cast(origin, d_W, range_max / cos_axis);
         Eigen::Vector3f p;
         if (!hit.hit) {
           p = origin + (2.0f * range_max) * d_W;

@@ -191,6 +191,7 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
       rays_C.push_back(Eigen::Vector3f(f, 0.5f * model.width_px - u - 0.5f, 0.5f * model.height_px - v - 0.5f).normalized());
     }
   }
+  const float tan_h = 0.5f * model.width_px / f, tan_v = 0.5f * model.height_px / f;
   const float range_max = static_cast<float>(options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m);
   const float depth_min = static_cast<float>(model.range_min_m), depth_max = static_cast<float>(model.range_max_m);
   const double inverse = 1.0 / resolution_m;
@@ -209,10 +210,11 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
       const Eigen::Isometry3d X_WC = camera.CameraPose(poses[i]);
       const Eigen::Vector3f origin = X_WC.translation().cast<float>();
       const Eigen::Matrix3f R_WC = X_WC.linear().cast<float>();
+      const Scene visible = scene.Visible(X_WC, tan_h, tan_v, depth_max);   // same hits, less to walk
       for (const Eigen::Vector3f& d_C : rays_C) {
         const Eigen::Vector3f d_W = R_WC * d_C;
         const float t_max = std::min(range_max, depth_max / d_C.x());
-        const RayHit hit = scene.Cast(origin, d_W, t_max);
+        const RayHit hit = visible.Cast(origin, d_W, t_max);
         if (!hit.hit || hit.t * d_C.x() < depth_min) continue;
         const Eigen::Vector3f p = origin + hit.t * d_W;
         index.Mark(Pack({CoordToKey(p.x(), inverse), CoordToKey(p.y(), inverse), CoordToKey(p.z(), inverse)}), &seen[t]);

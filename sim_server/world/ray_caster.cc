@@ -221,7 +221,6 @@ std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world) {
 
 Scene::Scene(const WorldSpec& world) {
   std::vector<ScenePrimitive> all;
-  std::vector<Eigen::Vector3f> lo, hi;
   Eigen::Vector3f world_lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), world_hi = -world_lo;
   for (const ScenePrimitive& p : WorldPrimitives(world)) {
     Eigen::Vector3f a, b;
@@ -240,15 +239,53 @@ Scene::Scene(const WorldSpec& world) {
       continue;
     }
     all.push_back(p);
-    lo.push_back(a);
-    hi.push_back(b);
   }
+  BuildFrom(all);
+}
+
+void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
+  std::vector<Eigen::Vector3f> lo(all.size()), hi(all.size());
+  for (size_t i = 0; i < all.size(); ++i) Bounds(all[i], &lo[i], &hi[i]);
   std::vector<int> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  nodes_.clear();
   nodes_.reserve(2 * all.size() + 1);
   if (!all.empty()) Build(order, 0, static_cast<int>(order.size()), lo, hi);
+  primitives_.clear();
   primitives_.reserve(all.size());
   for (const int i : order) primitives_.push_back(all[i]);
+}
+
+Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const {
+  const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
+  // A box is left out when all eight corners lie beyond one face of the pyramid (with a
+  // millimetre to spare): then no ray inside the pyramid can reach it.
+  constexpr float kMargin = 1e-3f;
+  const auto outside = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    bool all_behind = true, all_far = true, all_left = true, all_right = true, all_up = true, all_down = true;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3f corner_W((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+      const Eigen::Vector3f c = X_CW * corner_W;   // x forward, y left, z up
+      all_behind = all_behind && c.x() < -kMargin;
+      all_far = all_far && c.x() > depth_max + kMargin;
+      all_left = all_left && c.y() > c.x() * tan_h + kMargin;
+      all_right = all_right && c.y() < -c.x() * tan_h - kMargin;
+      all_up = all_up && c.z() > c.x() * tan_v + kMargin;
+      all_down = all_down && c.z() < -c.x() * tan_v - kMargin;
+    }
+    return all_behind || all_far || all_left || all_right || all_up || all_down;
+  };
+  std::vector<ScenePrimitive> kept;
+  kept.reserve(primitives_.size());
+  for (const ScenePrimitive& p : primitives_) {
+    Eigen::Vector3f a, b;
+    Bounds(p, &a, &b);
+    if (!outside(a, b)) kept.push_back(p);
+  }
+  Scene visible;
+  visible.large_ = large_;
+  visible.BuildFrom(kept);
+  return visible;
 }
 
 size_t Scene::num_primitives() const { return primitives_.size() + large_.size(); }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "sim_server/world/world_spec.h"
 
@@ -57,6 +58,11 @@ std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world);
 class Scene final : public RayCaster {
  public:
   explicit Scene(const WorldSpec& world);
+  /* The primitives a pinhole camera at X_WC can hit: those whose box reaches into its
+     viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max).
+     Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
+     smaller hierarchy to walk. */
+  Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const;
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
   bool thread_safe() const override { return true; }
   size_t num_primitives() const;
@@ -67,6 +73,9 @@ class Scene final : public RayCaster {
     int32_t first = 0;   // leaf: first primitive index; inner: index of the right child
     int32_t count = 0;   // leaf: number of primitives (> 0); inner: 0
   };
+  Scene() = default;
+  /* The hierarchy over `all` (large_ set by the caller). */
+  void BuildFrom(const std::vector<ScenePrimitive>& all);
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
             const std::vector<Eigen::Vector3f>& hi);
 

@@ -102,6 +102,39 @@ TEST_F(CubeRoomTest, SceneAndBulletAgreeOnEveryPixel) {
   EXPECT_GE(same, ours.instance_ids.size() * 9999 / 10000);
 }
 
+/* The whole scene behind an interface that is not a Scene: the camera cannot cull it. */
+class WholeScene final : public RayCaster {
+ public:
+  explicit WholeScene(const Scene& scene) : scene_(scene) {}
+  RayHit Cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) const override { return scene_.Cast(o, d, t_max); }
+  bool thread_safe() const override { return true; }
+
+ private:
+  const Scene& scene_;
+};
+
+TEST(SceneCullingTest, TheCamerasPyramidKeepsEveryPixelOfTheWholeSceneAndDropsTheRest) {
+  const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/apartment_4.yaml");
+  const Scene scene(world);
+  const WholeScene whole(scene);
+  const DepthCamera camera(CameraModel{});
+  for (const Pose2D pose : {world.spawn, Pose2D{1.0, 2.5, 1.2}, Pose2D{3.5, 1.0, -2.6}}) {
+    const DepthImage culled = camera.Render(scene, pose, nullptr);
+    const DepthImage full = camera.Render(whole, pose, nullptr);
+    ASSERT_EQ(culled.xyz_W.size(), full.xyz_W.size());
+    EXPECT_EQ(culled.instance_ids, full.instance_ids);
+    EXPECT_EQ(culled.point_ids, full.point_ids);
+    EXPECT_EQ(culled.xyz_W, full.xyz_W);   // bit for bit
+  }
+  // Looking along +x from the spawn, a part behind the camera is dropped: the pyramid
+  // holds fewer primitives than the world.
+  const Eigen::Isometry3d X_WC = camera.CameraPose(world.spawn);
+  const float f = static_cast<float>(camera.model().FocalPx());
+  const Scene visible = scene.Visible(X_WC, 320.0f / f, 240.0f / f, 5.0f);
+  EXPECT_LT(visible.num_primitives(), scene.num_primitives());
+  EXPECT_GT(visible.num_primitives(), 0u);
+}
+
 TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
   const std::vector<float> ranges = ScanLaser(LaserModel{}, scene_, Pose2D{0, 0, 0});
   ASSERT_EQ(ranges.size(), 512u);
