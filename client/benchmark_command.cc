@@ -79,7 +79,7 @@ int RunBenchmark(int argc, const char* const* argv) {
   flags.SetEpilog(
       "Example: save benchmark --worlds all --strategies s-ave,ave,frontier --out runs/bench --jobs 2\n"
       "Ctrl-C stops the running episodes (their files are written, end_reason INTERRUPTED) and\n"
-      "writes the results of what ran.\n"
+      "writes the results of what ran; a second Ctrl-C kills them.\n"
       "Exit codes: 0 when every episode ran and the files were written, 1 when an episode or the\n"
       "plotting failed (the rest is still written), 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;

@@ -1,5 +1,6 @@
 #include "client/episode_setup.h"
 
+#include <filesystem>
 #include <iostream>
 
 #include "client/channel.h"
@@ -57,6 +58,12 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
 
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
                     std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(setup.out, ec);
+  if (ec) {
+    *error = "cannot create " + setup.out + ": " + ec.message();
+    return false;
+  }
   CatchStopSignals();
   if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
   return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error);

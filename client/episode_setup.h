@@ -37,9 +37,10 @@ class EpisodeServers {
 void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
                   EpisodeOptions* options);
 
-/* What `save explore` and `save teleop` do before their loop: catch SIGINT/SIGTERM (they
-   end the episode in order), attach the oracle unless `no_oracle`, connect or start the
-   servers (logs in `out`). False with `error` when the servers do not come up. */
+/* What `save explore` and `save teleop` do before their loop: create `out`, catch
+   SIGINT/SIGTERM (they end the episode in order), attach the oracle unless `no_oracle`,
+   connect or start the servers (logs in `out`). False with `error` when `out` cannot be
+   created or the servers do not come up. */
 struct EpisodeSetup {
   std::string command;                     // "save explore", for messages
   std::string planner_address, sim_address;  // both empty: start them

@@ -91,12 +91,6 @@ int RunExplore(int argc, const char* const* argv) {
   options.seed = static_cast<uint64_t>(seed);
   options.max_steps = static_cast<int>(max_steps);
 
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) {
-    std::cerr << "save explore: cannot create " << out << ": " << ec.message() << "\n";
-    return 1;
-  }
   // Ctrl-C or SIGTERM from here on ends the episode with its files (INTERRUPTED).
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;

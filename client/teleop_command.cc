@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -176,12 +175,6 @@ int RunTeleop(int argc, const char* const* argv) {
   if (!script_text.empty() && !ParseScript(script_text, &script, &script_error)) return usage("--script: " + script_error);
   if (script.empty() && !isatty(STDIN_FILENO)) return usage("the keyboard needs a terminal on stdin (or give --script)");
 
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) {
-    std::cerr << "save teleop: cannot create " << out << ": " << ec.message() << "\n";
-    return 1;
-  }
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;
   std::string error;
