@@ -7,7 +7,7 @@ protobuf_generate(TARGET save_bench_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRE
 
 # Benchmarks are compiled into the executable itself so that their static registrars
 # are never dropped by the linker.
-add_executable(save-bench main.cc bench_registry.cc api_cloud_bench.cc sim_capture_bench.cc map_integrate_bench.cc nbv_bench.cc explore_bench.cc)
+add_executable(save-bench main.cc bench_registry.cc api_cloud_bench.cc sim_capture_bench.cc map_integrate_bench.cc nbv_bench.cc explore_bench.cc metrics_bench.cc)
 target_include_directories(save-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(save-bench PRIVATE save_common save_planner_service save_sim_core save_bench_proto save::octomap)
 target_compile_definitions(save-bench PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"

@@ -1,7 +1,5 @@
 #include "client/episode.h"
 
-#include <octomap/OcTree.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <unordered_set>
 
 #include "client/csv.h"
 #include "client/metrics.h"
@@ -20,6 +19,8 @@
 
 namespace save::client {
 namespace {
+
+uint64_t Pack(const VoxelKey& k) { return (uint64_t{k.x} << 32) | (uint64_t{k.y} << 16) | k.z; }
 
 std::unique_ptr<grpc::ClientContext> Context(int seconds = 120) {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -148,6 +149,7 @@ class Episode {
       std::vector<VoxelKey> keys;
       if (!UnpackKeys(t.keys(), &keys, &error_)) return false;
       truth_.emplace_back(t.instance_id(), std::move(keys));
+      truth_packed_ += t.keys();
       result_.names.push_back(t.name());
       result_.classes.push_back(t.class_name());
     }
@@ -278,28 +280,28 @@ class Episode {
     return Check(reader->Finish(), "ExportMap") ? bytes : std::string();
   }
 
-  /* One timeline row: ORI from the exported map, ONI from the planner's objects. */
+  /* One timeline row: ORI from the states of the truth voxels in the planner's map, ONI
+     from the planner's objects. */
   bool Measure(const std::function<void(const TimelineRow&)>& progress) {
-    const std::string bt = Export(v1::MAP_FORMAT_BT);
-    if (!error_.empty()) return false;
-    // The .bt header by hand (octomap's readBinary prints a line per call), then the data.
-    octomap::OcTree tree(options_.resolution_m);
-    std::istringstream in(bt);
-    std::string line;
-    long long size = -1;
-    double res = 0.0;
-    while (std::getline(in, line) && line != "data") {
-      if (line.rfind("size ", 0) == 0) size = std::atoll(line.c_str() + 5);
-      if (line.rfind("res ", 0) == 0) res = std::atof(line.c_str() + 4);
-    }
-    if (line != "data" || size < 0 || (size > 0 && !tree.readBinaryData(in))) {
-      error_ = "ExportMap: the planner's .bt map does not parse";
+    v1::QueryVoxelsRequest query;
+    query.set_session_id(options_.session_id);
+    query.set_keys(truth_packed_);
+    v1::QueryVoxelsResponse answer;
+    if (!Check(planner_.QueryVoxels(Context().get(), query, &answer), "QueryVoxels")) return false;
+    if (answer.states().size() != truth_packed_.size() / 6) {
+      error_ = "QueryVoxels: " + std::to_string(answer.states().size()) + " states for " +
+               std::to_string(truth_packed_.size() / 6) + " keys";
+      result_.end_reason = "ERROR";
+      result_.end_detail = error_;
       return false;
     }
-    if (std::abs(res - options_.resolution_m) > 1e-9) {   // keys of another size would not match the truth's
-      error_ = "ExportMap: the map's resolution " + std::to_string(res) + " is not the episode's " +
-               std::to_string(options_.resolution_m);
-      return false;
+    std::unordered_set<uint64_t> occupied_keys;
+    occupied_keys.reserve(answer.occupied());
+    size_t next = 0;
+    for (const auto& [id, keys] : truth_) {
+      for (const VoxelKey& k : keys) {
+        if (answer.states()[next++] == static_cast<char>(v1::VOXEL_STATE_OCCUPIED)) occupied_keys.insert(Pack(k));
+      }
     }
     v1::ListObjectsRequest list;
     list.set_session_id(options_.session_id);
@@ -313,10 +315,7 @@ class Episode {
       reasons[o.instance_id()] = o.processed_reason();
       processed += o.state() == v1::OBJECT_STATE_PROCESSED ? 1 : 0;
     }
-    const auto occupied = [&](const VoxelKey& k) {
-      const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k.x, k.y, k.z));
-      return n != nullptr && tree.isNodeOccupied(n);
-    };
+    const auto occupied = [&](const VoxelKey& k) { return occupied_keys.count(Pack(k)) > 0; };
     std::vector<ObjectScore> scores;
     for (size_t i = 0; i < truth_.size(); ++i) {
       const auto& [id, keys] = truth_[i];
@@ -362,6 +361,7 @@ class Episode {
   std::string& error_;
   v1::Pose2D pose_;
   std::vector<std::pair<uint32_t, std::vector<VoxelKey>>> truth_;
+  std::string truth_packed_;   // the keys of truth_ in order, as the simulator packed them
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
   double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats

@@ -239,4 +239,45 @@ grpc::Status PlannerService::GetSessionStats(grpc::ServerContext*, const v1::Get
   return grpc::Status::OK;
 }
 
+grpc::Status PlannerService::QueryVoxels(grpc::ServerContext*, const v1::QueryVoxelsRequest* request,
+                                         v1::QueryVoxelsResponse* response) {
+  const std::string& keys = request->keys();
+  if (keys.size() % 6 != 0) {
+    return rpc::InvalidField("keys", "must be packed uint16 triples, a multiple of 6 bytes (got " +
+                                         std::to_string(keys.size()) + ")");
+  }
+  const size_t n = keys.size() / 6;
+  if (n > limits_.max_query_keys) {
+    return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "keys",
+                           std::to_string(n) + " keys, at most " + std::to_string(limits_.max_query_keys) + " per call");
+  }
+  std::shared_ptr<Session> session;
+  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
+  std::string states(n, '\0');
+  uint64_t counts[3] = {0, 0, 0};
+  {
+    std::lock_guard<std::mutex> lock(session->mutex());
+    const SemanticMap& map = session->map();
+    const auto* bytes = reinterpret_cast<const unsigned char*>(keys.data());
+    for (size_t i = 0; i < n; ++i) {
+      const unsigned char* b = bytes + 6 * i;
+      const VoxelKey key{static_cast<uint16_t>(b[0] | b[1] << 8), static_cast<uint16_t>(b[2] | b[3] << 8),
+                         static_cast<uint16_t>(b[4] | b[5] << 8)};
+      v1::VoxelState state = v1::VOXEL_STATE_UNKNOWN;
+      switch (map.State(key)) {
+        case VoxelState::kUnknown: break;
+        case VoxelState::kFree: state = v1::VOXEL_STATE_FREE; break;
+        case VoxelState::kOccupied: state = v1::VOXEL_STATE_OCCUPIED; break;
+      }
+      states[i] = static_cast<char>(state);
+      ++counts[state];
+    }
+  }
+  response->set_states(std::move(states));
+  response->set_unknown(counts[v1::VOXEL_STATE_UNKNOWN]);
+  response->set_free(counts[v1::VOXEL_STATE_FREE]);
+  response->set_occupied(counts[v1::VOXEL_STATE_OCCUPIED]);
+  return grpc::Status::OK;
+}
+
 }  // namespace save::planner

@@ -14,6 +14,7 @@ namespace save::planner {
 struct PlannerLimits {
   int max_sessions = 16;
   size_t max_scan_points = 2'000'000;   // points per IntegrateScan cloud
+  size_t max_query_keys = 4'194'304;    // keys per QueryVoxels call (24 MiB of request)
 };
 
 class PlannerService final : public v1::Planner::Service {
@@ -37,6 +38,8 @@ class PlannerService final : public v1::Planner::Service {
                          grpc::ServerWriter<v1::ExportMapChunk>* writer) override;
   grpc::Status GetSessionStats(grpc::ServerContext* context, const v1::GetSessionStatsRequest* request,
                                v1::SessionStats* response) override;
+  grpc::Status QueryVoxels(grpc::ServerContext* context, const v1::QueryVoxelsRequest* request,
+                           v1::QueryVoxelsResponse* response) override;
 
  private:
   /* The session named by `id`, or NOT_FOUND naming `field`. */

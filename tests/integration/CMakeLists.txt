@@ -10,7 +10,7 @@ target_compile_definitions(sim_service_integration_test PRIVATE
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(sim_service_integration_test save-sim)
 
-save_test(planner_map_integration_test SOURCES planner_map_test.cc LIBS save_client LABELS integration)
+save_test(planner_map_integration_test SOURCES planner_map_test.cc LIBS save_client save_dep_octomap LABELS integration)
 target_compile_definitions(planner_map_integration_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(planner_map_integration_test save-planner save-sim)

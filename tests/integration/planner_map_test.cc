@@ -1,8 +1,12 @@
 // A capture from save-sim integrated through save-planner: the objects it saw appear in
 // ListObjects with their classes and boxes; bad streams change nothing; an exported map
-// resumes into an identical session; sessions integrate concurrently.
+// resumes into an identical session; sessions integrate concurrently; QueryVoxels answers
+// what the .bt export says of each voxel.
 #include <cstring>
+#include <sstream>
 #include <thread>
+
+#include <octomap/OcTree.h>
 
 #include <gtest/gtest.h>
 
@@ -32,8 +36,18 @@ class PlannerMapTest : public testing::TwoServersTest {
     EXPECT_TRUE(reader->Finish().ok());
     return bytes;
   }
-
+  grpc::Status Query(const std::string& id, const std::string& keys, v1::QueryVoxelsResponse* answer) {
+    v1::QueryVoxelsRequest request;
+    request.set_session_id(id);
+    request.set_keys(keys);
+    return planner_stub_->QueryVoxels(Context().get(), request, answer);
+  }
 };
+
+std::string PackKey(uint16_t x, uint16_t y, uint16_t z) {
+  const char b[6] = {char(x & 0xff), char(x >> 8), char(y & 0xff), char(y >> 8), char(z & 0xff), char(z >> 8)};
+  return std::string(b, 6);
+}
 
 TEST_F(PlannerMapTest, ACaptureShowsItsObjectsWithClassesAndBoxes) {
   const v1::LoadWorldResponse world = LoadWorld("prof_office");
@@ -170,6 +184,74 @@ TEST_F(PlannerMapTest, SessionsIntegrateConcurrentlyAndEachEndsAsIfAlone) {
   EXPECT_EQ(Stats("a").scans_integrated(), 3u);
   EXPECT_EQ(Stats("a").map_checksum(), Stats("alone").map_checksum());
   EXPECT_EQ(Stats("b").map_checksum(), Stats("alone").map_checksum());
+}
+
+TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSays) {
+  LoadWorld("prof_office");
+  CreateSession("robot");
+  // An empty map knows nothing.
+  v1::QueryVoxelsResponse answer;
+  ASSERT_TRUE(Query("robot", PackKey(32768, 32768, 32768), &answer).ok());
+  EXPECT_EQ(answer.states(), std::string(1, char(v1::VOXEL_STATE_UNKNOWN)));
+  EXPECT_EQ(answer.unknown(), 1u);
+
+  std::vector<v1::CaptureResponse> capture;
+  ASSERT_TRUE(client::TakeCapture(*sim_stub_, &capture).ok());
+  v1::IntegrateScanResponse integrated;
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "robot", capture, &integrated).ok());
+  v1::GetGroundTruthRequest truth_request;
+  truth_request.set_resolution_m(0.05);
+  truth_request.set_include_keys(true);
+  v1::GetGroundTruthResponse truth;
+  ASSERT_TRUE(sim_stub_->GetGroundTruth(Context().get(), truth_request, &truth).ok());
+  // Every object's keys as the simulator packed them, then the voxel of the camera (the
+  // rays leave it: free) and a corner of the key space (never seen: unknown).
+  std::string keys;
+  for (const v1::ObjectTruth& t : truth.objects()) keys += t.keys();
+  const v1::Vec3& camera = capture.front().chunk().sensor_pose().position();
+  const auto key_of = [](double v) { return static_cast<uint16_t>(std::floor(v / 0.05) + 32768); };
+  keys += PackKey(key_of(camera.x()), key_of(camera.y()), key_of(camera.z()));
+  keys += PackKey(0, 0, 0);
+  const size_t n = keys.size() / 6;
+  ASSERT_TRUE(Query("robot", keys, &answer).ok());
+  ASSERT_EQ(answer.states().size(), n);
+  EXPECT_EQ(answer.occupied() + answer.free() + answer.unknown(), n);
+  EXPECT_GT(answer.occupied(), 1000u);   // the first view sees a good part of the office
+  EXPECT_EQ(answer.states()[n - 2], char(v1::VOXEL_STATE_FREE));
+  EXPECT_EQ(answer.states()[n - 1], char(v1::VOXEL_STATE_UNKNOWN));
+
+  // The same states from the .bt export, read by OctoMap itself.
+  const std::string bt = Export("robot", v1::MAP_FORMAT_BT);
+  std::istringstream in(bt);
+  octomap::OcTree tree(0.05);
+  ASSERT_TRUE(tree.readBinary(in));
+  uint64_t counts[3] = {0, 0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const auto* b = reinterpret_cast<const unsigned char*>(keys.data() + 6 * i);
+    const octomap::OcTreeKey key(uint16_t(b[0] | b[1] << 8), uint16_t(b[2] | b[3] << 8), uint16_t(b[4] | b[5] << 8));
+    const octomap::OcTreeNode* node = tree.search(key);
+    const int expected = node == nullptr          ? v1::VOXEL_STATE_UNKNOWN
+                         : tree.isNodeOccupied(node) ? v1::VOXEL_STATE_OCCUPIED
+                                                     : v1::VOXEL_STATE_FREE;
+    ASSERT_EQ(int(answer.states()[i]), expected) << "key " << i;
+    ++counts[expected];
+  }
+  EXPECT_EQ(answer.unknown(), counts[0]);
+  EXPECT_EQ(answer.free(), counts[1]);
+  EXPECT_EQ(answer.occupied(), counts[2]);
+
+  // Bad requests name the field and change nothing.
+  const uint64_t checksum = Stats("robot").map_checksum();
+  grpc::Status s = Query("robot", keys.substr(0, 7), &answer);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("'keys'"), std::string::npos) << s.error_message();
+  s = Query("nobody", keys, &answer);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_NE(s.error_message().find("'session_id'"), std::string::npos) << s.error_message();
+  s = Query("robot", std::string(6 * (4194304 + 1), '\0'), &answer);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(s.error_message().find("'keys'"), std::string::npos) << s.error_message();
+  EXPECT_EQ(Stats("robot").map_checksum(), checksum);
 }
 
 }  // namespace
