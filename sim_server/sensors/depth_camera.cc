@@ -57,48 +57,76 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   std::vector<uint8_t>& kind = pixel_kind_scratch_;
   kind.assign(n, 0);
 
-  // Against a Scene, only what the camera's pyramid holds: the same hits, fewer boxes.
+  // Against a Scene, each tile of kTilePx x kTilePx pixels casts against only what its own
+  // pyramid holds: the same hits, a few boxes instead of the room's hierarchy.
   std::optional<Scene> visible;
-  if (const auto* scene = dynamic_cast<const Scene*>(&caster)) {
-    const float f = static_cast<float>(model_.FocalPx());
-    visible = scene->Visible(X_WC, 0.5f * model_.width_px / f, 0.5f * model_.height_px / f, range_max);
-  }
-  const RayCaster& target = visible ? static_cast<const RayCaster&>(*visible) : caster;
-  const auto render_rows = [&](int row_begin, int row_end) {
-    std::normal_distribution<float> noise(0.0f, static_cast<float>(model_.depth_noise_stddev_m));
-    for (int v = row_begin; v < row_end; ++v) {
-      std::mt19937_64 row_rng(noise_seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(v + 1));
-      for (size_t i = static_cast<size_t>(v) * model_.width_px; i < static_cast<size_t>(v + 1) * model_.width_px; ++i) {
-        const Eigen::Vector3f& d_C = directions_C_[i];
-        const Eigen::Vector3f d_W = R_WC * d_C;
-        const float cos_axis = d_C.x();   // the ray's component along the optical axis
-        const RayHit hit = target.Cast(origin, d_W, range_max / cos_axis);
-        Eigen::Vector3f p;
-        if (!hit.hit) {
-          p = origin + (2.0f * range_max) * d_W;
-          kind[i] = 2;
-        } else {
-          float depth = hit.t * cos_axis;
-          if (depth < range_min) continue;
-          image.depth_m[i] = depth;
-          image.instance_ids[i] = hit.instance_id;
-          if (noisy) depth = std::max(range_min, depth + noise(row_rng));
-          p = origin + (depth / cos_axis) * d_W;
-          kind[i] = 1;
+  const auto* scene = dynamic_cast<const Scene*>(&caster);
+  const double f = model_.FocalPx();
+  const double cx = 0.5 * model_.width_px, cy = 0.5 * model_.height_px;
+  if (scene) visible = scene->Visible(X_WC, static_cast<float>(cx / f), static_cast<float>(cy / f), range_max);
+  const int tile_w = visible ? kTilePx : model_.width_px;
+  const int tile_h = visible ? kTilePx : 1;
+  const auto render_pixels = [&](const RayCaster& target, int v, int u_begin, int u_end, std::mt19937_64& row_rng,
+                                 std::normal_distribution<float>& noise) {
+    for (size_t i = static_cast<size_t>(v) * model_.width_px + u_begin;
+         i < static_cast<size_t>(v) * model_.width_px + u_end; ++i) {
+      const Eigen::Vector3f& d_C = directions_C_[i];
+      const Eigen::Vector3f d_W = R_WC * d_C;
+      const float cos_axis = d_C.x();   // the ray's component along the optical axis
+      const RayHit hit = target.Cast(origin, d_W, range_max / cos_axis);
+      Eigen::Vector3f p;
+      if (!hit.hit) {
+        p = origin + (2.0f * range_max) * d_W;
+        kind[i] = 2;
+      } else {
+        float depth = hit.t * cos_axis;
+        if (depth < range_min) continue;
+        image.depth_m[i] = depth;
+        image.instance_ids[i] = hit.instance_id;
+        if (noisy) depth = std::max(range_min, depth + noise(row_rng));
+        p = origin + (depth / cos_axis) * d_W;
+        kind[i] = 1;
+      }
+      image.xyz_W[3 * i] = p.x();
+      image.xyz_W[3 * i + 1] = p.y();
+      image.xyz_W[3 * i + 2] = p.z();
+      image.point_ids[i] = hit.instance_id;
+    }
+  };
+  // A band of tile rows; each image row keeps its own noise stream across the tiles, so the
+  // noise does not depend on the tiling or on how the bands are split between threads.
+  const auto render_bands = [&](int band_begin, int band_end) {
+    for (int band = band_begin; band < band_end; ++band) {
+      const int v_begin = band * tile_h, v_end = std::min(model_.height_px, v_begin + tile_h);
+      std::vector<std::mt19937_64> rngs;
+      std::vector<std::normal_distribution<float>> noises;
+      for (int v = v_begin; v < v_end; ++v) {
+        rngs.emplace_back(noise_seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(v + 1));
+        noises.emplace_back(0.0f, static_cast<float>(model_.depth_noise_stddev_m));
+      }
+      for (int u_begin = 0; u_begin < model_.width_px; u_begin += tile_w) {
+        const int u_end = std::min(model_.width_px, u_begin + tile_w);
+        std::optional<Scene> tile;
+        if (visible) {
+          // Pixel (u, v) looks along (f, cx - u - 0.5, cy - v - 0.5): the tile's rays span
+          // these slopes (widened by a little for the rounding of the unit directions).
+          constexpr float kSlack = 1e-5f;
+          const Scene::Pyramid pyramid{static_cast<float>((cx - u_end + 0.5) / f) - kSlack,
+                                       static_cast<float>((cx - u_begin - 0.5) / f) + kSlack,
+                                       static_cast<float>((cy - v_end + 0.5) / f) - kSlack,
+                                       static_cast<float>((cy - v_begin - 0.5) / f) + kSlack, range_max};
+          tile = visible->Visible(X_WC, pyramid);
         }
-        image.xyz_W[3 * i] = p.x();
-        image.xyz_W[3 * i + 1] = p.y();
-        image.xyz_W[3 * i + 2] = p.z();
-        image.point_ids[i] = hit.instance_id;
+        const RayCaster& target = tile ? static_cast<const RayCaster&>(*tile) : caster;
+        for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin]);
       }
     }
   };
-  const int threads = caster.thread_safe() ? std::min(threads_, model_.height_px) : 1;
+  const int bands = (model_.height_px + tile_h - 1) / tile_h;
+  const int threads = caster.thread_safe() ? std::min(threads_, bands) : 1;
   std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back(render_rows, model_.height_px * t / threads, model_.height_px * (t + 1) / threads);
-  }
-  render_rows(0, model_.height_px / threads);
+  for (int t = 1; t < threads; ++t) workers.emplace_back(render_bands, bands * t / threads, bands * (t + 1) / threads);
+  render_bands(0, bands / threads);
   for (auto& w : workers) w.join();
 
   size_t points = 0;

@@ -45,8 +45,8 @@ struct DepthImage {
 
 class DepthCamera {
  public:
-  /* @param threads rows are split between this many threads; 0 = as many as the machine
-     has cores, at most 2. */
+  /* @param threads bands of rows are split between this many threads; 0 = as many as the
+     machine has cores, at most 2. */
   explicit DepthCamera(const CameraModel& model, int threads = 0);
   const CameraModel& model() const { return model_; }
   int threads() const { return threads_; }
@@ -60,6 +60,9 @@ class DepthCamera {
   void Render(const RayCaster& caster, const Pose2D& base, std::mt19937_64* rng, DepthImage* image) const;
 
  private:
+  // Against a Scene the image is cast in tiles of this many pixels a side, each against
+  // the part of the scene inside the tile's own pyramid.
+  static constexpr int kTilePx = 48;
   CameraModel model_;
   int threads_ = 1;
   std::vector<Eigen::Vector3f> directions_C_;   // unit pixel rays in C, row-major

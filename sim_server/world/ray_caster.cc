@@ -257,9 +257,15 @@ void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
 }
 
 Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const {
+  return Visible(X_WC, Pyramid{-tan_h, tan_h, -tan_v, tan_v, depth_max});
+}
+
+Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const {
   const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
   // A box is left out when all eight corners lie beyond one face of the pyramid (with a
-  // millimetre to spare): then no ray inside the pyramid can reach it.
+  // millimetre to spare): then no ray inside the pyramid can reach it. A box is convex, so
+  // what holds for its corners holds for everything in it: a node left out leaves out its
+  // whole subtree.
   constexpr float kMargin = 1e-3f;
   const auto outside = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
     bool all_behind = true, all_far = true, all_left = true, all_right = true, all_up = true, all_down = true;
@@ -267,20 +273,31 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, fl
       const Eigen::Vector3f corner_W((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
       const Eigen::Vector3f c = X_CW * corner_W;   // x forward, y left, z up
       all_behind = all_behind && c.x() < -kMargin;
-      all_far = all_far && c.x() > depth_max + kMargin;
-      all_left = all_left && c.y() > c.x() * tan_h + kMargin;
-      all_right = all_right && c.y() < -c.x() * tan_h - kMargin;
-      all_up = all_up && c.z() > c.x() * tan_v + kMargin;
-      all_down = all_down && c.z() < -c.x() * tan_v - kMargin;
+      all_far = all_far && c.x() > pyramid.depth_max + kMargin;
+      all_left = all_left && c.y() > c.x() * pyramid.y_hi + kMargin;
+      all_right = all_right && c.y() < c.x() * pyramid.y_lo - kMargin;
+      all_up = all_up && c.z() > c.x() * pyramid.z_hi + kMargin;
+      all_down = all_down && c.z() < c.x() * pyramid.z_lo - kMargin;
     }
     return all_behind || all_far || all_left || all_right || all_up || all_down;
   };
   std::vector<ScenePrimitive> kept;
-  kept.reserve(primitives_.size());
-  for (const ScenePrimitive& p : primitives_) {
-    Eigen::Vector3f a, b;
-    Bounds(p, &a, &b);
-    if (!outside(a, b)) kept.push_back(p);
+  int stack[64];
+  int top = 0;
+  if (!nodes_.empty()) stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (outside(node.min, node.max)) continue;
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        Eigen::Vector3f a, b;
+        Bounds(primitives_[i], &a, &b);
+        if (!outside(a, b)) kept.push_back(primitives_[i]);
+      }
+      continue;
+    }
+    stack[top++] = node.first;                             // right child
+    stack[top++] = static_cast<int>(&node - nodes_.data()) + 1;   // left child, first out
   }
   Scene visible;
   visible.large_ = large_;

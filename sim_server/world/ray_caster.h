@@ -63,6 +63,13 @@ class Scene final : public RayCaster {
      Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
      smaller hierarchy to walk. */
   Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const;
+  /* The same for any pyramid of rays from X_WC's origin: in the camera frame (x forward,
+     y left, z up) every ray has y/x in [y_lo, y_hi] and z/x in [z_lo, z_hi], x > 0. A
+     tile of an image is such a pyramid. */
+  struct Pyramid {
+    float y_lo, y_hi, z_lo, z_hi, depth_max;
+  };
+  Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
   bool thread_safe() const override { return true; }
   size_t num_primitives() const;

@@ -113,7 +113,7 @@ class WholeScene final : public RayCaster {
   const Scene& scene_;
 };
 
-TEST(SceneCullingTest, TheCamerasPyramidKeepsEveryPixelOfTheWholeSceneAndDropsTheRest) {
+TEST(SceneCullingTest, TheCamerasTilesKeepEveryPixelOfTheWholeSceneAndDropTheRest) {
   const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/apartment_4.yaml");
   const Scene scene(world);
   const WholeScene whole(scene);
@@ -126,6 +126,15 @@ TEST(SceneCullingTest, TheCamerasPyramidKeepsEveryPixelOfTheWholeSceneAndDropsTh
     EXPECT_EQ(culled.point_ids, full.point_ids);
     EXPECT_EQ(culled.xyz_W, full.xyz_W);   // bit for bit
   }
+  // With depth noise, tiles and threads change nothing either: each image row draws its
+  // own stream in pixel order.
+  CameraModel noisy_model;
+  noisy_model.depth_noise_stddev_m = 0.01;
+  const DepthCamera noisy(noisy_model), noisy_alone(noisy_model, 1);
+  std::mt19937_64 rng_tiled(9), rng_whole(9), rng_alone(9);
+  const DepthImage tiled = noisy.Render(scene, world.spawn, &rng_tiled);
+  EXPECT_EQ(tiled.xyz_W, noisy.Render(whole, world.spawn, &rng_whole).xyz_W);
+  EXPECT_EQ(tiled.xyz_W, noisy_alone.Render(scene, world.spawn, &rng_alone).xyz_W);
   // Looking along +x from the spawn, a part behind the camera is dropped: the pyramid
   // holds fewer primitives than the world.
   const Eigen::Isometry3d X_WC = camera.CameraPose(world.spawn);
