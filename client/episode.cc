@@ -177,9 +177,10 @@ class Episode {
   bool Capture() {
     std::vector<v1::CaptureResponse> capture;
     if (!Check(TakeCapture(sim_, &capture), "Capture")) return false;
-    v1::IntegrateScanResponse r;
-    if (!Check(IntegrateCapture(planner_, options_.session_id, capture, &r), "IntegrateScan")) return false;
+    if (capture.empty()) return Check(grpc::Status(grpc::StatusCode::INTERNAL, "the stream ended without a chunk"), "Capture");
     pose_ = capture.front().robot_pose();
+    v1::IntegrateScanResponse r;
+    if (!Check(IntegrateCapture(planner_, options_.session_id, std::move(capture), &r), "IntegrateScan")) return false;
     return true;
   }
 

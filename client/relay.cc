@@ -1,6 +1,7 @@
 #include "client/relay.h"
 
 #include <algorithm>
+#include <functional>
 
 namespace save::client {
 
@@ -9,26 +10,48 @@ grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureRespon
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout);
   auto reader = sim.Capture(&context, v1::CaptureRequest());
-  v1::CaptureResponse message;
   messages->clear();
-  while (reader->Read(&message)) messages->push_back(message);
+  while (reader->Read(&messages->emplace_back())) {}   // read in place: a capture is megabytes
+  messages->pop_back();
   return reader->Finish();
 }
 
-grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
-                              const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
-                              std::chrono::milliseconds timeout) {
+namespace {
+
+/* Writes each chunk of `messages` as a request; `take` moves a chunk in (the messages
+   are then spent) or copies it. */
+grpc::Status WriteChunks(v1::Planner::Stub& planner, const std::string& session, size_t count,
+                         const std::function<void(size_t, v1::LabelledCloudChunk*)>& take,
+                         v1::IntegrateScanResponse* response, std::chrono::milliseconds timeout) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout);
   auto writer = planner.IntegrateScan(&context, response);
   v1::IntegrateScanRequest request;
   request.set_session_id(session);
-  for (const auto& message : messages) {
-    *request.mutable_chunk() = message.chunk();
+  for (size_t i = 0; i < count; ++i) {
+    take(i, request.mutable_chunk());
     if (!writer->Write(request)) break;   // the server ended the call early: Finish says why
   }
   writer->WritesDone();
   return writer->Finish();
+}
+
+}  // namespace
+
+grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
+                              const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
+                              std::chrono::milliseconds timeout) {
+  return WriteChunks(
+      planner, session, messages.size(), [&](size_t i, v1::LabelledCloudChunk* chunk) { *chunk = messages[i].chunk(); },
+      response, timeout);
+}
+
+grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
+                              std::vector<v1::CaptureResponse>&& messages, v1::IntegrateScanResponse* response,
+                              std::chrono::milliseconds timeout) {
+  return WriteChunks(
+      planner, session, messages.size(),
+      [&](size_t i, v1::LabelledCloudChunk* chunk) { chunk->Swap(messages[i].mutable_chunk()); }, response, timeout);
 }
 
 IntegrationQueue::IntegrationQueue(v1::Planner::Stub& planner, std::string session, size_t depth)
@@ -70,7 +93,7 @@ void IntegrationQueue::Loop() {
     grpc::Status status;
     if (!failed) {
       v1::IntegrateScanResponse response;
-      status = IntegrateCapture(planner_, session_, capture, &response);
+      status = IntegrateCapture(planner_, session_, std::move(capture), &response);
     }
     lock.lock();
     if (!status.ok() && first_error_.ok()) first_error_ = status;

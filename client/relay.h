@@ -23,6 +23,10 @@ grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureRespon
 grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
                               const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
                               std::chrono::milliseconds timeout = std::chrono::seconds(60));
+/* The same, moving the chunks out of `messages` instead of copying them. */
+grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
+                              std::vector<v1::CaptureResponse>&& messages, v1::IntegrateScanResponse* response,
+                              std::chrono::milliseconds timeout = std::chrono::seconds(60));
 
 /* Integrates captures into a session on a thread of its own, in the order pushed, so that
    the simulator renders the next capture of a motion while the planner integrates the
