@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "server/map/key_set.h"
@@ -72,11 +74,37 @@ struct Scratch {
 };
 
 constexpr uint32_t kNoSlot = ~uint32_t{0};
-// The byte grid of one cloud's marks may span at most this many voxels (16 MB; each gRPC
-// thread keeps its own).
+// The byte grid of one cloud's marks may span at most this many voxels (16 MB per scratch).
 constexpr double kMaxMarkGridVoxels = 16.0 * 1024 * 1024;
 
-thread_local Scratch t_scratch;   // per thread, reused across clouds and sessions
+/* The scratch of one integration, borrowed from a process-wide pool and given back when
+   it ends: as many exist as integrations ever ran at once. (Kept per thread they were
+   built again on every gRPC thread that happened to take a scan: some 10 MB touched for
+   the first time, 50 ms, each.) */
+class ScratchLease {
+ public:
+  ScratchLease() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) {
+      scratch_ = std::make_unique<Scratch>();
+    } else {
+      scratch_ = std::move(free_.back());
+      free_.pop_back();
+    }
+  }
+  ~ScratchLease() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(scratch_));
+  }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+  Scratch& operator*() { return *scratch_; }
+
+ private:
+  std::unique_ptr<Scratch> scratch_;
+  static inline std::mutex mutex_;
+  static inline std::vector<std::unique_ptr<Scratch>> free_;
+};
 
 }  // namespace
 
@@ -131,7 +159,8 @@ uint32_t SemanticMap::Label(const VoxelKey& key) const {
 }
 
 bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point) {
-  Scratch& s = t_scratch;
+  ScratchLease lease;
+  Scratch& s = *lease;
   *result = IntegrationResult();
   const size_t n = cloud.size();
   const float ox = static_cast<float>(cloud.p_WS.x()), oy = static_cast<float>(cloud.p_WS.y()),
