@@ -1,5 +1,7 @@
 #include "client/server_process.h"
 
+#include "common/memory.h"
+
 #include <sys/prctl.h>
 
 #include <pthread.h>
@@ -53,6 +55,17 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The environment is built before the fork: only async-signal-safe calls after it.
+  std::vector<std::string> environment;
+  bool has_tunables = false;
+  for (char** e = environ; *e != nullptr; ++e) {
+    environment.emplace_back(*e);
+    has_tunables = has_tunables || environment.back().rfind("GLIBC_TUNABLES=", 0) == 0;
+  }
+  if (!has_tunables) environment.push_back(std::string("GLIBC_TUNABLES=") + kMallocTunables);
+  std::vector<char*> envp;
+  for (auto& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
   const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) {
     *error = "cannot write " + log_path + ": " + std::strerror(errno);
@@ -96,7 +109,7 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
       ::_exit(127);
     };
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) die("cannot enter ", cwd.c_str());
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     die("cannot execute ", argv[0]);
   }
   pthread_sigmask(SIG_SETMASK, &saved, nullptr);

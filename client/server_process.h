@@ -52,8 +52,9 @@ class ServerProcess {
 
 /* Forks and executes argv[0] with `argv`, stdout and stderr written to `log_path`
    (truncated), in `cwd` when not empty, in its own process group, and sent
-   `parent_death_signal` when the calling thread's process dies. Returns the pid, or -1
-   with `error`. */
+   `parent_death_signal` when the calling thread's process dies. Its environment is the
+   caller's, with GLIBC_TUNABLES set to kMallocTunables (common/memory.h) when the caller
+   has none. Returns the pid, or -1 with `error`. */
 pid_t SpawnProcess(const std::vector<std::string>& argv, const std::string& log_path, const std::string& cwd,
                    std::string* error, int parent_death_signal = SIGTERM);
 

@@ -5,6 +5,15 @@
 
 namespace save {
 
+/* The glibc tunables the programs run best with, set in the environment of every process
+   `save` starts (unless GLIBC_TUNABLES is set already) and in docs/configuration.md for
+   servers started by hand: glibc reads them before main(), so a program cannot set them
+   for itself. A page fault costs about 10 us on this virtual machine, and an episode took
+   some 65 000 of them as the map and the message buffers grew (about 5 % of its CPU).
+   With the heap grown 64 MiB at a time and advised for transparent huge pages, the
+   planner took 1 300 instead of 42 000. */
+inline constexpr const char* kMallocTunables = "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864";
+
 /* Every capture is a few megabytes (640 x 480 points) allocated and freed several times on
    its way from the camera to the map. glibc serves blocks that large with mmap and gives
    them back with munmap, so each capture page-faults its buffers in again — on this

@@ -1,9 +1,11 @@
 // Both real servers on free loopback ports: health and readiness, bad requests get their
 // documented codes and change nothing, the servers keep serving, `save health` works, and
 // SIGTERM shuts them down cleanly.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -299,6 +301,34 @@ TEST(ServerShutdownTest, SigtermDrainsAndExitsCleanly) {
   const std::string log = ReadFile(TempPath("shutdown.log"));
   EXPECT_NE(log.find("received SIGTERM"), std::string::npos) << log;
   EXPECT_NE(log.find("save-planner stopped"), std::string::npos) << log;
+}
+
+/* The environment a process started by SpawnProcess sees, one NAME=value per line. */
+std::string SpawnedEnvironment(const std::string& log) {
+  std::string error;
+  const pid_t pid = client::SpawnProcess({"/usr/bin/env"}, log, "", &error);
+  EXPECT_GT(pid, 0) << error;
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return ReadFile(log);
+}
+
+TEST(SpawnProcessTest, ChildrenGetTheAllocatorTunablesUnlessSomeAreSet) {
+  const char* before = std::getenv("GLIBC_TUNABLES");
+  const std::string saved = before ? before : "";
+  ::unsetenv("GLIBC_TUNABLES");
+  std::string env = SpawnedEnvironment(TempPath("env1.log"));
+  EXPECT_NE(env.find("\nGLIBC_TUNABLES=glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864\n"), std::string::npos) << env;
+  EXPECT_NE(env.find("PATH="), std::string::npos) << env;   // the rest is inherited
+  ::setenv("GLIBC_TUNABLES", "glibc.malloc.arena_max=2", 1);
+  env = SpawnedEnvironment(TempPath("env2.log"));
+  EXPECT_NE(env.find("GLIBC_TUNABLES=glibc.malloc.arena_max=2\n"), std::string::npos) << env;
+  EXPECT_EQ(env.find("hugetlb"), std::string::npos) << env;
+  if (before) {
+    ::setenv("GLIBC_TUNABLES", saved.c_str(), 1);
+  } else {
+    ::unsetenv("GLIBC_TUNABLES");
+  }
 }
 
 TEST(ServerStartupTest, BadConfigFailsWithFileLineAndKey) {
