@@ -19,7 +19,7 @@ namespace save::sim {
 namespace {
 
 // Bumped whenever the computation changes, so older cache entries no longer match.
-constexpr char kMagic[] = "save-visibility 2";
+constexpr char kMagic[] = "save-visibility 3";   // 3: rendered by DepthCamera
 
 uint64_t Pack(const VoxelKey& k) { return (uint64_t{k[0]} << 32) | (uint64_t{k[1]} << 16) | k[2]; }
 
@@ -183,17 +183,12 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
   model.height_px = std::max(1, static_cast<int>(std::lround(double(options.image_width_px) * model.height_px / model.width_px)));
   model.width_px = options.image_width_px;
   model.depth_noise_stddev_m = 0.0;
-  const DepthCamera camera(model, 1);
-  const float f = static_cast<float>(model.FocalPx());
-  std::vector<Eigen::Vector3f> rays_C;
-  for (int v = 0; v < model.height_px; ++v) {
-    for (int u = 0; u < model.width_px; ++u) {
-      rays_C.push_back(Eigen::Vector3f(f, 0.5f * model.width_px - u - 0.5f, 0.5f * model.height_px - v - 0.5f).normalized());
-    }
-  }
-  const float tan_h = 0.5f * model.width_px / f, tan_v = 0.5f * model.height_px / f;
-  const float range_max = static_cast<float>(options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m);
-  const float depth_min = static_cast<float>(model.range_min_m), depth_max = static_cast<float>(model.range_max_m);
+  // A hit counts within the planner's ray length. The camera's own depth limits apply
+  // too; its no-return points lie at twice its range along the ray, while a hit is at most
+  // range / cos(corner) (< 1.3 x the range for this field of view) away: 1.9 x the range
+  // tells them apart.
+  const double ray_limit = options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m;
+  const float range_max = static_cast<float>(std::min(ray_limit, 1.9 * model.range_max_m));
   const double inverse = 1.0 / resolution_m;
 
   const Scene scene(world);
@@ -206,17 +201,17 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
   std::vector<std::vector<uint8_t>> seen(threads, std::vector<uint8_t>(index.size(), 0));
   std::atomic<uint64_t> next{0}, done{0};
   const auto work = [&](int t) {
+    // A camera and an image per thread (a camera renders one image at a time), on one
+    // thread each: the poses are what is split between threads.
+    const DepthCamera camera(model, 1);
+    DepthImage image;
     for (uint64_t i = next++; i < poses.size(); i = next++) {
-      const Eigen::Isometry3d X_WC = camera.CameraPose(poses[i]);
-      const Eigen::Vector3f origin = X_WC.translation().cast<float>();
-      const Eigen::Matrix3f R_WC = X_WC.linear().cast<float>();
-      const Scene visible = scene.Visible(X_WC, tan_h, tan_v, depth_max);   // same hits, less to walk
-      for (const Eigen::Vector3f& d_C : rays_C) {
-        const Eigen::Vector3f d_W = R_WC * d_C;
-        const float t_max = std::min(range_max, depth_max / d_C.x());
-        const RayHit hit = visible.Cast(origin, d_W, t_max);
-        if (!hit.hit || hit.t * d_C.x() < depth_min) continue;
-        const Eigen::Vector3f p = origin + hit.t * d_W;
+      // The camera's own render: each tile against the primitives in its pyramid.
+      camera.Render(scene, poses[i], nullptr, &image);
+      const Eigen::Vector3f origin = camera.CameraPose(poses[i]).translation().cast<float>();
+      for (size_t k = 0; k < image.point_ids.size(); ++k) {
+        const Eigen::Vector3f p(image.xyz_W[3 * k], image.xyz_W[3 * k + 1], image.xyz_W[3 * k + 2]);
+        if ((p - origin).squaredNorm() > range_max * range_max) continue;
         index.Mark(Pack({CoordToKey(p.x(), inverse), CoordToKey(p.y(), inverse), CoordToKey(p.z(), inverse)}), &seen[t]);
       }
       ++done;
