@@ -42,6 +42,26 @@ std::string Format(double v) {
   return out.str();
 }
 
+/* Why an object has no reachable view, counted by how its candidates failed, e.g.
+   "unreachable: none of its 8 candidates can be reached (3 in collision, 5 on unseen floor)". */
+std::string UnreachableReason(const std::vector<ScoredCandidate>& scored) {
+  int collision = 0, unknown = 0, no_path = 0, outside = 0;
+  for (const ScoredCandidate& c : scored) {
+    collision += c.reach == Reach::kGoalInCollision;
+    unknown += c.reach == Reach::kGoalInUnknown;
+    no_path += c.reach == Reach::kNoPath;
+    outside += c.reach == Reach::kOutsideMap;
+  }
+  std::string parts;
+  for (const auto& [n, what] : {std::pair{collision, "in collision"}, std::pair{unknown, "on unseen floor"},
+                                std::pair{no_path, "without a path"}, std::pair{outside, "outside the map"}}) {
+    if (n == 0) continue;
+    parts += (parts.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  }
+  return "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached" +
+         (parts.empty() ? "" : " (" + parts + ")");
+}
+
 }  // namespace
 
 const ViewStrategy* FindViewStrategy(const std::string& name) {
@@ -247,7 +267,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     if (out_of_time()) continue;   // some gains are missing: do not judge the object on them
     if (passing.empty()) {
       progress.processed = true;
-      progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";
+      progress.reason = UnreachableReason(scored);
       continue;
     }
     if (scored.front().gain < p.gain_threshold) {
@@ -277,7 +297,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     decision.reachability_ms += MsSince(t_path);
     if (answer == nullptr) {
       progress.processed = true;
-      progress.reason = "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached";
+      progress.reason = UnreachableReason(scored);
       continue;
     }
     decision.goal = answer->view;

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "server/map/ray_keys.h"
+#include "server/core/session_store.h"
 #include "server/nbv/info_gain.h"
+#include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"
 #include "server/nbv/view_geometry.h"
 #include "server/ontology/ontology.h"
@@ -219,6 +221,36 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
     EXPECT_EQ(ComputeGain(map, skipping, m), reference.Result()) << static_cast<int>(m);
   }
   EXPECT_GT(ComputeGain(map, q, GainMetric::kUnobservedVoxel), 100.0);
+}
+
+/* A crate seen from 2 m, and no floor at all: every AVE candidate around it stands on
+   floor nobody has seen, and the object is processed as unreachable, saying so. */
+TEST(NextBestViewTest, AnObjectWithoutReachableViewsSaysHowItsCandidatesFailed) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  LabelledCloud cloud;
+  cloud.frame_id = "camera";
+  cloud.p_WS = {0.0, 0.0, 0.6};
+  for (double y = -0.2; y <= 0.2; y += 0.01) {
+    for (double z = 0.3; z <= 0.7; z += 0.01) {
+      cloud.xyz_W.insert(cloud.xyz_W.end(), {2.0f, static_cast<float>(y), static_cast<float>(z)});
+      cloud.instance_ids.push_back(1);
+    }
+  }
+  cloud.classes[1] = "boxes";
+  IntegrationResult result;
+  std::string error;
+  size_t bad = 0;
+  ASSERT_TRUE(map.Integrate(cloud, &result, &error, &bad)) << error;
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  ExplorationState state;
+  NbvRequest request;
+  request.strategy = FindViewStrategy("ave");
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  const NbvDecision decision = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &state, request);
+  ASSERT_TRUE(state.objects.count(1));
+  EXPECT_TRUE(state.objects[1].processed);
+  EXPECT_EQ(state.objects[1].reason, "unreachable: none of its 8 candidates can be reached (8 on unseen floor)");
+  EXPECT_EQ(decision.target_id, 0u);
 }
 
 }  // namespace
