@@ -11,16 +11,14 @@
 #include <memory>
 #include <set>
 #include <sstream>
-#include <unordered_set>
 
 #include "client/csv.h"
 #include "client/metrics.h"
 #include "client/relay.h"
+#include "common/packed_keys.h"
 
 namespace save::client {
 namespace {
-
-uint64_t Pack(const VoxelKey& k) { return (uint64_t{k.x} << 32) | (uint64_t{k.y} << 16) | k.z; }
 
 std::unique_ptr<grpc::ClientContext> Context(int seconds = 120) {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -149,7 +147,7 @@ class Episode {
       std::vector<VoxelKey> keys;
       if (!UnpackKeys(t.keys(), &keys, &error_)) return false;
       truth_.emplace_back(t.instance_id(), std::move(keys));
-      truth_packed_ += t.keys();
+      query_keys_ += t.keys();
       result_.names.push_back(t.name());
       result_.classes.push_back(t.class_name());
     }
@@ -171,7 +169,10 @@ class Episode {
                             "world file?); ori_achievable is unknown";
       return;
     }
-    for (const VisibleVoxels& o : v) visible_.push_back(&o.keys);
+    for (const VisibleVoxels& o : v) {
+      visible_.push_back(&o.keys);
+      for (const VoxelKey& k : o.keys) AppendPackedKey(k.x, k.y, k.z, &query_keys_);
+    }
   }
 
   bool Capture() {
@@ -281,29 +282,32 @@ class Episode {
     return Check(reader->Finish(), "ExportMap") ? bytes : std::string();
   }
 
+  /* The planner's state of every key of query_keys_, one byte each, asked in batches of
+     at most 512 Ki keys (3 MiB: under any message limit a server may have). */
+  bool QueryStates(std::string* states) {
+    constexpr size_t kBatchBytes = 6 * 512 * 1024;
+    states->clear();
+    for (size_t offset = 0; offset < query_keys_.size(); offset += kBatchBytes) {
+      v1::QueryVoxelsRequest query;
+      query.set_session_id(options_.session_id);
+      query.set_keys(query_keys_.substr(offset, kBatchBytes));
+      v1::QueryVoxelsResponse answer;
+      if (!Check(planner_.QueryVoxels(Context().get(), query, &answer), "QueryVoxels")) return false;
+      if (answer.states().size() != query.keys().size() / 6) {
+        return Check(grpc::Status(grpc::StatusCode::INTERNAL, std::to_string(answer.states().size()) + " states for " +
+                                                                  std::to_string(query.keys().size() / 6) + " keys"),
+                     "QueryVoxels");
+      }
+      *states += answer.states();
+    }
+    return true;
+  }
+
   /* One timeline row: ORI from the states of the truth voxels in the planner's map, ONI
      from the planner's objects. */
   bool Measure(const std::function<void(const TimelineRow&)>& progress) {
-    v1::QueryVoxelsRequest query;
-    query.set_session_id(options_.session_id);
-    query.set_keys(truth_packed_);
-    v1::QueryVoxelsResponse answer;
-    if (!Check(planner_.QueryVoxels(Context().get(), query, &answer), "QueryVoxels")) return false;
-    if (answer.states().size() != truth_packed_.size() / 6) {
-      error_ = "QueryVoxels: " + std::to_string(answer.states().size()) + " states for " +
-               std::to_string(truth_packed_.size() / 6) + " keys";
-      result_.end_reason = "ERROR";
-      result_.end_detail = error_;
-      return false;
-    }
-    std::unordered_set<uint64_t> occupied_keys;
-    occupied_keys.reserve(answer.occupied());
-    size_t next = 0;
-    for (const auto& [id, keys] : truth_) {
-      for (const VoxelKey& k : keys) {
-        if (answer.states()[next++] == static_cast<char>(v1::VOXEL_STATE_OCCUPIED)) occupied_keys.insert(Pack(k));
-      }
-    }
+    std::string states;
+    if (!QueryStates(&states)) return false;
     v1::ListObjectsRequest list;
     list.set_session_id(options_.session_id);
     v1::ListObjectsResponse objects;
@@ -316,16 +320,20 @@ class Episode {
       reasons[o.instance_id()] = o.processed_reason();
       processed += o.state() == v1::OBJECT_STATE_PROCESSED ? 1 : 0;
     }
-    const auto occupied = [&](const VoxelKey& k) { return occupied_keys.count(Pack(k)) > 0; };
+    // The states line up with the keys sent: every object's truth keys, then (with the
+    // oracle) every object's visible keys.
+    size_t next = 0;
+    const auto occupied_of = [&](size_t count) {
+      const uint64_t n = static_cast<uint64_t>(
+          std::count(states.begin() + next, states.begin() + next + count, static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
+      next += count;
+      return n;
+    };
     std::vector<ObjectScore> scores;
-    for (size_t i = 0; i < truth_.size(); ++i) {
-      const auto& [id, keys] = truth_[i];
-      ObjectScore score{id, keys.size(), CountPerceived(keys, occupied), known.count(id) > 0};
-      if (!visible_.empty()) {
-        score.visible_voxels = visible_[i]->size();
-        score.perceived_visible = CountPerceived(*visible_[i], occupied);
-      }
-      scores.push_back(score);
+    for (const auto& [id, keys] : truth_) scores.push_back({id, keys.size(), occupied_of(keys.size()), known.count(id) > 0});
+    for (size_t i = 0; i < visible_.size(); ++i) {
+      scores[i].visible_voxels = visible_[i]->size();
+      scores[i].perceived_visible = occupied_of(visible_[i]->size());
     }
     v1::GetSessionStatsRequest stats_request;
     stats_request.set_session_id(options_.session_id);
@@ -362,7 +370,9 @@ class Episode {
   std::string& error_;
   v1::Pose2D pose_;
   std::vector<std::pair<uint32_t, std::vector<VoxelKey>>> truth_;
-  std::string truth_packed_;   // the keys of truth_ in order, as the simulator packed them
+  // The keys Measure asks the planner about: truth_'s in order, as the simulator packed
+  // them, then the oracle's visible ones (UseOracle) in order.
+  std::string query_keys_;
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
   double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats

@@ -1,5 +1,7 @@
 #include "client/metrics.h"
 
+#include "common/packed_keys.h"
+
 namespace save::client {
 
 bool UnpackKeys(const std::string& packed, std::vector<VoxelKey>* keys, std::string* error) {
@@ -9,10 +11,10 @@ bool UnpackKeys(const std::string& packed, std::vector<VoxelKey>* keys, std::str
   }
   keys->clear();
   keys->reserve(packed.size() / 6);
-  const auto u16 = [&](size_t i) {
-    return static_cast<uint16_t>(static_cast<uint8_t>(packed[i]) | static_cast<uint8_t>(packed[i + 1]) << 8);
-  };
-  for (size_t i = 0; i < packed.size(); i += 6) keys->push_back({u16(i), u16(i + 2), u16(i + 4)});
+  for (size_t i = 0; i < packed.size() / 6; ++i) {
+    const PackedKey k = PackedKeyAt(packed, i);
+    keys->push_back({k[0], k[1], k[2]});
+  }
   return true;
 }
 
@@ -22,12 +24,6 @@ double ObjectScore::Reconstruction() const {
 
 double ObjectScore::AchievableReconstruction() const {
   return visible_voxels == 0 ? 0.0 : static_cast<double>(perceived_visible) / static_cast<double>(visible_voxels);
-}
-
-uint64_t CountPerceived(const std::vector<VoxelKey>& truth, const std::function<bool(const VoxelKey&)>& occupied) {
-  uint64_t n = 0;
-  for (const VoxelKey& k : truth) n += occupied(k) ? 1 : 0;
-  return n;
 }
 
 double Ori(const std::vector<ObjectScore>& objects) {

@@ -1,15 +1,13 @@
 // The episode metrics (docs/metrics.md): the object reconstruction index ORI and the
-// object detection index ONI, from the simulator's ground-truth voxels and the planner's
-// map. No gRPC and no OctoMap here: the map enters as a predicate on OctoMap keys.
+// object detection index ONI, from per-object counts of the simulator's ground-truth
+// voxels and of those the planner's map holds occupied (client/episode.cc asks the planner
+// with QueryVoxels). No gRPC and no OctoMap here.
 //
-//   std::vector<ObjectScore> scores;
-//   for (const v1::ObjectTruth& t : truth.objects())
-//     scores.push_back(ScoreObject(t.instance_id(), UnpackKeys(t.keys()), occupied, detected(t)));
+//   std::vector<ObjectScore> scores = {{id, truth_voxels, perceived_voxels, detected}, ...};
 //   const double ori = Ori(scores), oni = Oni(scores);
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,9 +37,6 @@ struct ObjectScore {
   /* |pv(n) within A_n| / A_n; 0 when A_n is empty. */
   double AchievableReconstruction() const;
 };
-
-/* Counts the keys of `truth` for which `occupied` holds. */
-uint64_t CountPerceived(const std::vector<VoxelKey>& truth, const std::function<bool(const VoxelKey&)>& occupied);
 
 /* ORI = (1/N) * sum over the N objects of pv(n) / V_n; 0 for no objects. */
 double Ori(const std::vector<ObjectScore>& objects);

@@ -58,7 +58,7 @@ pid_t SpawnProcess(const std::vector<std::string>& argv_strings, const std::stri
   // The environment is built before the fork: only async-signal-safe calls after it.
   std::vector<std::string> environment;
   bool has_tunables = false;
-  for (char** e = environ; *e != nullptr; ++e) {
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
     environment.emplace_back(*e);
     has_tunables = has_tunables || environment.back().rfind("GLIBC_TUNABLES=", 0) == 0;
   }

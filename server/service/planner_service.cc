@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "common/packed_keys.h"
 #include "common/rpc/validate.h"
 #include "server/map/octree_io.h"
 #include "server/service/cloud_assembler.h"
@@ -258,13 +259,10 @@ grpc::Status PlannerService::QueryVoxels(grpc::ServerContext*, const v1::QueryVo
   {
     std::lock_guard<std::mutex> lock(session->mutex());
     const SemanticMap& map = session->map();
-    const auto* bytes = reinterpret_cast<const unsigned char*>(keys.data());
     for (size_t i = 0; i < n; ++i) {
-      const unsigned char* b = bytes + 6 * i;
-      const VoxelKey key{static_cast<uint16_t>(b[0] | b[1] << 8), static_cast<uint16_t>(b[2] | b[3] << 8),
-                         static_cast<uint16_t>(b[4] | b[5] << 8)};
+      const PackedKey k = PackedKeyAt(keys, i);
       v1::VoxelState state = v1::VOXEL_STATE_UNKNOWN;
-      switch (map.State(key)) {
+      switch (map.State({k[0], k[1], k[2]})) {
         case VoxelState::kUnknown: break;
         case VoxelState::kFree: state = v1::VOXEL_STATE_FREE; break;
         case VoxelState::kOccupied: state = v1::VOXEL_STATE_OCCUPIED; break;

@@ -54,6 +54,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   // return); the slots are then packed in pixel order.
   image.xyz_W.resize(3 * n);
   image.point_ids.resize(n);
+  image.point_hit.resize(n);
   std::vector<uint8_t>& kind = pixel_kind_scratch_;
   kind.assign(n, 0);
 
@@ -142,10 +143,12 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
       std::memcpy(&image.xyz_W[3 * points], &image.xyz_W[3 * i], 3 * sizeof(float));
       image.point_ids[points] = image.point_ids[i];
     }
+    image.point_hit[points] = kind[i] == 1;
     ++points;
   }
   image.xyz_W.resize(3 * points);   // shrinking keeps the capacity for the next render
   image.point_ids.resize(points);
+  image.point_hit.resize(points);
 }
 
 }  // namespace save::sim

@@ -39,6 +39,7 @@ struct DepthImage {
   std::vector<uint32_t> instance_ids;  // row-major; 0 where invalid or wall/floor
   std::vector<float> xyz_W;            // the cloud: 3 floats per point
   std::vector<uint32_t> point_ids;     // one per point
+  std::vector<uint8_t> point_hit;      // one per point: 1 a surface hit, 0 a no-return ray
   size_t no_return = 0;                // points that are no-return rays
   size_t too_near = 0;                 // pixels dropped for range_min_m
 };

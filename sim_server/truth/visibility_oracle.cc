@@ -183,12 +183,8 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
   model.height_px = std::max(1, static_cast<int>(std::lround(double(options.image_width_px) * model.height_px / model.width_px)));
   model.width_px = options.image_width_px;
   model.depth_noise_stddev_m = 0.0;
-  // A hit counts within the planner's ray length. The camera's own depth limits apply
-  // too; its no-return points lie at twice its range along the ray, while a hit is at most
-  // range / cos(corner) (< 1.3 x the range for this field of view) away: 1.9 x the range
-  // tells them apart.
-  const double ray_limit = options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m;
-  const float range_max = static_cast<float>(std::min(ray_limit, 1.9 * model.range_max_m));
+  // A hit counts within the planner's ray length; the camera's own depth limits apply too.
+  const float range_max = static_cast<float>(options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m);
   const double inverse = 1.0 / resolution_m;
 
   const Scene scene(world);
@@ -210,6 +206,7 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
       camera.Render(scene, poses[i], nullptr, &image);
       const Eigen::Vector3f origin = camera.CameraPose(poses[i]).translation().cast<float>();
       for (size_t k = 0; k < image.point_ids.size(); ++k) {
+        if (!image.point_hit[k]) continue;   // a no-return ray marks nothing
         const Eigen::Vector3f p(image.xyz_W[3 * k], image.xyz_W[3 * k + 1], image.xyz_W[3 * k + 2]);
         if ((p - origin).squaredNorm() > range_max * range_max) continue;
         index.Mark(Pack({CoordToKey(p.x(), inverse), CoordToKey(p.y(), inverse), CoordToKey(p.z(), inverse)}), &seen[t]);

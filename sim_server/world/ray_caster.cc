@@ -10,6 +10,8 @@ namespace save::sim {
 namespace {
 
 constexpr int kMaxLeafSize = 8;   // a leaf may hold more only when its primitives share one centre
+constexpr int kMaxStack = 64;     // nodes a hierarchy walk keeps to visit
+constexpr int kMedianDepth = 40;  // from this depth on, splits halve the primitives
 constexpr float kTMin = 1e-5f;
 
 ScenePrimitive BoxPrimitive(uint32_t id, const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw) {
@@ -250,7 +252,7 @@ void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   nodes_.clear();
   nodes_.reserve(2 * all.size() + 1);
-  if (!all.empty()) Build(order, 0, static_cast<int>(order.size()), lo, hi);
+  if (!all.empty()) Build(order, 0, static_cast<int>(order.size()), lo, hi, 0);
   primitives_.clear();
   primitives_.reserve(all.size());
   for (const int i : order) primitives_.push_back(all[i]);
@@ -282,7 +284,7 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
     return all_behind || all_far || all_left || all_right || all_up || all_down;
   };
   std::vector<ScenePrimitive> kept;
-  int stack[64];
+  int stack[kMaxStack];
   int top = 0;
   if (!nodes_.empty()) stack[top++] = 0;
   while (top > 0) {
@@ -308,7 +310,7 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
 size_t Scene::num_primitives() const { return primitives_.size() + large_.size(); }
 
 int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
-                 const std::vector<Eigen::Vector3f>& hi) {
+                 const std::vector<Eigen::Vector3f>& hi, int depth) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
   Eigen::Vector3f box_lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
@@ -323,9 +325,12 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
   }
   nodes_[index].min = box_lo;
   nodes_[index].max = box_hi;
-  if (end - begin == 1) {
+  // The walks keep at most depth + 1 nodes on a stack of kMaxStack: from kMedianDepth on
+  // the splits halve (20 more levels hold a million primitives), and a node that deep
+  // becomes a leaf of whatever it holds.
+  if (end - begin == 1 || depth >= kMaxStack - 2) {
     nodes_[index].first = begin;
-    nodes_[index].count = 1;
+    nodes_[index].count = end - begin;
     return index;
   }
   // Binned surface-area heuristic: of 16 candidate planes per axis, split where
@@ -380,7 +385,8 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
       }
     }
   }
-  if (best_axis < 0 && end - begin <= kMaxLeafSize) {
+  if (depth >= kMedianDepth) best_axis = -1;
+  if (best_axis < 0 && end - begin <= kMaxLeafSize && depth < kMedianDepth) {
     nodes_[index].first = begin;
     nodes_[index].count = end - begin;
     return index;
@@ -397,8 +403,8 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
     // Too many primitives with the same centre for the heuristic: split them in half.
     mid = (begin + end) / 2;
   }
-  Build(order, begin, mid, lo, hi);
-  const int right = Build(order, mid, end, lo, hi);
+  Build(order, begin, mid, lo, hi, depth + 1);
+  const int right = Build(order, mid, end, lo, hi, depth + 1);
   nodes_[index].first = right;
   nodes_[index].count = 0;
   return index;
@@ -418,8 +424,8 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
   if (nodes_.empty()) return best;
   // Each entry: a node and the distance at which the ray enters its box, tested when its
   // parent was visited; entries beyond the best hit so far are dropped without a test.
-  int stack[64];
-  float stack_t[64];
+  int stack[kMaxStack];
+  float stack_t[kMaxStack];
   int top = 0;
   const float t_root = SlabEntry(nodes_[0].min, nodes_[0].max, origin, inv, best_t);
   if (t_root <= best_t) {

@@ -84,7 +84,7 @@ class Scene final : public RayCaster {
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
-            const std::vector<Eigen::Vector3f>& hi);
+            const std::vector<Eigen::Vector3f>& hi, int depth);
 
   std::vector<ScenePrimitive> primitives_;   // in leaf order
   std::vector<Node> nodes_;                  // nodes_[0] is the root; left child follows its parent

@@ -20,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/packed_keys.h"
 #include "run_cli.h"
 #include "two_servers.h"
 
@@ -158,9 +159,9 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     const std::string& k = o.keys();
     ASSERT_EQ(k.size(), o.voxel_count() * 6);
     size_t seen = 0;
-    for (size_t i = 0; i < k.size(); i += 6) {
-      const auto u16 = [&](size_t j) { return uint16_t(uint8_t(k[j]) | uint8_t(k[j + 1]) << 8); };
-      const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(u16(i), u16(i + 2), u16(i + 4)));
+    for (size_t i = 0; i < k.size() / 6; ++i) {
+      const PackedKey key = PackedKeyAt(k, i);
+      const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(key[0], key[1], key[2]));
       seen += n != nullptr && tree->isNodeOccupied(n);
     }
     sum += double(seen) / double(o.voxel_count());

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/packed_keys.h"
 #include "two_servers.h"
 
 namespace save {
@@ -45,8 +46,9 @@ class PlannerMapTest : public testing::TwoServersTest {
 };
 
 std::string PackKey(uint16_t x, uint16_t y, uint16_t z) {
-  const char b[6] = {char(x & 0xff), char(x >> 8), char(y & 0xff), char(y >> 8), char(z & 0xff), char(z >> 8)};
-  return std::string(b, 6);
+  std::string packed;
+  AppendPackedKey(x, y, z, &packed);
+  return packed;
 }
 
 TEST_F(PlannerMapTest, ACaptureShowsItsObjectsWithClassesAndBoxes) {
@@ -186,7 +188,7 @@ TEST_F(PlannerMapTest, SessionsIntegrateConcurrentlyAndEachEndsAsIfAlone) {
   EXPECT_EQ(Stats("b").map_checksum(), Stats("alone").map_checksum());
 }
 
-TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSays) {
+TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSaysWithoutAnUncertainBand) {
   LoadWorld("prof_office");
   CreateSession("robot");
   // An empty map knows nothing.
@@ -227,8 +229,8 @@ TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSays) {
   ASSERT_TRUE(tree.readBinary(in));
   uint64_t counts[3] = {0, 0, 0};
   for (size_t i = 0; i < n; ++i) {
-    const auto* b = reinterpret_cast<const unsigned char*>(keys.data() + 6 * i);
-    const octomap::OcTreeKey key(uint16_t(b[0] | b[1] << 8), uint16_t(b[2] | b[3] << 8), uint16_t(b[4] | b[5] << 8));
+    const PackedKey k = PackedKeyAt(keys, i);
+    const octomap::OcTreeKey key(k[0], k[1], k[2]);
     const octomap::OcTreeNode* node = tree.search(key);
     const int expected = node == nullptr          ? v1::VOXEL_STATE_UNKNOWN
                          : tree.isNodeOccupied(node) ? v1::VOXEL_STATE_OCCUPIED
@@ -239,6 +241,20 @@ TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSays) {
   EXPECT_EQ(answer.unknown(), counts[0]);
   EXPECT_EQ(answer.free(), counts[1]);
   EXPECT_EQ(answer.occupied(), counts[2]);
+
+  // With an uncertain band (free only at p <= 0.3), the camera's voxel, passed by rays
+  // once (p = 0.4), is neither free nor occupied: unknown, though a .bt export holds it
+  // as a free leaf. Occupied voxels stay the same.
+  v1::CreateSessionRequest banded;
+  banded.set_session_id("banded");
+  banded.mutable_sensor_model()->set_free_threshold(0.3);
+  v1::CreateSessionResponse created;
+  ASSERT_TRUE(planner_stub_->CreateSession(Context().get(), banded, &created).ok());
+  ASSERT_TRUE(client::IntegrateCapture(*planner_stub_, "banded", capture, &integrated).ok());
+  v1::QueryVoxelsResponse band_answer;
+  ASSERT_TRUE(Query("banded", keys, &band_answer).ok());
+  EXPECT_EQ(band_answer.states()[n - 2], char(v1::VOXEL_STATE_UNKNOWN));
+  EXPECT_EQ(band_answer.occupied(), answer.occupied());
 
   // Bad requests name the field and change nothing.
   const uint64_t checksum = Stats("robot").map_checksum();

@@ -18,20 +18,14 @@ TEST(MetricsTest, KeysUnpackAsLittleEndianTriples) {
   EXPECT_NE(error.find("11 bytes"), std::string::npos) << error;
 }
 
-TEST(MetricsTest, PerceivedVoxelsAreTheTruthKeysTheMapHoldsOccupied) {
-  // The surface of the cube [0, 0.1]^3 at 5 cm: the 3 x 3 x 3 block of keys 32768..32770
-  // without its centre, 26 voxels. The map holds the layer z = 32768 (9) and the centre
-  // (not a truth voxel): 9 perceived.
-  std::vector<VoxelKey> cube;
-  for (uint16_t x = 32768; x <= 32770; ++x)
-    for (uint16_t y = 32768; y <= 32770; ++y)
-      for (uint16_t z = 32768; z <= 32770; ++z)
-        if (!(x == 32769 && y == 32769 && z == 32769)) cube.push_back({x, y, z});
-  ASSERT_EQ(cube.size(), 26u);
-  const auto occupied = [](const VoxelKey& k) { return k.z == 32768 || k == VoxelKey{32769, 32769, 32769}; };
-  EXPECT_EQ(CountPerceived(cube, occupied), 9u);
-  const ObjectScore score{1, 26, 9, true};
+TEST(MetricsTest, AnObjectsReconstructionIsItsPerceivedShareOfTruthVoxels) {
+  // The surface of the cube [0, 0.1]^3 at 5 cm is the 3 x 3 x 3 block of keys without its
+  // centre: 26 voxels. With its bottom layer (9) perceived, 9 / 26; against an oracle that
+  // sees 20 of them, 9 of which perceived, 9 / 20.
+  const ObjectScore score{1, 26, 9, true, 20, 9};
   EXPECT_DOUBLE_EQ(score.Reconstruction(), 9.0 / 26.0);
+  EXPECT_DOUBLE_EQ(score.AchievableReconstruction(), 9.0 / 20.0);
+  EXPECT_DOUBLE_EQ((ObjectScore{2, 0, 0, false}).Reconstruction(), 0.0);   // no truth voxels
 }
 
 TEST(MetricsTest, OriIsTheMeanOfPerObjectFractionsAndOniTheDetectedShare) {

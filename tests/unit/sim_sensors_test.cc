@@ -52,7 +52,8 @@ TEST_F(CubeRoomTest, PointsLieOnTheSurfacesAndRaysBeyondRangeAreNoReturns) {
   const DepthImage image = camera.Render(scene_, Pose2D{0, 0, 0}, nullptr);
   EXPECT_GT(image.no_return, 0u);
   EXPECT_TRUE(std::isnan(image.depth_m[0 * 640 + 319]));
-  size_t cube_points = 0;
+  size_t cube_points = 0, misses = 0;
+  ASSERT_EQ(image.point_hit.size(), image.point_ids.size());
   for (size_t i = 0; i < image.point_ids.size(); ++i) {
     const Eigen::Vector3f p(image.xyz_W[3 * i], image.xyz_W[3 * i + 1], image.xyz_W[3 * i + 2]);
     const float range = (p - Eigen::Vector3f(0, 0, 0.6f)).norm();
@@ -63,7 +64,10 @@ TEST_F(CubeRoomTest, PointsLieOnTheSurfacesAndRaysBeyondRangeAreNoReturns) {
     if (range > 3.0f / std::cos(0.6f)) {
       EXPECT_NEAR(range, 6.0f, 1e-3f);   // no-return: 2 x range_max
     }
+    EXPECT_EQ(image.point_hit[i], range < 5.0f) << i;   // flagged as what it is
+    misses += image.point_hit[i] == 0;
   }
+  EXPECT_EQ(misses, image.no_return);
   EXPECT_GT(cube_points, 10000u);
 }
 
@@ -130,7 +134,7 @@ TEST(SceneCullingTest, TheCamerasTilesKeepEveryPixelOfTheWholeSceneAndDropTheRes
   // own stream in pixel order.
   CameraModel noisy_model;
   noisy_model.depth_noise_stddev_m = 0.01;
-  const DepthCamera noisy(noisy_model), noisy_alone(noisy_model, 1);
+  const DepthCamera noisy(noisy_model, 2), noisy_alone(noisy_model, 1);
   std::mt19937_64 rng_tiled(9), rng_whole(9), rng_alone(9);
   const DepthImage tiled = noisy.Render(scene, world.spawn, &rng_tiled);
   EXPECT_EQ(tiled.xyz_W, noisy.Render(whole, world.spawn, &rng_whole).xyz_W);
@@ -142,6 +146,10 @@ TEST(SceneCullingTest, TheCamerasTilesKeepEveryPixelOfTheWholeSceneAndDropTheRes
   const Scene visible = scene.Visible(X_WC, 320.0f / f, 240.0f / f, 5.0f);
   EXPECT_LT(visible.num_primitives(), scene.num_primitives());
   EXPECT_GT(visible.num_primitives(), 0u);
+  // A tile's pyramid (the image's top-left 48 x 48 pixels) holds fewer still.
+  const Scene tile = scene.Visible(X_WC, Scene::Pyramid{(320.0f - 48.0f) / f, 320.0f / f, (240.0f - 48.0f) / f,
+                                                        240.0f / f, 5.0f});
+  EXPECT_LT(tile.num_primitives(), visible.num_primitives());
 }
 
 TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
