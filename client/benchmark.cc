@@ -173,6 +173,10 @@ std::vector<RunRecord> FindHumanRuns(const std::string& dir, std::string* error)
   return runs;
 }
 
+int EpisodeComputeThreads(unsigned cores, int jobs) {
+  return std::clamp(static_cast<int>(cores) / std::max(1, jobs), 1, 2);
+}
+
 std::string StrategyLabel(const std::string& strategy) {
   if (strategy == "s-ave") return "S-AvE";
   if (strategy == "ave") return "AVE";

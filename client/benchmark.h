@@ -41,6 +41,12 @@ std::vector<RunRecord> FindHumanRuns(const std::string& dir, std::string* error)
 /* The display name of a strategy in tables and figures: S-AvE, AVE, FE, Human. */
 std::string StrategyLabel(const std::string& strategy);
 
+/* The compute threads each episode's servers get when `jobs` episodes share `cores`: their
+   share, at least 1 and at most 2 (the servers' own default). Side by side, two processes
+   that each want both cores take turns on them: on 2 cores, 2 jobs ran 12 % faster with
+   1 thread each. */
+int EpisodeComputeThreads(unsigned cores, int jobs);
+
 /* One row per episode: world, strategy, repeat, the summary's numbers, the speed (sim
    time / wall time) and the directory. */
 bool WriteResultsCsv(const std::vector<RunRecord>& runs, const std::string& path, std::string* error);

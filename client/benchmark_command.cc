@@ -66,7 +66,8 @@ int RunBenchmark(int argc, const char* const* argv) {
                   "rococolab, test_apartment_2)");
   flags.AddString("strategies", &strategies_flag, "LIST", "comma-separated: s-ave, ave, frontier (default all three)");
   flags.AddString("out", &out, "DIR", "where the results go (required)");
-  flags.AddInt("jobs", &jobs, "N", "episodes run at once (default 2)");
+  flags.AddInt("jobs", &jobs, "N",
+               "episodes run at once (default 2); each one's servers compute on their share of the cores (1 or 2 threads)");
   flags.AddInt("repeats", &repeats, "K", "episodes per world and strategy, seeds 1..K (default 1)");
   flags.AddString("human", &human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
   flags.AddString("worlds-dir", &worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
@@ -104,6 +105,7 @@ int RunBenchmark(int argc, const char* const* argv) {
     }
   }
   if (jobs < 1 || jobs > 64) return usage("--jobs must be in [1, 64]");
+  const int compute_threads = EpisodeComputeThreads(std::thread::hardware_concurrency(), static_cast<int>(jobs));
   if (repeats < 1 || repeats > 100) return usage("--repeats must be in [1, 100]");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
@@ -206,6 +208,7 @@ int RunBenchmark(int argc, const char* const* argv) {
       if (budget_sim_s > 0) args.insert(args.end(), {"--budget-sim-s", std::to_string(budget_sim_s)});
       if (camera_width > 0) args.insert(args.end(), {"--camera-width", std::to_string(camera_width)});
       if (depth_noise_m > 0) args.insert(args.end(), {"--depth-noise-m", std::to_string(depth_noise_m)});
+      args.insert(args.end(), {"--compute-threads", std::to_string(compute_threads)});
       std::string error;
       job.pid = SpawnProcess(args, job.run.dir + "/explore.log", "", &error);
       if (job.pid < 0) {

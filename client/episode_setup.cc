@@ -9,12 +9,15 @@
 namespace save::client {
 
 bool EpisodeServers::Connect(const std::string& planner_address, const std::string& sim_address,
-                             const std::string& worlds_dir, const std::string& log_dir, std::string* error) {
+                             const std::string& worlds_dir, const std::string& log_dir, std::string* error,
+                             int compute_threads) {
   std::string planner_at = planner_address, sim_at = sim_address;
   if (planner_at.empty()) {
-    std::vector<std::string> sim_args;
-    if (!worlds_dir.empty()) sim_args = {"--worlds", worlds_dir};
-    planner_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", std::vector<std::string>{},
+    std::vector<std::string> planner_args, sim_args;
+    if (compute_threads > 0) planner_args = {"--compute-threads", std::to_string(compute_threads)};
+    sim_args = planner_args;
+    if (!worlds_dir.empty()) sim_args.insert(sim_args.end(), {"--worlds", worlds_dir});
+    planner_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", planner_args,
                                                        log_dir + "/planner.log");
     sim_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, log_dir + "/sim.log");
     if (!planner_process_->Start(std::chrono::seconds(30), error) || !sim_process_->Start(std::chrono::seconds(30), error)) {
@@ -66,7 +69,8 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
   }
   CatchStopSignals();
   if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
-  return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error);
+  return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error,
+                          setup.compute_threads);
 }
 
 }  // namespace save::client

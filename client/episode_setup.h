@@ -20,8 +20,9 @@ class EpisodeServers {
   /* With both addresses empty, starts save-planner and save-sim (from this executable's
      directory; the simulator with `worlds_dir` when given) on free loopback ports, their
      logs in log_dir/{planner,sim}.log. False with `error` when they do not come up. */
+  /* compute_threads > 0 is passed to servers it starts (--compute-threads). */
   bool Connect(const std::string& planner_address, const std::string& sim_address, const std::string& worlds_dir,
-               const std::string& log_dir, std::string* error);
+               const std::string& log_dir, std::string* error, int compute_threads = 0);
   bool embedded() const { return planner_process_ != nullptr; }
   v1::Planner::Stub& planner() { return *planner_; }
   v1::Simulator::Stub& sim() { return *sim_; }
@@ -46,6 +47,7 @@ struct EpisodeSetup {
   std::string planner_address, sim_address;  // both empty: start them
   std::string worlds_dir, oracle_cache, out;
   bool no_oracle = false;
+  int compute_threads = 0;                 // for the servers it starts; 0 = their default
 };
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
                     std::string* error);

@@ -61,6 +61,10 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddDouble("depth-noise-m", &options.depth_noise_m, "M",
                   "depth noise standard deviation, so that seeds give different runs (default 0: the world's, none)");
   flags.AddDouble("capture-rate-hz", &options.capture_rate_hz, "HZ", "captures per sim second while driving (default 1)");
+  int64_t compute_threads = 0;
+  flags.AddInt("compute-threads", &compute_threads, "N",
+               "threads each server it starts computes one call on, [0, 64] (default 0: the cores, at most 2; "
+               "save benchmark gives its episodes their share)");
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
       "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
@@ -86,6 +90,7 @@ int RunExplore(int argc, const char* const* argv) {
   if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return usage("--depth-noise-m must be in [0, 0.5]");
   if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
   options.camera_width_px = static_cast<uint32_t>(camera_width);
+  if (compute_threads < 0 || compute_threads > 64) return usage("--compute-threads must be in [0, 64]");
   if (options.session_id.empty()) return usage("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
@@ -95,7 +100,9 @@ int RunExplore(int argc, const char* const* argv) {
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;
   std::string connect_error;
-  if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle}, live, &options,
+  if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle,
+                       static_cast<int>(compute_threads)},
+                      live, &options,
                       &servers, &connect_error)) {
     std::cerr << "save explore: " << connect_error << "\n";
     return 1;

@@ -12,8 +12,26 @@
 
 namespace save {
 
+namespace internal {
+inline std::atomic<unsigned>& ComputeThreadsSetting() {
+  static std::atomic<unsigned> threads{0};
+  return threads;
+}
+}  // namespace internal
+
+/* The threads one request may compute on (a capture's render, a cloud's rays, the gains of
+   a decision): the servers' `compute_threads` setting, or when it is 0 the machine's
+   cores, at most 2. Episodes run side by side (save benchmark --jobs 2) are faster with 1
+   each: their processes then do not take turns on the same cores. */
+inline unsigned ComputeThreads() {
+  const unsigned set = internal::ComputeThreadsSetting().load(std::memory_order_relaxed);
+  return set > 0 ? set : std::min(2u, std::max(1u, std::thread::hardware_concurrency()));
+}
+/* Sets it for the process (0 = the default); call before serving. */
+inline void SetComputeThreads(unsigned threads) { internal::ComputeThreadsSetting().store(threads); }
+
 template <typename Fn>
-void ParallelFor(size_t n, Fn&& fn, unsigned threads = std::min(2u, std::max(1u, std::thread::hardware_concurrency()))) {
+void ParallelFor(size_t n, Fn&& fn, unsigned threads = ComputeThreads()) {
   std::atomic<size_t> next{0};
   const auto work = [&] {
     for (size_t i = next++; i < n; i = next++) fn(i);

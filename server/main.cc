@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   flags.AddString("ontology", &ontology_flag, "FILE.yaml", std::string("typical object sizes for S-AvE (default: ") + SAVE_DEFAULT_ONTOLOGY + ")");
   flags.AddString("port-file", &options.port_file, "FILE", "write the bound port to FILE once serving");
   flags.AddString("log-level", &log_level, "LEVEL", "debug, info, warning or error");
+  int64_t compute_threads = -1;
+  flags.AddInt("compute-threads", &compute_threads, "N",
+               "threads one call computes on, [0, 64]; 0 = the cores, at most 2 (default: the config's, else 0)");
   flags.SetEpilog(
       "Health: service \"\" is liveness, \"save.v1.Planner\" readiness. SIGINT/SIGTERM shut down\n"
       "gracefully: health turns NOT_SERVING and in-flight calls get shutdown_grace_s to finish.\n"
@@ -66,6 +69,13 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!listen.empty()) options.listen = listen;
+  if (flags.WasSet("compute-threads")) {
+    if (compute_threads < 0 || compute_threads > 64) {
+      std::cerr << "save-planner: --compute-threads must be in [0, 64]\n";
+      return 2;
+    }
+    options.compute_threads = static_cast<int>(compute_threads);
+  }
   if (!ontology_flag.empty()) ontology_path = ontology_flag;
   save::planner::Ontology ontology;
   try {

@@ -14,6 +14,7 @@
 #include <grpcpp/support/server_interceptor.h>
 
 #include "common/log.h"
+#include "common/parallel.h"
 
 namespace save::rpc {
 namespace {
@@ -87,7 +88,7 @@ class RequestLogFactory final : public grpc::experimental::ServerInterceptorFact
 void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   const YAML::Node server = file.root["server"];
   if (!server) return;
-  CheckKeys(file, server, {"listen", "max_threads", "max_message_mib", "shutdown_grace_s"}, "server");
+  CheckKeys(file, server, {"listen", "max_threads", "max_message_mib", "shutdown_grace_s", "compute_threads"}, "server");
   options->listen = ReadString(file, server, "listen", options->listen);
   const int64_t threads = ReadInt(file, server, "max_threads", options->max_threads);
   if (threads < 2 || threads > 256) throw YamlError(Where(file, server["max_threads"]) + ": 'max_threads': must be in [2, 256]");
@@ -95,6 +96,11 @@ void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   const int64_t mib = ReadInt(file, server, "max_message_mib", options->max_message_bytes >> 20);
   if (mib < 4 || mib > 1024) throw YamlError(Where(file, server["max_message_mib"]) + ": 'max_message_mib': must be in [4, 1024]");
   options->max_message_bytes = static_cast<int>(mib << 20);
+  const int64_t compute = ReadInt(file, server, "compute_threads", options->compute_threads);
+  if (compute < 0 || compute > 64) {
+    throw YamlError(Where(file, server["compute_threads"]) + ": 'compute_threads': must be in [0, 64]");
+  }
+  options->compute_threads = static_cast<int>(compute);
   options->shutdown_grace_s = ReadDouble(file, server, "shutdown_grace_s", options->shutdown_grace_s);
   if (options->shutdown_grace_s < 0 || options->shutdown_grace_s > 600) {
     throw YamlError(Where(file, server["shutdown_grace_s"]) + ": 'shutdown_grace_s': must be in [0, 600]");
@@ -129,6 +135,7 @@ bool ServiceHost::Start(std::string* error) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
+  SetComputeThreads(static_cast<unsigned>(options_.compute_threads));
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, grpc::InsecureServerCredentials(), &port_);
   // Clouds travel in 1 MiB chunks, but resumed maps and ground truth can be larger than

@@ -34,6 +34,7 @@ struct ServerOptions {
   int max_threads = 16;                  // concurrent calls served (sync server threads)
   int max_message_bytes = 64 << 20;      // receive and send limit per message
   double shutdown_grace_s = 5.0;         // how long in-flight calls may finish at shutdown
+  int compute_threads = 0;               // threads one call computes on; 0 = cores, at most 2
   std::string port_file;                 // if set, the bound port is written there once serving
 };
 

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "common/parallel.h"
 #include "server/map/key_set.h"
 #include "server/map/ray_keys.h"
 
@@ -285,7 +286,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
       });
     }
   };
-  if (m >= 4096 && std::thread::hardware_concurrency() >= 2) {
+  if (m >= 4096 && ComputeThreads() >= 2) {
     s.free_keys_other.clear();
     std::thread helper(cast_rays, m / 2, m, &s.free_keys_other);
     cast_rays(0, m / 2, &s.free_keys);

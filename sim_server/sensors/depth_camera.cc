@@ -1,6 +1,7 @@
 #include "sim_server/sensors/depth_camera.h"
 
 #include "common/camera_pose.h"
+#include "common/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,7 @@
 namespace save::sim {
 
 DepthCamera::DepthCamera(const CameraModel& model, int threads) : model_(model) {
-  threads_ = threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 2u));
+  threads_ = threads > 0 ? threads : static_cast<int>(ComputeThreads());
   const double f = model.FocalPx();
   const double cx = 0.5 * model.width_px, cy = 0.5 * model.height_px;
   directions_C_.reserve(static_cast<size_t>(model.width_px) * model.height_px);

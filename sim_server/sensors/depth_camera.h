@@ -46,8 +46,8 @@ struct DepthImage {
 
 class DepthCamera {
  public:
-  /* @param threads bands of rows are split between this many threads; 0 = as many as the
-     machine has cores, at most 2. */
+  /* @param threads bands of rows are split between this many threads; 0 = ComputeThreads()
+     (common/parallel.h). */
   explicit DepthCamera(const CameraModel& model, int threads = 0);
   const CameraModel& model() const { return model_; }
   int threads() const { return threads_; }

@@ -11,6 +11,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "common/parallel.h"
 #include "sim_server/sensors/depth_camera.h"
 #include "sim_server/world/bullet_world.h"
 #include "sim_server/world/ray_caster.h"
@@ -192,7 +193,7 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
   for (const Pose2D& p : reach.positions) {
     for (int k = 0; k < options.yaw_steps; ++k) poses.push_back({p.x, p.y, WrapAngle(2.0 * kPi * k / options.yaw_steps)});
   }
-  int threads = options.threads > 0 ? options.threads : std::min(2, static_cast<int>(std::thread::hardware_concurrency()));
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(ComputeThreads());
   threads = std::max(1, threads);
   std::vector<std::vector<uint8_t>> seen(threads, std::vector<uint8_t>(index.size(), 0));
   std::atomic<uint64_t> next{0}, done{0};

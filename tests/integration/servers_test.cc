@@ -341,6 +341,21 @@ TEST(ServerStartupTest, BadConfigFailsWithFileLineAndKey) {
   while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
   EXPECT_EQ(WEXITSTATUS(::pclose(pipe)), 1);
   EXPECT_NE(out.find(config + ":2: unknown key 'max_sesions' in 'planner'"), std::string::npos) << out;
+
+  // compute_threads: a key of both servers' `server:` section, and a flag.
+  std::ofstream(config) << "server:\n  compute_threads: 99\n";
+  for (const char* binary : {SAVE_PLANNER_BIN, SAVE_SIM_BIN}) {
+    out.clear();
+    pipe = ::popen((std::string(binary) + " --config " + config + " 2>&1").c_str(), "r");
+    while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
+    EXPECT_EQ(WEXITSTATUS(::pclose(pipe)), 1) << binary;
+    EXPECT_NE(out.find(config + ":2: 'compute_threads': must be in [0, 64]"), std::string::npos) << out;
+    out.clear();
+    pipe = ::popen((std::string(binary) + " --compute-threads -1 2>&1").c_str(), "r");
+    while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
+    EXPECT_EQ(WEXITSTATUS(::pclose(pipe)), 2) << binary;
+    EXPECT_NE(out.find("--compute-threads must be in [0, 64]"), std::string::npos) << out;
+  }
 }
 
 }  // namespace

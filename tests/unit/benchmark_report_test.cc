@@ -108,6 +108,14 @@ TEST_F(BenchmarkReportTest, PlotScriptsDrawEveryEpisodeFromItsTimelineColouredBy
   EXPECT_EQ(bars, "# world S-AvE FE\nw1 0.6000 0.4000\nw2 NaN NaN\n");
 }
 
+TEST(EpisodeComputeThreadsTest, EachEpisodeGetsItsShareOfTheCoresFromOneToTwo) {
+  EXPECT_EQ(EpisodeComputeThreads(2, 1), 2);   // alone: both cores
+  EXPECT_EQ(EpisodeComputeThreads(2, 2), 1);   // two at once: one each
+  EXPECT_EQ(EpisodeComputeThreads(2, 64), 1);
+  EXPECT_EQ(EpisodeComputeThreads(8, 2), 2);   // never more than the servers' default
+  EXPECT_EQ(EpisodeComputeThreads(0, 1), 1);   // unknown core count
+}
+
 TEST_F(BenchmarkReportTest, HumanRunsAreFoundByTheirStrategy) {
   Episode("w1", "human", 1, 0.4, 100, 100);
   Episode("w1", "s-ave", 1, 0.5, 100, 5);   // not a teleop run: ignored

@@ -33,7 +33,7 @@ TEST(YamlFileTest, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(ErrorOf("server:\n  listen: a:1\n  max_threads: many\n"),
             "cfg.yaml:3: 'max_threads': expected an integer, got 'many'");
   EXPECT_EQ(ErrorOf("server:\n  lisen: a:1\n"),
-            "cfg.yaml:2: unknown key 'lisen' in 'server' (known: listen, max_threads, max_message_mib, shutdown_grace_s)");
+            "cfg.yaml:2: unknown key 'lisen' in 'server' (known: listen, max_threads, max_message_mib, shutdown_grace_s, compute_threads)");
   EXPECT_EQ(ErrorOf("server:\n  shutdown_grace_s: .nan\n"),
             "cfg.yaml:2: 'shutdown_grace_s': expected a finite number, got '.nan'");
   EXPECT_EQ(ErrorOf("server:\n  max_threads: 1\n"), "cfg.yaml:2: 'max_threads': must be in [2, 256]");
