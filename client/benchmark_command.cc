@@ -105,7 +105,6 @@ int RunBenchmark(int argc, const char* const* argv) {
     }
   }
   if (jobs < 1 || jobs > 64) return usage("--jobs must be in [1, 64]");
-  const int compute_threads = EpisodeComputeThreads(std::thread::hardware_concurrency(), static_cast<int>(jobs));
   if (repeats < 1 || repeats > 100) return usage("--repeats must be in [1, 100]");
   if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
   if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
@@ -160,6 +159,9 @@ int RunBenchmark(int argc, const char* const* argv) {
       }
     }
   }
+  // Each episode's servers compute on its share of the cores among those run at once.
+  const int compute_threads = EpisodeComputeThreads(
+      std::thread::hardware_concurrency(), static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs), matrix.size())));
   CatchStopSignals();
 
   const std::string save_binary = ExecutableDir() + "/save";

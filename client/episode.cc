@@ -119,6 +119,9 @@ class Episode {
   }
 
   bool Start() {
+    truth_.clear();
+    query_keys_.clear();
+    visible_.clear();
     v1::LoadWorldRequest load;
     load.set_world(options_.world);
     load.set_seed(options_.seed);

@@ -91,6 +91,9 @@ int RunExplore(int argc, const char* const* argv) {
   if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
   options.camera_width_px = static_cast<uint32_t>(camera_width);
   if (compute_threads < 0 || compute_threads > 64) return usage("--compute-threads must be in [0, 64]");
+  if (compute_threads > 0 && !planner_address.empty()) {
+    return usage("--compute-threads sets the servers explore starts; give it to running servers themselves");
+  }
   if (options.session_id.empty()) return usage("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);

@@ -237,7 +237,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     }
     decision.reachability_ms += MsSince(t_reach);
 
-    // 3. Information gain of the passing candidates, on both cores.
+    // 3. Information gain of the passing candidates, on ComputeThreads() threads.
     const auto t_gain = std::chrono::steady_clock::now();
     if (!occluders && !passing.empty()) occluders = std::make_unique<OcclusionGrid>(map);
     const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);

@@ -35,7 +35,7 @@ struct VisibilityOptions {
   // Hit points count up to this distance from the camera (the planner integrates a ray's
   // endpoint up to its sensor max_range, 5 m by default); 0 = the camera's range_max_m.
   double max_range_m = 0.0;
-  int threads = 0;                // 0 = as many as the machine has cores, at most 2
+  int threads = 0;                // 0 = ComputeThreads() (common/parallel.h)
 };
 
 struct ObjectVisibility {

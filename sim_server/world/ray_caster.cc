@@ -309,6 +309,22 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
 
 size_t Scene::num_primitives() const { return primitives_.size() + large_.size(); }
 
+int Scene::depth() const {
+  int deepest = 0;
+  std::vector<std::pair<int, int>> open;   // node, its depth
+  if (!nodes_.empty()) open.emplace_back(0, 0);
+  while (!open.empty()) {
+    const auto [index, d] = open.back();
+    open.pop_back();
+    deepest = std::max(deepest, d);
+    if (nodes_[index].count == 0) {
+      open.emplace_back(index + 1, d + 1);
+      open.emplace_back(nodes_[index].first, d + 1);
+    }
+  }
+  return deepest;
+}
+
 int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
                  const std::vector<Eigen::Vector3f>& hi, int depth) {
   const int index = static_cast<int>(nodes_.size());
@@ -343,7 +359,7 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
   };
   float best_cost = area(box_lo, box_hi) * static_cast<float>(end - begin);
   int best_axis = -1, best_bin = 0;
-  for (int axis = 0; axis < 3; ++axis) {
+  for (int axis = 0; axis < 3 && depth < kMedianDepth; ++axis) {
     const float span = c_hi[axis] - c_lo[axis];
     if (span <= 0.0f) continue;
     Eigen::Vector3f bin_lo[kBins], bin_hi[kBins];
@@ -385,8 +401,7 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
       }
     }
   }
-  if (depth >= kMedianDepth) best_axis = -1;
-  if (best_axis < 0 && end - begin <= kMaxLeafSize && depth < kMedianDepth) {
+  if (best_axis < 0 && end - begin <= kMaxLeafSize) {
     nodes_[index].first = begin;
     nodes_[index].count = end - begin;
     return index;
@@ -400,8 +415,13 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
     });
     mid = static_cast<int>(it - order.begin());
   } else {
-    // Too many primitives with the same centre for the heuristic: split them in half.
+    // Too many primitives with the same centre for the heuristic, or too deep for it:
+    // halve them along the longest axis of their centres.
     mid = (begin + end) / 2;
+    const Eigen::Vector3f span = c_hi - c_lo;
+    const int axis = span.x() >= span.y() && span.x() >= span.z() ? 0 : (span.y() >= span.z() ? 1 : 2);
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                     [&](int a, int b) { return lo[a][axis] + hi[a][axis] < lo[b][axis] + hi[b][axis]; });
   }
   Build(order, begin, mid, lo, hi, depth + 1);
   const int right = Build(order, mid, end, lo, hi, depth + 1);

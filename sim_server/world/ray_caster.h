@@ -73,6 +73,9 @@ class Scene final : public RayCaster {
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
   bool thread_safe() const override { return true; }
   size_t num_primitives() const;
+  /* Levels of the hierarchy below the root (0 for a single leaf): at most 62, so that the
+     walks' stacks of 64 nodes always suffice. */
+  int depth() const;
 
  private:
   struct Node {

@@ -59,6 +59,13 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("both --planner and --sim"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--max-steps", "0"}, &out), 2);
   EXPECT_NE(out.find("--max-steps"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--planner", "127.0.0.1:1", "--sim",
+                     "127.0.0.1:2", "--compute-threads", "1"},
+                    &out),
+            2);
+  EXPECT_NE(out.find("--compute-threads sets the servers explore starts"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--compute-threads", "65"}, &out), 2);
+  EXPECT_NE(out.find("--compute-threads must be in [0, 64]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);
   EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"oracle"}, &out), 2);

@@ -335,7 +335,8 @@ TEST(ServerStartupTest, BadConfigFailsWithFileLineAndKey) {
   const std::string config = TempPath("bad.yaml");
   std::ofstream(config) << "planner:\n  max_sesions: 3\n";
   std::string out;
-  const std::string command = std::string(SAVE_PLANNER_BIN) + " --config " + config + " 2>&1";
+  // Under `timeout`, on a free port: should a check break, the server would serve, not hang the test.
+  const std::string command = "timeout 20 " + std::string(SAVE_PLANNER_BIN) + " --listen 127.0.0.1:0 --config " + config + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   char buffer[512];
   while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
@@ -346,12 +347,12 @@ TEST(ServerStartupTest, BadConfigFailsWithFileLineAndKey) {
   std::ofstream(config) << "server:\n  compute_threads: 99\n";
   for (const char* binary : {SAVE_PLANNER_BIN, SAVE_SIM_BIN}) {
     out.clear();
-    pipe = ::popen((std::string(binary) + " --config " + config + " 2>&1").c_str(), "r");
+    pipe = ::popen(("timeout 20 " + std::string(binary) + " --listen 127.0.0.1:0 --config " + config + " 2>&1").c_str(), "r");
     while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
     EXPECT_EQ(WEXITSTATUS(::pclose(pipe)), 1) << binary;
     EXPECT_NE(out.find(config + ":2: 'compute_threads': must be in [0, 64]"), std::string::npos) << out;
     out.clear();
-    pipe = ::popen((std::string(binary) + " --compute-threads -1 2>&1").c_str(), "r");
+    pipe = ::popen(("timeout 20 " + std::string(binary) + " --listen 127.0.0.1:0 --compute-threads -1 2>&1").c_str(), "r");
     while (std::fgets(buffer, sizeof(buffer), pipe)) out += buffer;
     EXPECT_EQ(WEXITSTATUS(::pclose(pipe)), 2) << binary;
     EXPECT_NE(out.find("--compute-threads must be in [0, 64]"), std::string::npos) << out;

@@ -117,6 +117,53 @@ class WholeScene final : public RayCaster {
   const Scene& scene_;
 };
 
+/* 120 boxes along +x whose positions and sizes grow by 30 % each, over 13 orders of
+   magnitude: the surface-area heuristic splits a few of the largest off per level. The
+   hierarchy stays within the walks' 64-node stacks and every box is found. */
+TEST(SceneHierarchyTest, BoxesOverThirteenOrdersOfMagnitudeAreAllFoundWithinTheStack) {
+  WorldSpec world;
+  auto cube = std::make_shared<ModelSpec>();
+  cube->name = "cube";
+  cube->class_name = "crate";
+  Part part;
+  part.box_min_M = {-0.5, -0.5, -0.5};
+  part.box_max_M = {0.5, 0.5, 0.5};
+  cube->parts.push_back(part);
+  std::vector<std::pair<double, double>> placed;   // centre x, edge
+  for (int i = 0; i < 120; ++i) {
+    const double x = std::pow(1.3, i), edge = 0.1 * x;
+    auto model = std::make_shared<ModelSpec>(*cube);
+    model->parts[0].box_min_M *= edge;
+    model->parts[0].box_max_M *= edge;
+    ObjectSpec o;
+    o.id = static_cast<uint32_t>(i + 1);
+    o.name = "box_" + std::to_string(i);
+    o.class_name = "crate";
+    o.model = model;
+    o.pose = {x, 0.0, 0.0, 0.0};
+    world.objects.push_back(o);
+    placed.emplace_back(x, edge);
+  }
+  const Scene scene(world);
+  EXPECT_GT(scene.depth(), 15);   // deeper than a balanced tree's 7 levels
+  EXPECT_LE(scene.depth(), 62);
+  for (size_t i = 0; i < placed.size(); ++i) {
+    const auto [x, edge] = placed[i];
+    // From just before box i along +x: box i first, at a tenth of its edge.
+    const Eigen::Vector3f origin(static_cast<float>(x - 0.6 * edge), 0.0f, 0.0f);
+    const RayHit hit = scene.Cast(origin, Eigen::Vector3f::UnitX(), static_cast<float>(10.0 * edge));
+    ASSERT_TRUE(hit.hit) << i;
+    EXPECT_EQ(hit.instance_id, i + 1);
+    EXPECT_NEAR(hit.t, 0.1 * edge, 1e-4 * edge) << i;
+  }
+  // Culling walks the same hierarchy: a pyramid looking along +x keeps every box (and
+  // drops the world's empty floor at the origin, behind the camera).
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.translation() = Eigen::Vector3d(0.5, 0.0, 0.0);
+  EXPECT_EQ(scene.num_primitives(), placed.size() + 1);
+  EXPECT_EQ(scene.Visible(X_WC, 1.0f, 1.0f, 1e15f).num_primitives(), placed.size());
+}
+
 TEST(SceneCullingTest, TheCamerasTilesKeepEveryPixelOfTheWholeSceneAndDropTheRest) {
   const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/apartment_4.yaml");
   const Scene scene(world);
