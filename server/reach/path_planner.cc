@@ -45,6 +45,11 @@ PlannedPath PlanPath(const GridReach& grid, const SemanticMap& map, const Pose2D
   from->setYaw(start.yaw);
   to->setXY(goal.x, goal.y);
   to->setYaw(goal.yaw);
+  // OMPL's yaw lies in [-pi, pi); a robot's yaw adds up its turns (15.7 rad after a few
+  // decisions) and a view straight along -x faces exactly pi. Out of bounds, OMPL took the
+  // start for invalid and every path fell back to the grid search's.
+  space->enforceBounds(from.get());
+  space->enforceBounds(to.get());
   setup.setStartAndGoalStates(from, to);
   setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
   const ob::PlannerTerminationCondition stop(

@@ -1,5 +1,5 @@
 // Frontier goal choice and blacklisting on a hand-made map: a seen 2 m x 2 m floor whose
-// border is the one frontier cluster.
+// border is the one frontier cluster; OMPL's paths on that floor.
 #include "server/explore/frontier_goals.h"
 
 #include <gtest/gtest.h>
@@ -95,6 +95,21 @@ TEST_F(FrontierGoalsTest, AFailedFrontierIsWrittenOffAndAReachedOneAfterTwoArriv
   EXPECT_FALSE(RecordOutcome(&state, 9, false));   // each decision once
   // A frontier 0.6 m away is another one.
   EXPECT_FALSE(FrontierBlacklisted(state, 1.9, 1.0, patient));
+}
+
+/* A robot's yaw adds up its turns and a view along -x faces exactly pi; OMPL wants yaws in
+   [-pi, pi). Out of bounds, it took the start for invalid and every path was the grid's. */
+TEST_F(FrontierGoalsTest, OmplPlansFromAYawOfManyTurnsToAGoalFacingPi) {
+  const Pose2D start{0.5, 0.5, 15.707963}, goal{1.5, 1.5, 3.14159265358979323846};
+  GoalReacher reacher(map_, RobotModel{}, start, false);
+  std::string detail;
+  ASSERT_EQ(reacher.Check(goal, {}, &detail), Reach::kUnchecked) << detail;
+  const PlannedPath path = reacher.Plan(goal, std::chrono::steady_clock::now() + std::chrono::seconds(5), [] { return false; });
+  ASSERT_TRUE(path.found) << path.detail;
+  EXPECT_EQ(path.detail.find("grid path"), std::string::npos) << path.detail;   // OMPL's own
+  ASSERT_GE(path.waypoints.size(), 2u);
+  EXPECT_DOUBLE_EQ(path.waypoints.front().yaw, start.yaw);   // the caller's poses, as given
+  EXPECT_DOUBLE_EQ(path.waypoints.back().yaw, goal.yaw);
 }
 
 TEST_F(FrontierGoalsTest, ViewpointsNearerThanTheMinimumDistanceAreSkipped) {
