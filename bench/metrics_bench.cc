@@ -15,6 +15,7 @@
 #include "sim_server/truth/ground_truth.h"
 #include "sim_server/world/ray_caster.h"
 #include "sim_server/world/world_loader.h"
+#include "tests/support/sim_capture.h"
 
 namespace save::planner {
 namespace {
@@ -36,11 +37,7 @@ BenchResult Run(const BenchOptions& options) {
     pose.yaw += (i % 8) * kPi / 4;
     sim::DepthImage image;
     camera.Render(scene, pose, nullptr, &image);
-    LabelledCloud cloud;
-    cloud.p_WS = camera.CameraPose(pose).translation();
-    cloud.xyz_W = image.xyz_W;
-    cloud.instance_ids = image.point_ids;
-    for (const auto& o : world.objects) cloud.classes[o.id] = o.class_name;
+    const LabelledCloud cloud = testing::CloudOfImage(camera, world, pose, image);
     IntegrationResult r;
     size_t bad = 0;
     map.Integrate(cloud, &r, &error, &bad);

@@ -84,32 +84,28 @@ int RunBenchmark(int argc, const char* const* argv) {
       "Exit codes: 0 when every episode ran and the files were written, 1 when an episode or the\n"
       "plotting failed (the rest is still written), 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  const auto usage = [](const std::string& message) {
-    std::cerr << "save benchmark: " << message << " (see save benchmark --help)\n";
-    return 2;
-  };
-  if (out.empty()) return usage("--out is required");
+  if (out.empty()) return flags.UsageError("--out is required");
   const std::vector<std::string> worlds = worlds_flag == "all" ? kPaperWorlds : SplitList(worlds_flag);
   const std::vector<std::string> strategies = SplitList(strategies_flag);
-  if (worlds.empty()) return usage("--worlds names no world");
-  if (strategies.empty()) return usage("--strategies names no strategy");
+  if (worlds.empty()) return flags.UsageError("--worlds names no world");
+  if (strategies.empty()) return flags.UsageError("--strategies names no strategy");
   for (const std::string& s : strategies) {
-    if (s != "s-ave" && s != "ave" && s != "frontier") return usage("--strategies: unknown strategy '" + s + "'");
+    if (s != "s-ave" && s != "ave" && s != "frontier") return flags.UsageError("--strategies: unknown strategy '" + s + "'");
   }
   // A name twice would give two episodes one directory.
   for (const auto* list : {&worlds, &strategies}) {
     for (size_t i = 0; i < list->size(); ++i) {
       if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i) {
-        return usage(std::string(list == &worlds ? "--worlds" : "--strategies") + " names '" + (*list)[i] + "' twice");
+        return flags.UsageError(std::string(list == &worlds ? "--worlds" : "--strategies") + " names '" + (*list)[i] + "' twice");
       }
     }
   }
-  if (jobs < 1 || jobs > 64) return usage("--jobs must be in [1, 64]");
-  if (repeats < 1 || repeats > 100) return usage("--repeats must be in [1, 100]");
-  if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
-  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
-  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
-  if (!(depth_noise_m >= 0.0 && depth_noise_m <= 0.5)) return usage("--depth-noise-m must be in [0, 0.5]");
+  if (jobs < 1 || jobs > 64) return flags.UsageError("--jobs must be in [1, 64]");
+  if (repeats < 1 || repeats > 100) return flags.UsageError("--repeats must be in [1, 100]");
+  if (max_steps < 1 || max_steps > 100000) return flags.UsageError("--max-steps must be in [1, 100000]");
+  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
+  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
+  if (!(depth_noise_m >= 0.0 && depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) {

@@ -73,28 +73,24 @@ int RunExplore(int argc, const char* const* argv) {
       "Exit codes: 0 when the episode ran to its end (or was interrupted), 1 when a server or --plot\n"
       "failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  const auto usage = [](const std::string& message) {
-    std::cerr << "save explore: " << message << " (see save explore --help)\n";
-    return 2;
-  };
-  if (options.world.empty()) return usage("--world is required");
-  if (out.empty()) return usage("--out is required");
+  if (options.world.empty()) return flags.UsageError("--world is required");
+  if (out.empty()) return flags.UsageError("--out is required");
   if (options.strategy != "s-ave" && options.strategy != "ave" && options.strategy != "frontier") {
-    return usage("--strategy must be s-ave, ave or frontier (got '" + options.strategy + "')");
+    return flags.UsageError("--strategy must be s-ave, ave or frontier (got '" + options.strategy + "')");
   }
-  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
-  if (seed < 0) return usage("--seed must be >= 0");
-  if (max_steps < 1 || max_steps > 100000) return usage("--max-steps must be in [1, 100000]");
-  if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
-  if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return usage("--capture-rate-hz must be in [0.1, 30]");
-  if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return usage("--depth-noise-m must be in [0, 0.5]");
-  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return usage("--camera-width must be in [64, 1920]");
+  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
+  if (seed < 0) return flags.UsageError("--seed must be >= 0");
+  if (max_steps < 1 || max_steps > 100000) return flags.UsageError("--max-steps must be in [1, 100000]");
+  if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
+  if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return flags.UsageError("--capture-rate-hz must be in [0.1, 30]");
+  if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
+  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
   options.camera_width_px = static_cast<uint32_t>(camera_width);
-  if (compute_threads < 0 || compute_threads > 64) return usage("--compute-threads must be in [0, 64]");
+  if (compute_threads < 0 || compute_threads > 64) return flags.UsageError("--compute-threads must be in [0, 64]");
   if (compute_threads > 0 && !planner_address.empty()) {
-    return usage("--compute-threads sets the servers explore starts; give it to running servers themselves");
+    return flags.UsageError("--compute-threads sets the servers explore starts; give it to running servers themselves");
   }
-  if (options.session_id.empty()) return usage("--session must not be empty");
+  if (options.session_id.empty()) return flags.UsageError("--session must not be empty");
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
   options.max_steps = static_cast<int>(max_steps);

@@ -81,15 +81,11 @@ int RunNbv(int argc, const char* const* argv) {
       "The decision is not executed: report it with ReportOutcome once the robot has moved.\n"
       "Exit codes: 0 on an answer (a goal or DONE), 1 when the call fails, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  const auto usage = [](const std::string& message) {
-    std::cerr << "save nbv: " << message << " (see save nbv --help)\n";
-    return 2;
-  };
   v1::NextBestViewRequest request;
-  if (session.empty()) return usage("--session is required");
-  if (pose_text.empty()) return usage("--pose is required");
-  if (!ParsePose(pose_text, request.mutable_robot_pose())) return usage("--pose must be X,Y,YAW (got '" + pose_text + "')");
-  if (!(timeout_s > 0 && timeout_s <= 600)) return usage("--timeout-s must be in (0, 600]");
+  if (session.empty()) return flags.UsageError("--session is required");
+  if (pose_text.empty()) return flags.UsageError("--pose is required");
+  if (!ParsePose(pose_text, request.mutable_robot_pose())) return flags.UsageError("--pose must be X,Y,YAW (got '" + pose_text + "')");
+  if (!(timeout_s > 0 && timeout_s <= 600)) return flags.UsageError("--timeout-s must be in (0, 600]");
   request.set_session_id(session);
   request.set_strategy(strategy);
   request.set_gain_metric(metric);

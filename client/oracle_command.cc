@@ -33,15 +33,11 @@ int RunOracle(int argc, const char* const* argv) {
                   "Exit codes: 0 success, 1 when the world does not load or the cache cannot be written,\n"
                   "2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  const auto usage = [](const std::string& message) {
-    std::cerr << "save oracle: " << message << " (see save oracle --help)\n";
-    return 2;
-  };
-  if (request.world.empty()) return usage("--world is required");
-  if (!(request.resolution_m >= 0.01 && request.resolution_m <= 1.0)) return usage("--resolution must be in [0.01, 1]");
-  if (!(request.options.pose_step_m >= 0.05 && request.options.pose_step_m <= 2.0)) return usage("--pose-step must be in [0.05, 2]");
-  if (yaw_steps < 1 || yaw_steps > 360) return usage("--yaw-steps must be in [1, 360]");
-  if (image_width < 8 || image_width > 4096) return usage("--image-width must be in [8, 4096]");
+  if (request.world.empty()) return flags.UsageError("--world is required");
+  if (!(request.resolution_m >= 0.01 && request.resolution_m <= 1.0)) return flags.UsageError("--resolution must be in [0.01, 1]");
+  if (!(request.options.pose_step_m >= 0.05 && request.options.pose_step_m <= 2.0)) return flags.UsageError("--pose-step must be in [0.05, 2]");
+  if (yaw_steps < 1 || yaw_steps > 360) return flags.UsageError("--yaw-steps must be in [1, 360]");
+  if (image_width < 8 || image_width > 4096) return flags.UsageError("--image-width must be in [8, 4096]");
   request.options.yaw_steps = static_cast<int>(yaw_steps);
   request.options.image_width_px = static_cast<int>(image_width);
   request.recompute = recompute;

@@ -161,19 +161,15 @@ int RunTeleop(int argc, const char* const* argv) {
   flags.SetEpilog("Example: save teleop --world prof_office --out runs/human/office1\n"
                   "Exit codes: 0 when the files were written, 1 when a server failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  const auto usage = [](const std::string& message) {
-    std::cerr << "save teleop: " << message << " (see save teleop --help)\n";
-    return 2;
-  };
-  if (options.world.empty()) return usage("--world is required");
+  if (options.world.empty()) return flags.UsageError("--world is required");
   if (out.empty()) out = "runs/teleop-" + options.world;
-  if (planner_address.empty() != sim_address.empty()) return usage("give both --planner and --sim, or neither");
-  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return usage("--budget-sim-s must be in [0, 1e7]");
-  if (!(speedup >= 0.1 && speedup <= 100.0)) return usage("--speedup must be in [0.1, 100]");
+  if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
+  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
+  if (!(speedup >= 0.1 && speedup <= 100.0)) return flags.UsageError("--speedup must be in [0.1, 100]");
   std::vector<ScriptStep> script;
   std::string script_error;
-  if (!script_text.empty() && !ParseScript(script_text, &script, &script_error)) return usage("--script: " + script_error);
-  if (script.empty() && !isatty(STDIN_FILENO)) return usage("the keyboard needs a terminal on stdin (or give --script)");
+  if (!script_text.empty() && !ParseScript(script_text, &script, &script_error)) return flags.UsageError("--script: " + script_error);
+  if (script.empty() && !isatty(STDIN_FILENO)) return flags.UsageError("the keyboard needs a terminal on stdin (or give --script)");
 
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;

@@ -136,6 +136,11 @@ int FlagParser::ParseOrExit(int argc, const char* const* argv, int first) {
   return 2;
 }
 
+int FlagParser::UsageError(const std::string& message) const {
+  std::cerr << program_ << ": " << message << " (see " << program_ << " --help)\n";
+  return 2;
+}
+
 std::string FlagParser::Usage() const {
   std::ostringstream out;
   out << "usage: " << program_ << " " << synopsis_ << "\n\n" << summary_ << "\n\nflags:\n";

@@ -50,6 +50,9 @@ class FlagParser {
   const std::vector<std::string>& positional() const { return positional_; }
   bool WasSet(const std::string& name) const { return set_.count(name) > 0; }
   std::string Usage() const;
+  /* For a check after parsing: prints "PROGRAM: message (see PROGRAM --help)" to stderr and
+     returns 2, the usage-error exit code. */
+  int UsageError(const std::string& message) const;
 
  private:
   struct Flag {

@@ -8,13 +8,20 @@
 
 namespace save::testing {
 
-inline planner::LabelledCloud CloudOfCapture(const sim::Simulator& simulator, const sim::CaptureData& capture) {
+/* The cloud of an image `camera` rendered of `world` from the base at `pose`. */
+inline planner::LabelledCloud CloudOfImage(const sim::DepthCamera& camera, const sim::WorldSpec& world,
+                                           const Pose2D& pose, const sim::DepthImage& image) {
   planner::LabelledCloud cloud;
-  cloud.p_WS = simulator.camera().CameraPose(capture.robot_pose).translation();
+  cloud.p_WS = camera.CameraPose(pose).translation();
+  cloud.xyz_W = image.xyz_W;
+  cloud.instance_ids = image.point_ids;
+  for (const auto& o : world.objects) cloud.classes[o.id] = o.class_name;
+  return cloud;
+}
+
+inline planner::LabelledCloud CloudOfCapture(const sim::Simulator& simulator, const sim::CaptureData& capture) {
+  planner::LabelledCloud cloud = CloudOfImage(simulator.camera(), simulator.world(), capture.robot_pose, capture.image);
   cloud.sim_time_s = capture.sim_time_s;
-  cloud.xyz_W = capture.image.xyz_W;
-  cloud.instance_ids = capture.image.point_ids;
-  for (const auto& o : simulator.world().objects) cloud.classes[o.id] = o.class_name;
   return cloud;
 }
 

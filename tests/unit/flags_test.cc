@@ -23,6 +23,13 @@ struct Fixture {
   }
 };
 
+TEST(FlagParserTest, AUsageErrorNamesTheProgramPointsAtHelpAndIsExitCodeTwo) {
+  FlagParser flags("save demo", "a demo");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(flags.UsageError("--world is required"), 2);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "save demo: --world is required (see save demo --help)\n");
+}
+
 TEST(FlagParserTest, DefaultsStayWhenNothingIsGiven) {
   Fixture f;
   EXPECT_EQ(f.Parse({}), FlagParser::Result::kOk);
