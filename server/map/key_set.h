@@ -12,7 +12,9 @@ namespace save::planner {
 
 class KeySet {
  public:
-  /* Empties the set, sizing it for up to `expected` keys. */
+  /* Empties the set, sizing it for about `expected` keys (it grows past them). Only the
+     first slots the size needs are probed, however large the array once grew: a small
+     cloud after a large one stays in the cache. */
   void Reset(size_t expected) {
     size_t capacity = 1024;
     while (capacity < 2 * expected) capacity *= 2;
@@ -20,7 +22,7 @@ class KeySet {
       slots_.assign(capacity, Slot{});
       generation_ = 0;
     }
-    mask_ = slots_.size() - 1;
+    mask_ = capacity - 1;
     count_ = 0;
     if (++generation_ == 0) {   // wrapped: clear for real
       slots_.assign(slots_.size(), Slot{});
@@ -64,17 +66,22 @@ class KeySet {
     k *= 0x9E3779B97F4A7C15ull;
     return static_cast<size_t>(k ^ (k >> 32));
   }
-  /* Doubles the table, keeping the keys of this generation with their numbers. */
+  /* Doubles the probed table, keeping the keys of this generation with their numbers. */
   void Grow() {
-    std::vector<Slot> old;
-    old.swap(slots_);
-    const uint32_t generation = generation_;
-    slots_.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
-    mask_ = slots_.size() - 1;
-    generation_ = 1;
+    const size_t capacity = 2 * (mask_ + 1);
+    std::vector<Slot> live;
+    live.reserve(count_);
+    for (size_t i = 0; i <= mask_; ++i) {
+      if (slots_[i].generation == generation_) live.push_back(slots_[i]);
+    }
+    if (capacity > slots_.size()) slots_.resize(capacity);
+    mask_ = capacity - 1;
+    if (++generation_ == 0) {
+      slots_.assign(slots_.size(), Slot{});
+      generation_ = 1;
+    }
     count_ = 0;
-    for (const Slot& s : old) {
-      if (s.generation != generation) continue;
+    for (const Slot& s : live) {
       size_t i = Hash(s.key) & mask_;
       while (slots_[i].generation == generation_) i = (i + 1) & mask_;
       slots_[i] = {s.key, generation_, s.index};

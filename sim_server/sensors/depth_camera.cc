@@ -68,14 +68,35 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   if (scene) visible = scene->Visible(X_WC, static_cast<float>(cx / f), static_cast<float>(cy / f), range_max);
   const int tile_w = visible ? kTilePx : model_.width_px;
   const int tile_h = visible ? kTilePx : 1;
-  const auto render_pixels = [&](const RayCaster& target, int v, int u_begin, int u_end, std::mt19937_64& row_rng,
-                                 std::normal_distribution<float>& noise) {
-    for (size_t i = static_cast<size_t>(v) * model_.width_px + u_begin;
-         i < static_cast<size_t>(v) * model_.width_px + u_end; ++i) {
-      const Eigen::Vector3f& d_C = directions_C_[i];
-      const Eigen::Vector3f d_W = R_WC * d_C;
-      const float cos_axis = d_C.x();   // the ray's component along the optical axis
-      const RayHit hit = target.Cast(origin, d_W, range_max / cos_axis);
+  // One stretch of a row: its rays are cast together (against the tile's Scene in one
+  // call), then turned into depths and points.
+  struct RowScratch {
+    std::vector<Eigen::Vector3f> d_W;
+    std::vector<float> t_max;
+    std::vector<RayHit> hits;
+  };
+  const auto render_pixels = [&](const Scene* tile, int v, int u_begin, int u_end, std::mt19937_64& row_rng,
+                                 std::normal_distribution<float>& noise, RowScratch& rays) {
+    const size_t first = static_cast<size_t>(v) * model_.width_px + u_begin;
+    const size_t count = static_cast<size_t>(u_end - u_begin);
+    rays.d_W.resize(count);
+    rays.t_max.resize(count);
+    rays.hits.resize(count);
+    for (size_t k = 0; k < count; ++k) {
+      const Eigen::Vector3f& d_C = directions_C_[first + k];
+      rays.d_W[k] = R_WC * d_C;
+      rays.t_max[k] = range_max / d_C.x();   // d_C.x(): the ray's component along the optical axis
+    }
+    if (tile != nullptr) {
+      tile->Cast(origin, rays.d_W.data(), rays.t_max.data(), rays.hits.data(), count);
+    } else {
+      for (size_t k = 0; k < count; ++k) rays.hits[k] = caster.Cast(origin, rays.d_W[k], rays.t_max[k]);
+    }
+    for (size_t k = 0; k < count; ++k) {
+      const size_t i = first + k;
+      const Eigen::Vector3f& d_W = rays.d_W[k];
+      const float cos_axis = directions_C_[i].x();
+      const RayHit& hit = rays.hits[k];
       Eigen::Vector3f p;
       if (!hit.hit) {
         p = origin + (2.0f * range_max) * d_W;
@@ -98,6 +119,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   // A band of tile rows; each image row keeps its own noise stream across the tiles, so the
   // noise does not depend on the tiling or on how the bands are split between threads.
   const auto render_bands = [&](int band_begin, int band_end) {
+    RowScratch rays;
     for (int band = band_begin; band < band_end; ++band) {
       const int v_begin = band * tile_h, v_end = std::min(model_.height_px, v_begin + tile_h);
       std::vector<std::mt19937_64> rngs;
@@ -119,8 +141,8 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
                                        static_cast<float>((cy - v_begin - 0.5) / f) + kSlack, range_max};
           tile = visible->Visible(X_WC, pyramid);
         }
-        const RayCaster& target = tile ? static_cast<const RayCaster&>(*tile) : caster;
-        for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin]);
+        const Scene* target = tile ? &*tile : nullptr;
+        for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin], rays);
       }
     }
   };

@@ -431,6 +431,15 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
 }
 
 RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const {
+  return CastOne(origin, direction, t_max);
+}
+
+void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
+                 size_t n) const {
+  for (size_t i = 0; i < n; ++i) out[i] = CastOne(origin, directions[i], t_max[i]);
+}
+
+inline RayHit Scene::CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const {
   RayHit best;
   float best_t = t_max;
   const Eigen::Vector3f inv(1.0f / direction.x(), 1.0f / direction.y(), 1.0f / direction.z());

@@ -71,6 +71,10 @@ class Scene final : public RayCaster {
   };
   Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
+  /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]), without a call
+     per ray (an image's rows are cast this way). */
+  void Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
+            size_t n) const;
   bool thread_safe() const override { return true; }
   size_t num_primitives() const;
   /* Levels of the hierarchy below the root (0 for a single leaf): at most 62, so that the
@@ -84,6 +88,8 @@ class Scene final : public RayCaster {
     int32_t count = 0;   // leaf: number of primitives (> 0); inner: 0
   };
   Scene() = default;
+  /* Cast's walk, inlined into both forms of Cast. */
+  RayHit CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const;
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,

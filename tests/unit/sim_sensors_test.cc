@@ -156,6 +156,23 @@ TEST(SceneHierarchyTest, BoxesOverThirteenOrdersOfMagnitudeAreAllFoundWithinTheS
     EXPECT_EQ(hit.instance_id, i + 1);
     EXPECT_NEAR(hit.t, 0.1 * edge, 1e-4 * edge) << i;
   }
+  // The batch form finds the same hits: rays from the origin along +x, ray i reaching
+  // 0.5 + 0.01 i m, so the first ones stop short of box 0's near face at 0.95 m.
+  std::vector<Eigen::Vector3f> directions(placed.size(), Eigen::Vector3f::UnitX());
+  std::vector<float> t_max(placed.size());
+  for (size_t i = 0; i < placed.size(); ++i) t_max[i] = static_cast<float>(0.5 + 0.01 * static_cast<double>(i));
+  std::vector<RayHit> batch(placed.size());
+  scene.Cast(Eigen::Vector3f::Zero(), directions.data(), t_max.data(), batch.data(), batch.size());
+  for (size_t i = 0; i < placed.size(); ++i) {
+    const RayHit one = scene.Cast(Eigen::Vector3f::Zero(), directions[i], t_max[i]);
+    EXPECT_EQ(batch[i].hit, one.hit) << i;
+    EXPECT_EQ(batch[i].t, one.t) << i;
+    EXPECT_EQ(batch[i].instance_id, one.instance_id) << i;
+  }
+  EXPECT_FALSE(batch[0].hit);                     // 0.5 m: short of box 0
+  ASSERT_TRUE(batch[50].hit);                     // 1.0 m: past box 0's face at 0.95 m
+  EXPECT_EQ(batch[50].instance_id, 1u);
+  EXPECT_NEAR(batch[50].t, 0.95, 1e-4);
   // Culling walks the same hierarchy: a pyramid looking along +x keeps every box (and
   // drops the world's empty floor at the origin, behind the camera).
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
