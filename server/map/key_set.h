@@ -31,7 +31,7 @@ class KeySet {
   }
   /* The key's number: `next` (and the key is added) when it was not in the set yet. */
   uint32_t Insert(uint64_t key, uint32_t next) {
-    if (2 * (count_ + 1) > slots_.size()) Grow();
+    if (slots_.empty() || 2 * (count_ + 1) > mask_ + 1) Grow();
     size_t i = Hash(key) & mask_;
     while (true) {
       Slot& s = slots_[i];
@@ -47,6 +47,7 @@ class KeySet {
     }
   }
   bool Contains(uint64_t key) const {
+    if (slots_.empty()) return false;
     size_t i = Hash(key) & mask_;
     while (true) {
       const Slot& s = slots_[i];
@@ -67,11 +68,12 @@ class KeySet {
     return static_cast<size_t>(k ^ (k >> 32));
   }
   /* Doubles the probed table, keeping the keys of this generation with their numbers. */
-  void Grow() {
-    const size_t capacity = 2 * (mask_ + 1);
+  [[gnu::noinline]] void Grow() {
+    const size_t probed = slots_.empty() ? 0 : mask_ + 1;   // none before the first Reset
+    const size_t capacity = std::max<size_t>(1024, 2 * probed);
     std::vector<Slot> live;
     live.reserve(count_);
-    for (size_t i = 0; i <= mask_; ++i) {
+    for (size_t i = 0; i < probed; ++i) {
       if (slots_[i].generation == generation_) live.push_back(slots_[i]);
     }
     if (capacity > slots_.size()) slots_.resize(capacity);

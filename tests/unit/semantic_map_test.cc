@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "server/map/key_set.h"
 #include "server/map/octree_io.h"
 #include "server/service/map_messages.h"
 #include "sim_server/simulator.h"
@@ -276,6 +277,25 @@ TEST(SemanticMapTest, ExportThenImportGivesAnIdenticalMapAndRegistry) {
   EXPECT_FALSE(ImportOctree(ot, &coarse, &error));
   EXPECT_NE(error.find("resolution"), std::string::npos);
   EXPECT_FALSE(ImportOctree("not a map", &coarse, &error));
+}
+
+TEST(KeySetTest, GrowsPastItsSizeKeepingNumbersAndEmptiesOnReset) {
+  KeySet fresh;   // no Reset yet: the first insertion sizes it
+  EXPECT_EQ(fresh.Insert(42, 0), 0u);
+  EXPECT_TRUE(fresh.Contains(42));
+  KeySet set;
+  set.Reset(100000);   // a large table first: later small resets must not probe all of it
+  for (uint64_t k = 0; k < 1000; ++k) EXPECT_EQ(set.Insert(k * 7919, static_cast<uint32_t>(k)), k);
+  set.Reset(10);       // 1024 slots probed: 50,000 keys make it double six times
+  EXPECT_FALSE(set.Contains(7919));
+  for (uint64_t k = 0; k < 50000; ++k) EXPECT_EQ(set.Insert(k * 7919, static_cast<uint32_t>(k)), k);
+  for (uint64_t k = 0; k < 50000; ++k) {
+    ASSERT_TRUE(set.Contains(k * 7919)) << k;
+    ASSERT_EQ(set.Insert(k * 7919, 123456u), k) << k;   // already there: its first number
+  }
+  EXPECT_FALSE(set.Contains(50000 * 7919));
+  set.Reset(1);
+  for (uint64_t k = 0; k < 50000; k += 997) EXPECT_FALSE(set.Contains(k * 7919)) << k;
 }
 
 TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
