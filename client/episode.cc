@@ -256,6 +256,9 @@ class Episode {
     row.outcome = v1::MotionOutcome_Name(motion.outcome());
     row.travelled_m = motion.travelled_m();
     row.ori_after = result_.timeline.back().ori;
+    row.gain_ms = d.timings().gain_ms();
+    row.reachability_ms = d.timings().reachability_ms();
+    row.total_ms = d.timings().total_ms();
     result_.decisions.push_back(row);
   }
 
@@ -471,14 +474,15 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
   std::ofstream decisions(base / "decisions.csv");
   decisions << "sim_time_s,goal_kind,target_instance_id,target_class,goal_x,goal_y,goal_yaw,best_gain,candidates,"
                "ontology_used,radius_m,distance_m,centre_x,centre_y,observed_x,observed_y,observed_z,outcome,travelled_m,"
-               "ori_after\n"
+               "ori_after,gain_ms,reachability_ms,total_ms\n"
             << std::setprecision(6);
   for (const DecisionRow& d : result.decisions) {
     decisions << d.sim_time_s << ',' << d.goal_kind << ',' << d.target_instance_id << ',' << CsvField(d.target_class) << ',' << d.goal_x
               << ',' << d.goal_y << ',' << d.goal_yaw << ',' << d.best_gain << ',' << d.candidates << ','
               << (d.ontology_used ? 1 : 0) << ',' << d.radius_m << ',' << d.distance_m << ',' << d.centre_x << ','
               << d.centre_y << ',' << d.observed_x << ',' << d.observed_y << ',' << d.observed_z << ',' << d.outcome << ','
-              << d.travelled_m << ',' << d.ori_after << '\n';
+              << d.travelled_m << ',' << d.ori_after << ',' << d.gain_ms << ',' << d.reachability_ms << ',' << d.total_ms
+              << '\n';
   }
   std::ofstream map(base / "map.ot", std::ios::binary);
   map.write(result.map_ot.data(), static_cast<std::streamsize>(result.map_ot.size()));

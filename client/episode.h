@@ -76,6 +76,7 @@ struct DecisionRow {
   std::string outcome;             // MOTION_OUTCOME_...
   double travelled_m = 0.0;
   double ori_after = 0.0;
+  double gain_ms = 0.0, reachability_ms = 0.0, total_ms = 0.0;   // the planner's own timings of the call
 };
 
 struct EpisodeResult {

@@ -208,9 +208,24 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::istringstream decisions(ReadAll(dir / "decisions.csv"));
   std::getline(decisions, line);
   EXPECT_EQ(line.rfind("sim_time_s,goal_kind,target_instance_id,target_class,", 0), 0u) << line;
+  EXPECT_NE(line.find(",ori_after,gain_ms,reachability_ms,total_ms"), std::string::npos) << line;
   int decision_rows = 0;
   while (std::getline(decisions, line)) {
     EXPECT_TRUE(line.find(",GOAL_KIND_") != std::string::npos && line.find(",MOTION_OUTCOME_") != std::string::npos) << line;
+    // The last three fields: the planner's gain, reachability and total milliseconds; the
+    // parts fit in the whole and every call took some time.
+    std::vector<double> tail;
+    std::string::size_type end = line.size();
+    for (int k = 0; k < 3; ++k) {
+      const std::string::size_type comma = line.rfind(',', end - 1);
+      tail.push_back(std::stod(line.substr(comma + 1, end - comma - 1)));
+      end = comma;
+    }
+    const double total = tail[0], reach = tail[1], gain = tail[2];
+    EXPECT_GT(total, 0.0) << line;
+    EXPECT_GE(gain, 0.0) << line;
+    EXPECT_GE(reach, 0.0) << line;
+    EXPECT_LE(gain + reach, total * 1.001 + 0.01) << line;
     ++decision_rows;
   }
   EXPECT_EQ(decision_rows, std::stoi(JsonValue(summary, "views_reached")) + std::stoi(JsonValue(summary, "views_failed")));
