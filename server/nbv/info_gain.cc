@@ -51,6 +51,8 @@ double AreaFactor(double x, double alpha) {
 GainScorer::GainScorer(const SemanticMap& map, const GainQuery& q, GainMetric metric)
     : map_(map),
       metric_(metric),
+      needs_entropy_(metric == GainMetric::kOcclusionAware || metric == GainMetric::kAverageEntropy ||
+                     metric == GainMetric::kRearSideEntropy),
       occupied_log_odds_(map.occupied_log_odds()),
       origin_(q.X_WC.translation()),
       range_(q.camera.range_max_m) {
@@ -72,15 +74,21 @@ GainScorer::GainScorer(const SemanticMap& map, const GainQuery& q, GainMetric me
 
 Eigen::Vector3f GainScorer::RayEnd(const Eigen::Vector3d& d) const { return (origin_ + range_ * d).cast<float>(); }
 
-bool GainScorer::Visit(const VoxelKey& k, float log_odds) {
-  const bool in_box = k.x >= lo_.x && k.x <= hi_.x && k.y >= lo_.y && k.y <= hi_.y && k.z >= lo_.z && k.z <= hi_.z;
-  // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
-  if (!in_box) return !(log_odds >= occupied_log_odds_);
+void GainScorer::Known(float log_odds, double* p, double* h) {
+  if (log_odds != memo_log_odds_) {   // NaN (unknown) never equals: callers handle it
+    memo_log_odds_ = log_odds;
+    memo_p_ = Probability(log_odds);
+    memo_h_ = needs_entropy_ ? Entropy(memo_p_) : 0.0;
+  }
+  *p = memo_p_;
+  *h = memo_h_;
+}
+
+bool GainScorer::VisitInBox(const VoxelKey& k, float log_odds) {
   const VoxelState state = map_.StateOf(log_odds);
-  const double p = Probability(log_odds);
-  const bool needs_entropy = metric_ == GainMetric::kOcclusionAware || metric_ == GainMetric::kAverageEntropy ||
-                             metric_ == GainMetric::kRearSideEntropy;
-  const double h = needs_entropy ? Entropy(p) : 0.0;
+  static const double kUnknownEntropy = Entropy(0.5);
+  double p = 0.5, h = needs_entropy_ ? kUnknownEntropy : 0.0;
+  if (!std::isnan(log_odds)) Known(log_odds, &p, &h);
   hit_box_ = true;
   switch (metric_) {
     case GainMetric::kUnobservedVoxel:

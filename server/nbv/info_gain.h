@@ -32,6 +32,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -92,13 +93,28 @@ class GainScorer {
 
   /* One voxel of the current ray with its log-odds (NaN = unknown); false = the ray
      ends here (an occupied voxel). */
-  bool Visit(const VoxelKey& key, float log_odds);
+  bool Visit(const VoxelKey& key, float log_odds) {
+    const bool in_box = key.x >= lo_.x && key.x <= hi_.x && key.y >= lo_.y && key.y <= hi_.y && key.z >= lo_.z &&
+                        key.z <= hi_.z;
+    // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
+    if (!in_box) return !(log_odds >= occupied_log_odds_);
+    return VisitInBox(key, log_odds);
+  }
   void EndRay();
   double Result() const;
 
  private:
+  bool VisitInBox(const VoxelKey& key, float log_odds);
+  /* p and H(p) of a log-odds, remembered for the last known value met: a map's known
+     voxels take few distinct values (sums of the hit and miss steps, clamped), so runs of
+     them cost no exp() or log(). */
+  void Known(float log_odds, double* p, double* h);
+
   const SemanticMap& map_;
   GainMetric metric_;
+  bool needs_entropy_;
+  float memo_log_odds_ = std::numeric_limits<float>::quiet_NaN();
+  double memo_p_ = 0.5, memo_h_ = 0.0;
   float occupied_log_odds_;
   std::vector<Eigen::Vector3d> directions_;
   Eigen::Vector3d origin_;
