@@ -51,7 +51,7 @@ struct Job {
 
 int RunBenchmark(int argc, const char* const* argv) {
   std::string worlds_flag = "all", strategies_flag = "s-ave,ave,frontier", out, human_dir, worlds_dir, oracle_cache;
-  int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0;
+  int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0, views_per_object = 0;
   double budget_sim_s = 0.0, depth_noise_m = 0.0;
   bool no_plots = false;
   FlagParser flags("save benchmark",
@@ -76,6 +76,8 @@ int RunBenchmark(int argc, const char* const* argv) {
   flags.AddInt("max-steps", &max_steps, "N", "decisions per episode at most (default 200)");
   flags.AddInt("camera-width", &camera_width, "PX", "camera width of every episode (default: the world's, 640)");
   flags.AddDouble("depth-noise-m", &depth_noise_m, "M", "depth noise of every episode, so repeats differ (default 0)");
+  flags.AddInt("views-per-object", &views_per_object, "N",
+               "views each episode reaches of an object before moving on, [1, 100] (default 1, as the paper)");
   flags.AddBool("no-plots", &no_plots, "skip the figures (no gnuplot needed)");
   flags.SetEpilog(
       "Example: save benchmark --worlds all --strategies s-ave,ave,frontier --out runs/bench --jobs 2\n"
@@ -106,6 +108,9 @@ int RunBenchmark(int argc, const char* const* argv) {
   if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
   if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
   if (!(depth_noise_m >= 0.0 && depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
+  if (views_per_object != 0 && (views_per_object < 1 || views_per_object > 100)) {
+    return flags.UsageError("--views-per-object must be in [1, 100]");
+  }
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) {
@@ -206,6 +211,7 @@ int RunBenchmark(int argc, const char* const* argv) {
       if (budget_sim_s > 0) args.insert(args.end(), {"--budget-sim-s", std::to_string(budget_sim_s)});
       if (camera_width > 0) args.insert(args.end(), {"--camera-width", std::to_string(camera_width)});
       if (depth_noise_m > 0) args.insert(args.end(), {"--depth-noise-m", std::to_string(depth_noise_m)});
+      if (views_per_object > 0) args.insert(args.end(), {"--views-per-object", std::to_string(views_per_object)});
       args.insert(args.end(), {"--compute-threads", std::to_string(compute_threads)});
       std::string error;
       job.pid = SpawnProcess(args, job.run.dir + "/explore.log", "", &error);

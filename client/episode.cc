@@ -60,6 +60,7 @@ class Episode {
       *request.mutable_robot_pose() = pose_;
       request.set_strategy(options_.strategy);
       request.mutable_budget()->set_max_sim_time_s(options_.budget_sim_s);
+      if (options_.views_per_object > 0) request.mutable_parameters()->set_views_per_object(options_.views_per_object);
       v1::NextBestViewResponse decision;
       if (!Check(planner_.NextBestView(Context().get(), request, &decision), "NextBestView")) return false;
       if (decision.done()) {

@@ -40,6 +40,7 @@ struct EpisodeOptions {
   double depth_noise_m = 0.0;     // > 0: the camera's depth-noise standard deviation; 0 = the world's
   uint32_t camera_width_px = 0;   // > 0: the camera renders this wide (height by the aspect, FOV kept); 0 = the world's
   int max_steps = 200;         // decisions at most (a guard against a planner that never ends)
+  uint32_t views_per_object = 0;   // reached views before the planner processes an object; 0 = its default, 1
   // The oracle's answer for this world at this resolution; empty = none (ori_achievable
   // is then unknown). When its truth counts differ from the simulator's ground truth the
   // oracle is ignored and EpisodeResult::oracle_note says why.

@@ -61,6 +61,9 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddDouble("depth-noise-m", &options.depth_noise_m, "M",
                   "depth noise standard deviation, so that seeds give different runs (default 0: the world's, none)");
   flags.AddDouble("capture-rate-hz", &options.capture_rate_hz, "HZ", "captures per sim second while driving (default 1)");
+  int64_t views_per_object = 0;
+  flags.AddInt("views-per-object", &views_per_object, "N",
+               "views the robot reaches of an object before the planner moves on, [1, 100] (default 1, as the paper)");
   int64_t compute_threads = 0;
   flags.AddInt("compute-threads", &compute_threads, "N",
                "threads each server it starts computes one call on, [0, 64] (default 0: the cores, at most 2; "
@@ -86,6 +89,10 @@ int RunExplore(int argc, const char* const* argv) {
   if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
   if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
   options.camera_width_px = static_cast<uint32_t>(camera_width);
+  if (views_per_object != 0 && (views_per_object < 1 || views_per_object > 100)) {
+    return flags.UsageError("--views-per-object must be in [1, 100]");
+  }
+  options.views_per_object = static_cast<uint32_t>(views_per_object);
   if (compute_threads < 0 || compute_threads > 64) return flags.UsageError("--compute-threads must be in [0, 64]");
   if (compute_threads > 0 && !planner_address.empty()) {
     return flags.UsageError("--compute-threads sets the servers explore starts; give it to running servers themselves");

@@ -66,6 +66,10 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("--compute-threads sets the servers explore starts"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--compute-threads", "65"}, &out), 2);
   EXPECT_NE(out.find("--compute-threads must be in [0, 64]"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--views-per-object", "101"}, &out), 2);
+  EXPECT_NE(out.find("--views-per-object must be in [1, 100]"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", "/tmp/x", "--views-per-object", "-1"}, &out), 2);
+  EXPECT_NE(out.find("--views-per-object must be in [1, 100]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);
   EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"oracle"}, &out), 2);
