@@ -107,6 +107,7 @@ struct BulletWorld::Impl {
   std::vector<btCollisionObject*> solids;                      // the convex compounds, walls first
   std::unique_ptr<btCollisionObject> robot;
   double robot_centre_z = 0.0;
+  bool robot_round = true;   // a round base: its contacts do not depend on its yaw
 
   ~Impl() {
     for (auto& o : objects) world.removeCollisionObject(o.get());
@@ -208,6 +209,7 @@ BulletWorld::BulletWorld(const WorldSpec& spec, const RobotModel& robot) : impl_
   const double height = robot.height_m - kFloorClearance;
   m.robot_centre_z = kFloorClearance + 0.5 * height;
   std::unique_ptr<btCollisionShape> body;
+  m.robot_round = robot.footprint.shape == Footprint::Shape::kCircle;
   if (robot.footprint.shape == Footprint::Shape::kCircle) {
     const auto r = btScalar(robot.footprint.radius_m);
     body = std::make_unique<btCylinderShapeZ>(btVector3(r, r, btScalar(0.5 * height)));
@@ -246,7 +248,10 @@ RayHit BulletWorld::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& d
 
 int64_t BulletWorld::FootprintContact(const Pose2D& pose) const {
   Impl& m = *impl_;
-  m.robot->setWorldTransform(YawTransform({pose.x, pose.y, m.robot_centre_z}, pose.yaw));
+  // A cylinder's contacts cannot depend on its yaw, but Bullet's test against a mesh does,
+  // by a millimetre or two right at a surface: a robot stopped short of a chair would then
+  // "hit" it by turning in place. A round base is tested at one yaw.
+  m.robot->setWorldTransform(YawTransform({pose.x, pose.y, m.robot_centre_z}, m.robot_round ? 0.0 : pose.yaw));
   m.world.updateSingleAabb(m.robot.get());
   PenetrationCallback callback;
   callback.self = m.robot.get();

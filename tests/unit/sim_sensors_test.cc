@@ -234,6 +234,20 @@ TEST_F(CubeRoomTest, FootprintContactsAreFoundAndTheFloorIgnored) {
   EXPECT_EQ(bullet.FootprintContact(Pose2D{-1.9, 0, 0}), 0);    // into the west wall (face at -2.0)
 }
 
+/* prof_office S-AvE at 320 px stopped here, short of office chair 3 (a mesh), facing it.
+   Bullet's test of the base's cylinder against the chair's triangles said "touching" at
+   some yaws and not at others, so every later path "collided" as it began to turn and the
+   robot never left. A round base now touches the same at every yaw. */
+TEST(FootprintContactTest, ARoundBaseTouchesTheSameWhateverItsYaw) {
+  const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml");
+  const BulletWorld bullet(world, world.robot);
+  const Pose2D stuck{2.66674, -1.39582, 4.52265};
+  for (int i = 0; i < 629; ++i) EXPECT_EQ(bullet.FootprintContact({stuck.x, stuck.y, i * 0.01}), -1) << i * 0.01;
+  // 3 cm further along its heading it is into the chair (id 8).
+  const Pose2D ahead{stuck.x + 0.03 * std::cos(stuck.yaw), stuck.y + 0.03 * std::sin(stuck.yaw), stuck.yaw};
+  EXPECT_EQ(bullet.FootprintContact(ahead), 8);
+}
+
 TEST(GroundTruthTest, KeysAreOctomapsAndCoverTheSurface) {
   testing::TempWorldDir dir("truth");
   dir.Write("models/small.yaml", "model: small\nclass: c\nbox: {min: [0, 0, 0], max: [0.1, 0.1, 0.1]}\n"
