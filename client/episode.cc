@@ -87,7 +87,10 @@ class Episode {
       v1::ReportOutcomeRequest report;
       report.set_session_id(options_.session_id);
       report.set_decision_id(decision.decision_id());
-      report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED ? v1::OUTCOME_REACHED : v1::OUTCOME_FAILED);
+      // A collision says so: the planner then keeps its paths off the spot ahead.
+      report.set_outcome(motion.outcome() == v1::MOTION_OUTCOME_REACHED     ? v1::OUTCOME_REACHED
+                         : motion.outcome() == v1::MOTION_OUTCOME_COLLISION ? v1::OUTCOME_COLLISION
+                                                                            : v1::OUTCOME_FAILED);
       report.set_travelled_m(motion.travelled_m());
       report.set_sim_time_s(motion.sim_time_s());
       *report.mutable_final_pose() = motion.final_pose();
@@ -255,6 +258,10 @@ class Episode {
       row.observed_z = c.observed_size().z();
     }
     row.outcome = v1::MotionOutcome_Name(motion.outcome());
+    row.outcome_detail = motion.detail();
+    row.final_x = motion.final_pose().x();
+    row.final_y = motion.final_pose().y();
+    row.final_yaw = motion.final_pose().yaw();
     row.travelled_m = motion.travelled_m();
     row.ori_after = result_.timeline.back().ori;
     row.gain_ms = d.timings().gain_ms();
@@ -475,7 +482,7 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
   std::ofstream decisions(base / "decisions.csv");
   decisions << "sim_time_s,goal_kind,target_instance_id,target_class,goal_x,goal_y,goal_yaw,best_gain,candidates,"
                "ontology_used,radius_m,distance_m,centre_x,centre_y,observed_x,observed_y,observed_z,outcome,travelled_m,"
-               "ori_after,gain_ms,reachability_ms,total_ms\n"
+               "ori_after,gain_ms,reachability_ms,total_ms,final_x,final_y,final_yaw,outcome_detail\n"
             << std::setprecision(6);
   for (const DecisionRow& d : result.decisions) {
     decisions << d.sim_time_s << ',' << d.goal_kind << ',' << d.target_instance_id << ',' << CsvField(d.target_class) << ',' << d.goal_x
@@ -483,7 +490,7 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
               << (d.ontology_used ? 1 : 0) << ',' << d.radius_m << ',' << d.distance_m << ',' << d.centre_x << ','
               << d.centre_y << ',' << d.observed_x << ',' << d.observed_y << ',' << d.observed_z << ',' << d.outcome << ','
               << d.travelled_m << ',' << d.ori_after << ',' << d.gain_ms << ',' << d.reachability_ms << ',' << d.total_ms
-              << '\n';
+              << ',' << d.final_x << ',' << d.final_y << ',' << d.final_yaw << ',' << CsvField(d.outcome_detail) << '\n';
   }
   std::ofstream map(base / "map.ot", std::ios::binary);
   map.write(result.map_ot.data(), static_cast<std::streamsize>(result.map_ot.size()));

@@ -75,6 +75,8 @@ struct DecisionRow {
   double radius_m = 0, distance_m = 0, centre_x = 0, centre_y = 0;
   double observed_x = 0, observed_y = 0, observed_z = 0;   // the observed box's size
   std::string outcome;             // MOTION_OUTCOME_...
+  std::string outcome_detail;      // the simulator's words, e.g. what the robot stopped short of
+  double final_x = 0, final_y = 0, final_yaw = 0;   // where the motion ended
   double travelled_m = 0.0;
   double ori_after = 0.0;
   double gain_ms = 0.0, reachability_ms = 0.0, total_ms = 0.0;   // the planner's own timings of the call

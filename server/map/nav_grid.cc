@@ -91,6 +91,24 @@ CellState NavGrid::State(uint16_t kx, uint16_t ky) const {
   return c ? c->state : CellState::kUnknown;
 }
 
+std::vector<uint32_t> NavGrid::AddBump(uint16_t kx, uint16_t ky) {
+  std::vector<uint32_t> changed;
+  Cell* cell = At(kx, ky);
+  if (cell->bumped) return changed;
+  cell->bumped = true;
+  for (const auto& [dx, dy] : disk_) {
+    const uint16_t nx = static_cast<uint16_t>(kx + dx), ny = static_cast<uint16_t>(ky + dy);
+    Cell* n = At(nx, ny);
+    if (n->inflation++ == 0) changed.push_back(PackCell(nx, ny));
+  }
+  return changed;
+}
+
+bool NavGrid::Bumped(uint16_t kx, uint16_t ky) const {
+  const Cell* c = Find(kx, ky);
+  return c != nullptr && c->bumped;
+}
+
 bool NavGrid::Blocked(uint16_t kx, uint16_t ky) const {
   const Cell* c = Find(kx, ky);
   return c != nullptr && c->inflation > 0;

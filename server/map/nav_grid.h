@@ -6,7 +6,8 @@
 // floor under it was seen (the floor voxel is occupied) or the band's lowest voxel is
 // free; unknown otherwise. A cell is blocked when an occupied cell lies within the
 // inflation radius of its centre (the robot's circumscribed radius): the robot's centre
-// may stand only on cells that are not blocked.
+// may stand only on cells that are not blocked. Obstacles the robot found by touch
+// (AddBump) block their surroundings the same way, whatever the voxels say.
 //
 // Updates are incremental: the map marks the columns whose voxels changed state and
 // Refresh() recomputes only those, adjusting the inflation counts around each cell whose
@@ -46,8 +47,13 @@ class NavGrid {
   std::vector<uint32_t> Refresh(const StateFn& state);
 
   CellState State(uint16_t kx, uint16_t ky) const;
-  /* Within the inflation radius of an occupied cell (or occupied itself). */
+  /* Within the inflation radius of an occupied or bumped cell (or one itself). */
   bool Blocked(uint16_t kx, uint16_t ky) const;
+  /* An obstacle found by touch in cell (kx, ky), which the map's voxels may not show: the
+     cells around it are blocked as around an occupied cell, for good (Refresh leaves it).
+     Returns the cells whose blocked flag changed; none when it was bumped already. */
+  std::vector<uint32_t> AddBump(uint16_t kx, uint16_t ky);
+  bool Bumped(uint16_t kx, uint16_t ky) const;
   /* The key range that holds every known cell: [x_min, x_max] x [y_min, y_max]; empty
      (x_min > x_max) before anything was seen. */
   void Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const;
@@ -74,7 +80,8 @@ class NavGrid {
   struct Cell {
     CellState state = CellState::kUnknown;
     bool dirty = false;       // queued for the next Refresh
-    uint16_t inflation = 0;   // occupied cells within the radius, itself included
+    bool bumped = false;      // AddBump: an obstacle found by touch
+    uint16_t inflation = 0;   // occupied and bumped cells within the radius, itself included
   };
   Cell* At(uint16_t kx, uint16_t ky);
   const Cell* Find(uint16_t kx, uint16_t ky) const;

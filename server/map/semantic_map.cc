@@ -159,6 +159,15 @@ uint32_t SemanticMap::Label(const VoxelKey& key) const {
   return it == owner_.end() ? 0 : it->second;
 }
 
+bool SemanticMap::MarkBump(double x, double y, double yaw) {
+  const double ahead = nav_.config().inflation_radius_m + resolution();
+  uint16_t kx, ky;
+  if (!math_.ToKey(x + ahead * std::cos(yaw), &kx) || !math_.ToKey(y + ahead * std::sin(yaw), &ky)) return false;
+  if (nav_.Bumped(kx, ky)) return false;
+  nav_.AddBump(kx, ky);
+  return true;
+}
+
 bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point) {
   ScratchLease lease;
   Scratch& s = *lease;
@@ -378,6 +387,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
   }
 
   // 7. The navigation grid over the columns that changed, and the frontiers around them.
+  //    (Bumps change no cell's state, so the frontiers need nothing for them.)
   last_changed_cells_ = nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });
   frontiers_.Update(nav_, last_changed_cells_);
   ++scans_;

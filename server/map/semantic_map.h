@@ -103,6 +103,12 @@ class SemanticMap {
   uint32_t Label(const VoxelKey& key) const;
   const std::unordered_map<uint64_t, LabelVotes>& labels() const { return votes_; }
   const NavGrid& nav_grid() const { return nav_; }
+  /* The robot at (x, y) facing yaw stopped short of hitting something (a collision it
+     reported): the navigation grid blocks around the cell one voxel past the robot's
+     radius straight ahead (NavGrid::AddBump), for the rest of the session; the voxels, and
+     so the exported map and the scores, stay as they are. False when that cell was bumped
+     already or lies off the map. */
+  bool MarkBump(double x, double y, double yaw);
   /* The frontier cells of the navigation grid, updated with every cloud. */
   const FrontierTracker& frontiers() const { return frontiers_; }
   /* The navigation cells the latest cloud changed (state or blocked flag). */

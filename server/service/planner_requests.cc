@@ -139,6 +139,9 @@ grpc::Status CheckReportOutcome(const v1::ReportOutcomeRequest& request) {
   if (request.decision_id() == 0) return InvalidField("decision_id", "is required");
   SAVE_RETURN_IF_ERROR(rpc::CheckEnum("outcome", request.outcome(), v1::Outcome_IsValid, true));
   SAVE_RETURN_IF_ERROR(rpc::CheckPose2D("final_pose", request.has_final_pose(), request.final_pose(), false));
+  if (request.outcome() == v1::OUTCOME_COLLISION && !request.has_final_pose()) {
+    return InvalidField("final_pose", "is required with OUTCOME_COLLISION: the obstacle lies ahead of it");
+  }
   SAVE_RETURN_IF_ERROR(CheckInRange("travelled_m", request.travelled_m(), 0.0, 1e7));
   return CheckInRange("sim_time_s", request.sim_time_s(), 0.0, 1e9);
 }

@@ -162,6 +162,10 @@ grpc::Status PlannerService::ReportOutcome(grpc::ServerContext*, const v1::Repor
                       "no open decision " + std::to_string(request->decision_id()) + " in session '" +
                           request->session_id() + "' (unknown, or already reported)");
   }
+  if (request->outcome() == v1::OUTCOME_COLLISION) {
+    const v1::Pose2D& p = request->final_pose();
+    session->map().MarkBump(p.x(), p.y(), p.yaw());
+  }
   SessionCounters& c = session->counters();
   if (request->outcome() == v1::OUTCOME_REACHED) ++c.views_reached;
   else ++c.views_failed;

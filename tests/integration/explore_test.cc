@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 
@@ -16,10 +17,13 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "client/csv.h"
 #include "common/packed_keys.h"
 #include "run_cli.h"
 #include "two_servers.h"
@@ -212,24 +216,28 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::istringstream decisions(ReadAll(dir / "decisions.csv"));
   std::getline(decisions, line);
   EXPECT_EQ(line.rfind("sim_time_s,goal_kind,target_instance_id,target_class,", 0), 0u) << line;
-  EXPECT_NE(line.find(",ori_after,gain_ms,reachability_ms,total_ms"), std::string::npos) << line;
+  const std::vector<std::string> header = client::CsvSplit(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? size_t{0} : static_cast<size_t>(it - header.begin());
+  };
+  const size_t gain_col = column("gain_ms"), reach_col = column("reachability_ms"), total_col = column("total_ms"),
+               outcome_col = column("outcome"), detail_col = column("outcome_detail");
+  ASSERT_TRUE(gain_col && reach_col && total_col && outcome_col && detail_col) << line;
+  EXPECT_EQ(detail_col, header.size() - 1);
   int decision_rows = 0;
   while (std::getline(decisions, line)) {
     EXPECT_TRUE(line.find(",GOAL_KIND_") != std::string::npos && line.find(",MOTION_OUTCOME_") != std::string::npos) << line;
-    // The last three fields: the planner's gain, reachability and total milliseconds; the
-    // parts fit in the whole and every call took some time.
-    std::vector<double> tail;
-    std::string::size_type end = line.size();
-    for (int k = 0; k < 3; ++k) {
-      const std::string::size_type comma = line.rfind(',', end - 1);
-      tail.push_back(std::stod(line.substr(comma + 1, end - comma - 1)));
-      end = comma;
-    }
-    const double total = tail[0], reach = tail[1], gain = tail[2];
+    const std::vector<std::string> f = client::CsvSplit(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    // The planner's own milliseconds: the parts fit in the whole and every call took some time.
+    const double gain = std::stod(f[gain_col]), reach = std::stod(f[reach_col]), total = std::stod(f[total_col]);
     EXPECT_GT(total, 0.0) << line;
     EXPECT_GE(gain, 0.0) << line;
     EXPECT_GE(reach, 0.0) << line;
     EXPECT_LE(gain + reach, total * 1.001 + 0.01) << line;
+    // A goal reached needs no words; anything else says what happened.
+    EXPECT_EQ(f[outcome_col] == "MOTION_OUTCOME_REACHED", f[detail_col].empty()) << line;
     ++decision_rows;
   }
   EXPECT_EQ(decision_rows, std::stoi(JsonValue(summary, "views_reached")) + std::stoi(JsonValue(summary, "views_failed")));

@@ -1,6 +1,8 @@
 // NextBestView on maps built from real save-sim captures: the goals it returns are
 // reachable and the simulator drives their paths to REACHED; ReportOutcome feeds back;
 // bad requests get their codes and change nothing.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "two_servers.h"
@@ -123,6 +125,57 @@ TEST_F(NbvTest, SaveGoalsAreReachedByTheSimulator) {
   int processed = 0;
   for (const auto& o : objects.objects()) processed += o.state() == v1::OBJECT_STATE_PROCESSED;
   EXPECT_GE(processed, 1);
+}
+
+/* A collision reported with the pose it stopped at: the planner's next path keeps off the
+   spot ahead of it, which the map itself does not hold. */
+TEST_F(NbvTest, ACollisionKeepsTheNextPathOffTheSpotAhead) {
+  Setup("unit_room");
+  v1::NextBestViewResponse first;
+  ASSERT_TRUE(NbvOk("s-ave", &first));
+  ASSERT_FALSE(first.done());
+  ASSERT_GE(first.path_size(), 2);
+  const v1::Pose2D& p0 = first.path(0);
+  const v1::Pose2D& p1 = first.path(1);
+  const double yaw = std::atan2(p1.y() - p0.y(), p1.x() - p0.x());
+  v1::ReportOutcomeRequest report;
+  report.set_session_id("robot");
+  report.set_decision_id(first.decision_id());
+  report.set_outcome(v1::OUTCOME_COLLISION);
+  v1::ReportOutcomeResponse ack;
+  // Without the pose the report is refused, naming the field, and changes nothing.
+  grpc::Status s = planner_stub_->ReportOutcome(Context().get(), report, &ack);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("final_pose"), std::string::npos) << s.error_message();
+  report.mutable_final_pose()->set_x(p0.x());
+  report.mutable_final_pose()->set_y(p0.y());
+  report.mutable_final_pose()->set_yaw(yaw);
+  s = planner_stub_->ReportOutcome(Context().get(), report, &ack);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  // The bumped cell lies 0.25 + 0.05 m ahead; cells within 0.25 m of it are blocked, so no
+  // point of the next path beyond the robot's own 0.25 m comes within 0.2 m of it (a
+  // cell's half diagonal of slack).
+  const double bx = p0.x() + 0.30 * std::cos(yaw), by = p0.y() + 0.30 * std::sin(yaw);
+  v1::NextBestViewResponse next;
+  ASSERT_TRUE(NbvOk("s-ave", &next));
+  ASSERT_FALSE(next.done()) << v1::DoneReason_Name(next.done_reason()) << ": " << next.done_detail();
+  ASSERT_GE(next.path_size(), 2);
+  double closest = 1e9;
+  for (int i = 1; i < next.path_size(); ++i) {
+    const v1::Pose2D& a = next.path(i - 1);
+    const v1::Pose2D& b = next.path(i);
+    for (int k = 0; k <= 200; ++k) {
+      const double x = a.x() + (b.x() - a.x()) * k / 200.0, y = a.y() + (b.y() - a.y()) * k / 200.0;
+      if (std::hypot(x - p0.x(), y - p0.y()) <= 0.25) continue;
+      closest = std::min(closest, std::hypot(x - bx, y - by));
+    }
+  }
+  EXPECT_GE(closest, 0.2);
+  v1::GetSessionStatsRequest stats_request;
+  stats_request.set_session_id("robot");
+  v1::SessionStats stats;
+  ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &stats).ok());
+  EXPECT_EQ(stats.views_failed(), 1u);
 }
 
 TEST_F(NbvTest, AveAndBadRequests) {

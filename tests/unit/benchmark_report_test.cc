@@ -1,6 +1,7 @@
 // What `save benchmark` writes from finished episodes: summaries read back, results.csv,
 // summary.md and the gnuplot scripts, on hand-made episode directories.
 #include "client/benchmark.h"
+#include "client/csv.h"
 
 #include <unistd.h>
 
@@ -106,6 +107,16 @@ TEST_F(BenchmarkReportTest, PlotScriptsDrawEveryEpisodeFromItsTimelineColouredBy
   EXPECT_NE(w1.find("title 'FE'"), std::string::npos) << w1;
   EXPECT_EQ(scripts[1].output, "overview.png");
   EXPECT_EQ(bars, "# world S-AvE FE\nw1 0.6000 0.4000\nw2 NaN NaN\n");
+}
+
+TEST(CsvTest, SplitUndoesWhatFieldQuoted) {
+  const std::vector<std::string> fields = {"plain", "", "a, b", "say \"hi\"", "stopped before hitting 'desk' (id 3)"};
+  std::string line;
+  for (size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + CsvField(fields[i]);
+  EXPECT_EQ(line, "plain,,\"a, b\",\"say \"\"hi\"\"\",stopped before hitting 'desk' (id 3)");
+  EXPECT_EQ(CsvSplit(line), fields);
+  EXPECT_EQ(CsvSplit(""), std::vector<std::string>{""});
+  EXPECT_EQ(CsvSplit("1,2,"), (std::vector<std::string>{"1", "2", ""}));
 }
 
 TEST(EpisodeComputeThreadsTest, EachEpisodeGetsItsShareOfTheCoresFromOneToTwo) {

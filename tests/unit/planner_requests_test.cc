@@ -72,6 +72,15 @@ TEST(PlannerRequestsTest, ReportOutcomeChecks) {
   EXPECT_TRUE(CheckReportOutcome(r).ok());
   r.set_travelled_m(-1.0);
   EXPECT_NE(CheckReportOutcome(r).error_message().find("travelled_m"), std::string::npos);
+  r.set_travelled_m(0.0);
+  // A collision needs the pose it happened at: the obstacle lies ahead of it.
+  r.set_outcome(v1::OUTCOME_COLLISION);
+  EXPECT_EQ(CheckReportOutcome(r).error_message(),
+            "field 'final_pose': is required with OUTCOME_COLLISION: the obstacle lies ahead of it");
+  r.mutable_final_pose()->set_x(1.0);
+  EXPECT_TRUE(CheckReportOutcome(r).ok());
+  r.set_outcome(static_cast<v1::Outcome>(4));
+  EXPECT_NE(CheckReportOutcome(r).error_message().find("outcome"), std::string::npos);
 }
 
 }  // namespace

@@ -324,6 +324,36 @@ TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   EXPECT_EQ(grid.State(32768 - 40, y0), CellState::kUnknown);
 }
 
+TEST(NavGridTest, ABumpBlocksAroundTheCellAheadForGoodAndLeavesTheVoxelsAlone) {
+  NavGridConfig nav;
+  nav.inflation_radius_m = 0.2;
+  SemanticMap map(0.05, SensorModel{}, nav);
+  const NavGrid& grid = map.nav_grid();
+  // The robot at (1.0, 0.0) facing +y: the cell 0.2 + 0.05 m ahead holds y = 0.25, key
+  // 32768 + 5; x = 1.0 is key 32768 + 20.
+  const uint16_t kx = 32768 + 20, ky = 32768 + 5;
+  EXPECT_FALSE(grid.Blocked(kx, ky));
+  ASSERT_TRUE(map.MarkBump(1.0, 0.0, M_PI / 2));
+  EXPECT_TRUE(grid.Bumped(kx, ky));
+  EXPECT_FALSE(map.MarkBump(1.0, 0.0, M_PI / 2));   // bumped already
+  EXPECT_TRUE(grid.Blocked(kx, ky));
+  EXPECT_TRUE(grid.Blocked(kx, ky + 4));    // 0.20 m beyond it: within the radius
+  EXPECT_FALSE(grid.Blocked(kx, ky + 5));   // 0.25 m: outside
+  EXPECT_TRUE(grid.Blocked(kx, ky - 4));    // 0.20 m back towards the robot, at y = 0.05
+  EXPECT_FALSE(grid.Blocked(kx, ky - 5));   // the robot's own cell stays open
+  EXPECT_EQ(grid.State(kx, ky), CellState::kUnknown);   // the map's view of the cell is unchanged
+  uint64_t occupied = 0, free = 0;
+  map.CountStates(&occupied, &free);
+  EXPECT_EQ(occupied + free, 0u);
+  // The cell turning occupied and free again leaves the bump's block in place.
+  std::vector<Eigen::Vector3f> points = {{1.025f, 0.275f, 0.3f}};
+  Integrate(map, Cloud({1.025, -0.475, 0.3}, points, {0}));
+  EXPECT_EQ(grid.State(kx, ky), CellState::kOccupied);
+  for (int i = 0; i < 10; ++i) Integrate(map, Cloud({1.025, -0.475, 0.3}, {{1.025f, 1.275f, 0.3f}}, {0}));
+  EXPECT_NE(grid.State(kx, ky), CellState::kOccupied);
+  EXPECT_TRUE(grid.Blocked(kx, ky + 4));
+}
+
 }  // namespace
 }  // namespace save::planner
 
