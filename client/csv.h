@@ -15,7 +15,9 @@ inline std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
-/* The fields of one CSV line (without its line break), quotes undone as CsvField made them. */
+/* The fields of one CSV line (without its line break), quotes undone as CsvField made them.
+   A field holding a line break spans lines and cannot be read this way; an unterminated
+   quote runs to the end of the line. */
 inline std::vector<std::string> CsvSplit(const std::string& line) {
   std::vector<std::string> fields(1);
   bool quoted = false;

@@ -1,7 +1,7 @@
 // KeySet: a set of packed voxel keys for per-cloud bookkeeping, numbering each distinct
 // key in the order it was first inserted — open addressing with linear probing in a flat
 // array that is cleared in O(1) by bumping a generation, so a cloud of 300,000 points
-// deduplicates without a single allocation.
+// deduplicates without an allocation once the table has grown to the clouds it sees.
 #pragma once
 
 #include <cstdint>
@@ -71,8 +71,8 @@ class KeySet {
   [[gnu::noinline]] void Grow() {
     const size_t probed = slots_.empty() ? 0 : mask_ + 1;   // none before the first Reset
     const size_t capacity = std::max<size_t>(1024, 2 * probed);
-    std::vector<Slot> live;
-    live.reserve(count_);
+    std::vector<Slot>& live = grow_scratch_;
+    live.clear();
     for (size_t i = 0; i < probed; ++i) {
       if (slots_[i].generation == generation_) live.push_back(slots_[i]);
     }
@@ -92,6 +92,7 @@ class KeySet {
   }
 
   std::vector<Slot> slots_;
+  std::vector<Slot> grow_scratch_;   // Grow's copy of the live keys, kept for the next growth
   size_t mask_ = 0;
   uint32_t generation_ = 0;
   size_t count_ = 0;

@@ -43,6 +43,17 @@ void NavGrid::MarkDirty(uint16_t kx, uint16_t ky) {
   dirty_.push_back(PackCell(kx, ky));
 }
 
+template <typename Changed>
+void NavGrid::Inflate(uint16_t kx, uint16_t ky, int delta, Changed&& changed) {
+  for (const auto& [dx, dy] : disk_) {
+    const uint16_t nx = static_cast<uint16_t>(kx + dx), ny = static_cast<uint16_t>(ky + dy);
+    Cell* n = At(nx, ny);
+    const bool was_blocked = n->inflation > 0;
+    n->inflation = static_cast<uint16_t>(n->inflation + delta);
+    if (was_blocked != (n->inflation > 0)) changed(PackCell(nx, ny));
+  }
+}
+
 std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
   std::unordered_set<uint32_t> changed;
   for (const uint32_t packed : dirty_) {
@@ -72,14 +83,7 @@ std::vector<uint32_t> NavGrid::Refresh(const StateFn& state) {
     cell->state = next;
     changed.insert(packed);
     if ((before == CellState::kOccupied) != (next == CellState::kOccupied)) {
-      const int delta = next == CellState::kOccupied ? 1 : -1;
-      for (const auto& [dx, dy] : disk_) {
-        const uint16_t nx = static_cast<uint16_t>(kx + dx), ny = static_cast<uint16_t>(ky + dy);
-        Cell* n = At(nx, ny);
-        const bool was_blocked = n->inflation > 0;
-        n->inflation = static_cast<uint16_t>(n->inflation + delta);
-        if (was_blocked != (n->inflation > 0)) changed.insert(PackCell(nx, ny));
-      }
+      Inflate(kx, ky, next == CellState::kOccupied ? 1 : -1, [&](uint32_t c) { changed.insert(c); });
     }
   }
   dirty_.clear();
@@ -96,11 +100,7 @@ std::vector<uint32_t> NavGrid::AddBump(uint16_t kx, uint16_t ky) {
   Cell* cell = At(kx, ky);
   if (cell->bumped) return changed;
   cell->bumped = true;
-  for (const auto& [dx, dy] : disk_) {
-    const uint16_t nx = static_cast<uint16_t>(kx + dx), ny = static_cast<uint16_t>(ky + dy);
-    Cell* n = At(nx, ny);
-    if (n->inflation++ == 0) changed.push_back(PackCell(nx, ny));
-  }
+  Inflate(kx, ky, 1, [&](uint32_t c) { changed.push_back(c); });
   return changed;
 }
 

@@ -84,6 +84,10 @@ class NavGrid {
     uint16_t inflation = 0;   // occupied and bumped cells within the radius, itself included
   };
   Cell* At(uint16_t kx, uint16_t ky);
+  /* Adds delta to the inflation count of every cell within the radius of (kx, ky); calls
+     changed(packed cell) for each whose blocked flag flipped. */
+  template <typename Changed>
+  void Inflate(uint16_t kx, uint16_t ky, int delta, Changed&& changed);
   const Cell* Find(uint16_t kx, uint16_t ky) const;
 
   // Cells live in tiles of 64 x 64 allocated where something is known, so clouds far apart

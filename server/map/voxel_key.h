@@ -37,8 +37,10 @@ class KeyMath {
 
   /* false when the coordinate lies outside the key range. */
   bool ToKey(double c, uint16_t* key) const {
-    const int k = static_cast<int>(std::floor(inverse_ * c));
-    if (k < -kTreeMax || k >= kTreeMax) return false;
+    // Range-checked before the cast: a huge coordinate must not overflow the int (NaN fails).
+    const double v = std::floor(inverse_ * c);
+    if (!(v >= -kTreeMax && v < kTreeMax)) return false;
+    const int k = static_cast<int>(v);
     *key = static_cast<uint16_t>(k + kTreeMax);
     return true;
   }

@@ -137,6 +137,8 @@ TEST_F(NbvTest, ACollisionKeepsTheNextPathOffTheSpotAhead) {
   ASSERT_GE(first.path_size(), 2);
   const v1::Pose2D& p0 = first.path(0);
   const v1::Pose2D& p1 = first.path(1);
+  // The bumped spot lies on the first path: its first leg is longer than the 0.30 m to it.
+  ASSERT_GE(std::hypot(p1.x() - p0.x(), p1.y() - p0.y()), 0.30);
   const double yaw = std::atan2(p1.y() - p0.y(), p1.x() - p0.x());
   v1::ReportOutcomeRequest report;
   report.set_session_id("robot");
@@ -154,7 +156,7 @@ TEST_F(NbvTest, ACollisionKeepsTheNextPathOffTheSpotAhead) {
   ASSERT_TRUE(s.ok()) << s.error_message();
   // The bumped cell lies 0.25 + 0.05 m ahead; cells within 0.25 m of it are blocked, so no
   // point of the next path beyond the robot's own 0.25 m comes within 0.2 m of it (a
-  // cell's half diagonal of slack).
+  // cell's half diagonal of slack). Without the bump the next path passes 0.13 m from it.
   const double bx = p0.x() + 0.30 * std::cos(yaw), by = p0.y() + 0.30 * std::sin(yaw);
   v1::NextBestViewResponse next;
   ASSERT_TRUE(NbvOk("s-ave", &next));

@@ -280,13 +280,14 @@ TEST(SemanticMapTest, ExportThenImportGivesAnIdenticalMapAndRegistry) {
 }
 
 TEST(KeySetTest, GrowsPastItsSizeKeepingNumbersAndEmptiesOnReset) {
-  KeySet fresh;   // no Reset yet: the first insertion sizes it
-  EXPECT_EQ(fresh.Insert(42, 0), 0u);
-  EXPECT_TRUE(fresh.Contains(42));
+  KeySet fresh;   // no Reset yet: the first insertion sizes it, and it grows from there
+  EXPECT_FALSE(fresh.Contains(42));
+  for (uint64_t k = 0; k < 5000; ++k) EXPECT_EQ(fresh.Insert(k * 31, static_cast<uint32_t>(k)), k);
+  for (uint64_t k = 0; k < 5000; ++k) ASSERT_TRUE(fresh.Contains(k * 31)) << k;
   KeySet set;
   set.Reset(100000);   // a large table first: later small resets must not probe all of it
   for (uint64_t k = 0; k < 1000; ++k) EXPECT_EQ(set.Insert(k * 7919, static_cast<uint32_t>(k)), k);
-  set.Reset(10);       // 1024 slots probed: 50,000 keys make it double six times
+  set.Reset(10);       // 1024 slots probed: 50,000 keys make it double seven times, to 131,072
   EXPECT_FALSE(set.Contains(7919));
   for (uint64_t k = 0; k < 50000; ++k) EXPECT_EQ(set.Insert(k * 7919, static_cast<uint32_t>(k)), k);
   for (uint64_t k = 0; k < 50000; ++k) {
