@@ -1,10 +1,11 @@
 #include "server/map/octree_io.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <sstream>
 
-#include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
 namespace save::planner {
@@ -35,51 +36,221 @@ std::string ExportOctree(const SemanticMap& map, OctreeFormat format) {
   return out.str();
 }
 
-bool ImportOctree(const std::string& bytes, SemanticMap* map, std::string* error) {
-  std::istringstream in(bytes);
-  std::unique_ptr<octomap::OcTree> tree;
-  if (bytes.rfind("# Octomap OcTree binary file", 0) == 0) {
-    tree = std::make_unique<octomap::OcTree>(map->resolution());
-    if (!tree->readBinary(in)) {
-      *error = "the .bt data could not be read";
-      return false;
-    }
-  } else if (bytes.rfind("# Octomap OcTree file", 0) == 0) {
-    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
-    tree.reset(dynamic_cast<octomap::OcTree*>(any.get()));
-    if (!tree) {
-      *error = any ? "the .ot file holds a '" + any->getTreeType() + "', not an OcTree" : "the .ot data could not be read";
-      return false;
-    }
-    any.release();
-  } else {
+namespace {
+
+constexpr std::string_view kBinaryMagic = "# Octomap OcTree binary file";
+constexpr std::string_view kFullMagic = "# Octomap OcTree file";
+constexpr size_t kMaxHeaderBytes = 4096;
+constexpr int kTreeDepth = 16;
+// octomap::OcTree's default clamping (0.1192 and 0.971 as log-odds, octomap::logodds'
+// float rounding), the values its readBinary gives free and occupied leaves.
+const float kBinaryFreeLogOdds = static_cast<float>(std::log(0.1192 / (1 - 0.1192)));
+const float kBinaryOccupiedLogOdds = static_cast<float>(std::log(0.971 / (1 - 0.971)));
+
+struct Header {
+  bool binary = false;
+  std::string id;
+  double resolution_m = 0.0;
+  uint64_t size = 0;
+  bool has_size = false;
+  size_t data_offset = 0;   // first byte after the "data" line
+};
+
+/* The header lines up to and including "data", as OctoMap's readers take them: comment
+   lines start with '#', each other line is a keyword and a value. */
+bool ParseHeader(std::string_view bytes, Header* header, std::string* error) {
+  const auto first_line_is = [&](std::string_view magic) {
+    return bytes.substr(0, magic.size()) == magic &&
+           (bytes.size() == magic.size() || bytes[magic.size()] == '\n' || bytes[magic.size()] == '\r');
+  };
+  if (first_line_is(kBinaryMagic)) {
+    header->binary = true;
+  } else if (!first_line_is(kFullMagic)) {
     *error = "neither a .bt nor a .ot file (no OctoMap header)";
     return false;
   }
-  if (std::abs(tree->getResolution() - map->resolution()) > 1e-9) {
-    *error = "the map's resolution is " + std::to_string(tree->getResolution()) + " m, the session's " +
+  bool has_res = false;
+  size_t pos = bytes.find('\n');
+  while (pos != std::string_view::npos && pos + 1 < bytes.size() && pos < kMaxHeaderBytes) {
+    const size_t begin = pos + 1;
+    const size_t end = bytes.find('\n', begin);
+    std::string_view line = bytes.substr(begin, (end == std::string_view::npos ? bytes.size() : end) - begin);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = end;
+    if (line.empty() || line.front() == '#') continue;
+    const size_t space = line.find(' ');
+    const std::string_view key = line.substr(0, space);
+    const std::string value(space == std::string_view::npos ? std::string_view() : line.substr(space + 1));
+    if (key == "data") {
+      if (end == std::string_view::npos) break;
+      header->data_offset = end + 1;
+      if (header->id.empty()) header->id = "OcTree";   // .bt files of old OctoMap versions name no type
+      if (!has_res || !header->has_size) {
+        *error = std::string("the header has no '") + (has_res ? "size" : "res") + "' line";
+        return false;
+      }
+      if (header->id != "OcTree") {
+        *error = "the file holds a '" + header->id.substr(0, 64) + "', not an OcTree";
+        return false;
+      }
+      return true;
+    }
+    char* parsed_end = nullptr;
+    if (key == "id") {
+      header->id = value;
+    } else if (key == "res") {
+      header->resolution_m = std::strtod(value.c_str(), &parsed_end);
+      if (value.empty() || *parsed_end != '\0' || !std::isfinite(header->resolution_m) || header->resolution_m <= 0) {
+        *error = "the header's 'res' is not a positive number";
+        return false;
+      }
+      has_res = true;
+    } else if (key == "size") {
+      header->size = std::strtoull(value.c_str(), &parsed_end, 10);
+      if (value.empty() || value[0] == '-' || *parsed_end != '\0') {
+        *error = "the header's 'size' is not a node count";
+        return false;
+      }
+      header->has_size = true;
+    }
+    // Other keywords are skipped, as OctoMap's reader skips them.
+  }
+  *error = "the header has no 'data' line within its first " + std::to_string(kMaxHeaderBytes) + " bytes";
+  return false;
+}
+
+/* A node whose children are being read: its cube's smallest key and its depth. */
+struct OpenNode {
+  uint16_t x, y, z;
+  uint8_t depth;
+  uint8_t next_child = 0;
+  uint16_t child_codes = 0;   // .bt: 2 bits per child; .ot: bit i = child i exists
+};
+
+uint16_t ChildOffset(int depth_of_child) { return static_cast<uint16_t>(1u << (kTreeDepth - depth_of_child)); }
+
+}  // namespace
+
+bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error) {
+  Header header;
+  if (!ParseHeader(bytes, &header, error)) return false;
+  ParsedOctree parsed;
+  parsed.resolution_m = header.resolution_m;
+  size_t at = header.data_offset;
+  const auto where = [&] { return " at byte " + std::to_string(at); };
+  uint64_t nodes = 0;
+  const auto add_leaf = [&](uint16_t x, uint16_t y, uint16_t z, int depth, float log_odds) {
+    parsed.voxels += std::ldexp(1.0, 3 * (kTreeDepth - depth));
+    if (parsed.voxels > max_voxels) {
+      *error = "the map expands to more than " + std::to_string(static_cast<int64_t>(max_voxels)) + " voxels";
+      return false;
+    }
+    parsed.leaves.push_back({{x, y, z}, static_cast<uint8_t>(depth), log_odds});
+    return true;
+  };
+  // Reads one node's own bytes: .bt two bytes of child codes; .ot its float value and a
+  // byte of child flags.
+  const auto read_node = [&](OpenNode* node, float* value) {
+    const size_t need = header.binary ? 2 : 5;
+    if (bytes.size() - at < need) {
+      *error = "the data ends inside node " + std::to_string(nodes + 1) + where();
+      return false;
+    }
+    if (header.binary) {
+      node->child_codes = static_cast<uint16_t>(static_cast<uint8_t>(bytes[at]) | (static_cast<uint8_t>(bytes[at + 1]) << 8));
+    } else {
+      std::memcpy(value, bytes.data() + at, sizeof(float));
+      if (!std::isfinite(*value)) {
+        *error = "node " + std::to_string(nodes + 1) + " has a log-odds that is not finite" + where();
+        return false;
+      }
+      node->child_codes = static_cast<uint8_t>(bytes[at + 4]);
+    }
+    at += need;
+    ++nodes;
+    return true;
+  };
+
+  // OctoMap's readers read a root when the header counts nodes, and nothing otherwise.
+  if (header.size > 0) {
+    // The explicit stack holds at most one open node per level: depth-first, as written.
+    std::vector<OpenNode> stack;
+    stack.reserve(kTreeDepth + 1);
+    OpenNode root{0, 0, 0, 0};
+    float value = 0.0f;
+    if (!read_node(&root, &value)) return false;
+    if (!header.binary && root.child_codes == 0) {
+      if (!add_leaf(0, 0, 0, 0, value)) return false;
+    } else {
+      stack.push_back(root);
+    }
+    while (!stack.empty()) {
+      OpenNode& node = stack.back();
+      if (node.next_child == 8) {
+        stack.pop_back();
+        continue;
+      }
+      const int i = node.next_child++;
+      const int depth = node.depth + 1;
+      const uint16_t offset = ChildOffset(depth);
+      const uint16_t x = node.x + ((i & 1) ? offset : 0);
+      const uint16_t y = node.y + ((i & 2) ? offset : 0);
+      const uint16_t z = node.z + ((i & 4) ? offset : 0);
+      OpenNode child{x, y, z, static_cast<uint8_t>(depth)};
+      if (header.binary) {
+        // Two bits per child: 00 none, 10 free leaf, 01 occupied leaf, 11 inner node (the
+        // first bit is the lower one). Only inner nodes have bytes of their own.
+        const int code = (node.child_codes >> (2 * i)) & 3;
+        if (code == 0) continue;
+        if (code != 3) {
+          ++nodes;
+          if (!add_leaf(x, y, z, depth, code == 1 ? kBinaryFreeLogOdds : kBinaryOccupiedLogOdds)) return false;
+          continue;
+        }
+        if (!read_node(&child, &value)) return false;
+      } else {
+        if (!(node.child_codes & (1u << i))) continue;
+        if (!read_node(&child, &value)) return false;
+        if (child.child_codes == 0) {
+          if (!add_leaf(x, y, z, depth, value)) return false;
+          continue;
+        }
+      }
+      if (depth == kTreeDepth) {
+        *error = "node " + std::to_string(nodes) + " has children below the tree's 16 levels" + where();
+        return false;
+      }
+      stack.push_back(child);
+    }
+  }
+  if (at != bytes.size()) {
+    *error = std::to_string(bytes.size() - at) + " bytes follow the tree's last node" + where();
+    return false;
+  }
+  if (header.size != nodes) {
+    *error = "the header's 'size' says " + std::to_string(header.size) + " nodes, the data holds " + std::to_string(nodes);
+    return false;
+  }
+  *out = std::move(parsed);
+  return true;
+}
+
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error) {
+  ParsedOctree parsed;
+  if (!ParseOctree(bytes, kMaxImportVoxels, &parsed, error)) return false;
+  if (std::abs(parsed.resolution_m - map->resolution()) > 1e-9) {
+    *error = "the map's resolution is " + std::to_string(parsed.resolution_m) + " m, the session's " +
              std::to_string(map->resolution()) + " m";
     return false;
   }
-  // A pruned leaf stands for 2^(16 - depth) voxels per axis with one value: count them all
-  // before expanding any, so a tiny file cannot demand billions of voxels.
-  double voxels = 0.0;
-  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
-    voxels += std::pow(8.0, tree->getTreeDepth() - it.getDepth());
-    if (voxels > kMaxImportVoxels) {
-      *error = "the map expands to more than " + std::to_string(int64_t(kMaxImportVoxels)) + " voxels";
-      return false;
-    }
-  }
-  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
-    const octomap::OcTreeKey base = it.getIndexKey();
-    const int span = 1 << (tree->getTreeDepth() - it.getDepth());
+  for (const OctreeLeaf& leaf : parsed.leaves) {
+    const int span = 1 << (kTreeDepth - leaf.depth);
     for (int dz = 0; dz < span; ++dz) {
       for (int dy = 0; dy < span; ++dy) {
         for (int dx = 0; dx < span; ++dx) {
-          map->RestoreVoxel({static_cast<uint16_t>(base[0] + dx), static_cast<uint16_t>(base[1] + dy),
-                             static_cast<uint16_t>(base[2] + dz)},
-                            it->getLogOdds());
+          map->RestoreVoxel({static_cast<uint16_t>(leaf.key.x + dx), static_cast<uint16_t>(leaf.key.y + dy),
+                             static_cast<uint16_t>(leaf.key.z + dz)},
+                            leaf.log_odds);
         }
       }
     }

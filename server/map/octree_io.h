@@ -3,8 +3,11 @@
 // .cc include OctoMap.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "server/map/semantic_map.h"
 
@@ -27,8 +30,34 @@ std::string ExportOctree(const SemanticMap& map, OctreeFormat format);
    voxels it stands for). */
 inline constexpr double kMaxImportVoxels = 5e7;
 
-/* Reads a .bt or .ot file (told apart by its header) into `map`, which must be empty and
-   have the file's resolution. false with `error` set otherwise; `map` is then unchanged. */
-bool ImportOctree(const std::string& bytes, SemanticMap* map, std::string* error);
+/* One leaf of an OctoMap file: the cube of 2^(16 - depth) voxels per edge whose smallest
+   key is `key`, all with log-odds `log_odds`. */
+struct OctreeLeaf {
+  VoxelKey key;
+  uint8_t depth = 16;
+  float log_odds = 0.0f;
+};
+
+struct ParsedOctree {
+  double resolution_m = 0.0;
+  std::vector<OctreeLeaf> leaves;   // in the file's order
+  double voxels = 0.0;              // the leaf voxels they expand to
+};
+
+/* Decodes a .bt or .ot file (told apart by its first line) without trusting it. OctoMap's
+   own readers follow the node bits wherever they lead and can recurse without end on a
+   few hostile bytes, so this is a reader of its own: it walks the nodes with an explicit
+   stack no deeper than the tree's 16 levels, checks that every byte it reads is there,
+   and so spends time and memory in proportion to the input (at most one leaf per 5 bytes
+   of .ot, four per 2 bytes of .bt), never to what the header claims. It refuses a file
+   whose leaves expand to more than `max_voxels` before building any. .bt leaves take
+   OctoMap's default clamping log-odds (free -2.00003, occupied 3.51098), as
+   octomap::OcTree's readBinary gives them. false with `error` saying what and where (a byte offset). */
+bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error);
+
+/* Reads a .bt or .ot file into `map`, which must be empty and have the file's
+   resolution: ParseOctree with kMaxImportVoxels, then every voxel of every leaf. false with
+   `error` set otherwise; `map` is then unchanged. */
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error);
 
 }  // namespace save::planner

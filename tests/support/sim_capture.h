@@ -4,7 +4,10 @@
 #pragma once
 
 #include "server/core/labelled_cloud.h"
+#include <string>
+
 #include "sim_server/simulator.h"
+#include "sim_server/world/world_loader.h"
 
 namespace save::testing {
 
@@ -23,6 +26,19 @@ inline planner::LabelledCloud CloudOfCapture(const sim::Simulator& simulator, co
   planner::LabelledCloud cloud = CloudOfImage(simulator.camera(), simulator.world(), capture.robot_pose, capture.image);
   cloud.sim_time_s = capture.sim_time_s;
   return cloud;
+}
+
+/* The cloud of one capture in the world file `world_file`, after the robot drove from
+   the spawn to `pose` (a zero pose: at the spawn). */
+inline planner::LabelledCloud CaptureInWorld(const std::string& world_file, const Pose2D& pose) {
+  sim::Simulator simulator;
+  std::string error;
+  if (!simulator.LoadWorld(sim::LoadWorldFile(world_file), &error)) return {};
+  sim::PathOptions quiet;
+  quiet.capture_rate_hz = 0;
+  quiet.pose_rate_hz = 0;
+  if (pose.x != 0 || pose.y != 0 || pose.yaw != 0) simulator.ExecutePath({pose}, quiet, [](const sim::MotionEvent&) { return true; });
+  return CloudOfCapture(simulator, simulator.Capture(false));
 }
 
 }  // namespace save::testing

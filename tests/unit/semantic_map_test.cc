@@ -158,15 +158,7 @@ TEST(SemanticMapTest, NanPointsAreSkippedAndOffMapPointsRejectTheCloudUnchanged)
 
 /* A capture of unit_room from the simulator library. */
 LabelledCloud SimCapture(const std::string& world, const Pose2D& pose) {
-  sim::Simulator simulator;
-  std::string error;
-  EXPECT_TRUE(simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/" + world + ".yaml"), &error));
-  sim::PathOptions quiet;
-  quiet.capture_rate_hz = 0;
-  quiet.pose_rate_hz = 0;
-  if (pose.x != 0 || pose.y != 0 || pose.yaw != 0) simulator.ExecutePath({pose}, quiet, [](const sim::MotionEvent&) { return true; });
-  const sim::CaptureData& capture = simulator.Capture(false);
-  return testing::CloudOfCapture(simulator, capture);
+  return testing::CaptureInWorld(std::string(SAVE_WORLDS_DIR) + "/" + world + ".yaml", pose);
 }
 
 /* Inserts `cloud` into an OcTree the way SemanticMap integrates (discretized, the same
