@@ -41,16 +41,14 @@ struct Scene {
 const Scene& BenchScene() {
   static Scene* scene = [] {
     auto* s = new Scene;
-    s->session = std::make_unique<Session>(s->config);
+    s->session = std::make_unique<Session>("bench", "", s->config);
     s->ontology = Ontology::Load(SAVE_ONTOLOGY_FILE);
     sim::Simulator simulator;
     std::string error;
     simulator.LoadWorld(sim::LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml"), &error);
     const auto integrate = [&](const sim::CaptureData& capture) {
       const LabelledCloud cloud = testing::CloudOfCapture(simulator, capture);
-      IntegrationResult r;
-      size_t bad;
-      s->session->map().Integrate(cloud, &r, &error, &bad);
+      s->session->IntegrateScan(cloud, "", ~size_t{0});
     };
     integrate(simulator.Capture(false));
     sim::PathOptions options;

@@ -24,6 +24,22 @@ const char* LevelTag(LogLevel level) {
 
 }  // namespace
 
+std::string EscapeControl(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", u);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 void SetLogLevel(LogLevel level) { g_level.store(static_cast<int>(level)); }
 LogLevel GetLogLevel() { return static_cast<LogLevel>(g_level.load()); }
 
@@ -45,8 +61,11 @@ void WriteLogLine(LogLevel level, const std::string& message) {
   gmtime_r(&seconds, &utc);
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%S", &utc);
+  // Messages quote what clients sent (ids, names); escaped, a newline in them cannot start
+  // a line of its own that looks like the server's.
+  const std::string escaped = EscapeControl(message);
   std::lock_guard<std::mutex> lock(g_write_mutex);
-  std::fprintf(stderr, "%s.%03dZ %s %s\n", stamp, millis, LevelTag(level), message.c_str());
+  std::fprintf(stderr, "%s.%03dZ %s %s\n", stamp, millis, LevelTag(level), escaped.c_str());
   std::fflush(stderr);
 }
 

@@ -18,7 +18,11 @@ void SetLogLevel(LogLevel level);
 LogLevel GetLogLevel();
 /* Parses "debug", "info", "warning" or "error"; false if the name is none of them. */
 bool ParseLogLevel(std::string_view name, LogLevel* level);
+/* Writes one line; control characters in `message` (a newline a client put in an id, say)
+   are written as \xNN, so every line the log holds is one the program wrote. */
 void WriteLogLine(LogLevel level, const std::string& message);
+/* `text` with each control character (below 0x20, and 0x7f) as \xNN. */
+std::string EscapeControl(std::string_view text);
 
 /* Collects one line and writes it when destroyed. */
 class LogLine {

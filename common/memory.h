@@ -26,4 +26,10 @@ inline void ReuseLargeAllocations() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);     // and freed heap memory is kept up to 1 GiB
 }
 
+/* Gives the memory the allocator holds free back to the system: the kept top of the heap
+   (ReuseLargeAllocations keeps up to 1 GiB of it) and the free pages inside it. Call when
+   a large owner went away for good (a deleted planner session), not on a hot path: it
+   walks the heap (a few milliseconds). */
+inline void ReleaseFreeMemory() { malloc_trim(0); }
+
 }  // namespace save

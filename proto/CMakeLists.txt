@@ -4,9 +4,11 @@ set(SAVE_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/save/v1/common.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/save/v1/planner.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/save/v1/simulator.proto)
+# The planner's data-dir format: messages only, no service.
+set(SAVE_STORE_PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/save/store/v1/journal.proto)
 set(SAVE_PROTOS ${SAVE_PROTOS} PARENT_SCOPE)
 
-add_library(save_proto STATIC ${SAVE_PROTOS})
+add_library(save_proto STATIC ${SAVE_PROTOS} ${SAVE_STORE_PROTOS})
 target_link_libraries(save_proto PUBLIC save::grpc)
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${gen})

@@ -1,5 +1,5 @@
 # save_planner_core: the planner's logic, with no gRPC in it.
-add_library(save_planner_core STATIC core/session_store.cc
+add_library(save_planner_core STATIC core/session.cc core/session_store.cc core/exploration_state.cc
   map/semantic_map.cc map/nav_grid.cc map/octree_io.cc explore/frontiers.cc explore/frontier_goals.cc
   ontology/ontology.cc nbv/view_geometry.cc nbv/info_gain.cc nbv/occlusion_grid.cc nbv/next_best_view.cc
   reach/footprint_checker.cc reach/grid_reach.cc reach/path_planner.cc reach/goal_reacher.cc)
@@ -7,10 +7,20 @@ target_include_directories(save_planner_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen PRIVATE save::octomap save::fcl save::ompl)
 save_warnings(save_planner_core)
 
+# save_planner_api: save.v1 requests checked and turned into core structs, and back.
+add_library(save_planner_api STATIC service/planner_requests.cc service/cloud_assembler.cc service/map_messages.cc
+            service/nbv_messages.cc)
+target_link_libraries(save_planner_api PUBLIC save_planner_core save_rpc)
+save_warnings(save_planner_api)
+
+# save_planner_store: the data dir (journals and snapshots), so sessions survive a crash.
+add_library(save_planner_store STATIC store/record_file.cc store/session_codec.cc store/data_dir.cc)
+target_link_libraries(save_planner_store PUBLIC save_planner_api)
+save_warnings(save_planner_store)
+
 # save_planner_service: the thin gRPC layer over the core.
-add_library(save_planner_service STATIC service/planner_service.cc service/planner_requests.cc
-            service/cloud_assembler.cc service/map_messages.cc service/nbv_messages.cc)
-target_link_libraries(save_planner_service PUBLIC save_planner_core save_rpc)
+add_library(save_planner_service STATIC service/planner_service.cc)
+target_link_libraries(save_planner_service PUBLIC save_planner_store save_planner_api)
 save_warnings(save_planner_service)
 
 add_executable(save-planner main.cc)

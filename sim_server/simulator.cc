@@ -7,6 +7,19 @@
 
 namespace save::sim {
 
+struct Simulator::ActiveMotion {
+  uint64_t id = 0;
+  Motion motion;
+  Pose2D goal;
+  bool check_goal = true;
+  double t_start = 0.0, t = 0.0;
+  double capture_period = 0.0, pose_period = 0.0, next_capture = INFINITY, next_pose = INFINITY, limit = INFINITY;
+  int pending_poses = 0, pending_captures = 0;   // events of the latest step not yet handed out
+  bool over = false;                             // no further step; `report` is the end
+  MotionReport report;
+};
+
+
 Simulator::Simulator() : rng_(1) {}
 Simulator::~Simulator() = default;
 
@@ -20,6 +33,7 @@ bool Simulator::LoadWorld(WorldSpec world, std::string* error) {
              (object ? "'" + object->name + "'" : std::string("a wall"));
     return false;
   }
+  if (active_) Abort(active_->id, "interrupted by LoadWorld");
   scene_ = std::make_unique<Scene>(*spec);
   bullet_ = std::move(bullet);
   camera_ = std::make_unique<DepthCamera>(spec->camera);
@@ -29,6 +43,7 @@ bool Simulator::LoadWorld(WorldSpec world, std::string* error) {
 }
 
 void Simulator::Reset() {
+  if (active_) Abort(active_->id, "interrupted by Reset");
   pose_ = world_->spawn;
   sim_time_s_ = 0.0;
   captures_ = 0;
@@ -51,70 +66,121 @@ std::string Simulator::Describe(int64_t contact) const {
   return object ? "'" + object->name + "' (id " + std::to_string(contact) + ")" : "id " + std::to_string(contact);
 }
 
-MotionReport Simulator::Run(const Motion& motion, const PathOptions& options, const MotionCallback& on_event,
-                            const Pose2D& goal, bool check_goal) {
-  const double t_start = sim_time_s_;
-  const double capture_period = options.capture_rate_hz > 0 ? 1.0 / options.capture_rate_hz : 0.0;
-  const double pose_period = options.pose_rate_hz > 0 ? 1.0 / options.pose_rate_hz : 0.0;
-  double next_capture = capture_period > 0 ? capture_period : INFINITY;
-  double next_pose = pose_period > 0 ? pose_period : INFINITY;
-  const double limit = options.timeout_sim_s > 0 ? options.timeout_sim_s : INFINITY;
-  MotionReport report;
-  double t = 0.0;
-  bool aborted = false;
-  while (t < motion.duration()) {
-    const double next_t = std::min(motion.duration(), t + kStepS);
-    if (next_t > limit) {
-      report.end = MotionEnd::kAborted;
-      report.detail = "timed out after " + std::to_string(limit) + " s of sim time";
-      aborted = true;
-      break;
+uint64_t Simulator::Begin(const Motion& motion, const PathOptions& options, const Pose2D& goal, bool check_goal) {
+  if (active_) Abort(active_->id, "interrupted by a new motion");
+  active_ = std::make_unique<ActiveMotion>(ActiveMotion{next_motion_id_++, motion, goal, check_goal});
+  ActiveMotion& m = *active_;
+  m.t_start = sim_time_s_;
+  m.capture_period = options.capture_rate_hz > 0 ? 1.0 / options.capture_rate_hz : 0.0;
+  m.pose_period = options.pose_rate_hz > 0 ? 1.0 / options.pose_rate_hz : 0.0;
+  m.next_capture = m.capture_period > 0 ? m.capture_period : INFINITY;
+  m.next_pose = m.pose_period > 0 ? m.pose_period : INFINITY;
+  m.limit = options.timeout_sim_s > 0 ? options.timeout_sim_s : INFINITY;
+  return m.id;
+}
+
+void Simulator::StepOnce(ActiveMotion& m) {
+  if (m.t >= m.motion.duration()) {
+    m.over = true;
+    if (m.check_goal) {
+      const RobotModel& robot = world_->robot;
+      const bool near = Distance(pose_, m.goal) <= robot.goal_tolerance_xy_m &&
+                        std::abs(WrapAngle(pose_.yaw - m.goal.yaw)) <= robot.goal_tolerance_yaw_rad;
+      m.report.end = near ? MotionEnd::kReached : MotionEnd::kAborted;
+      if (!near) m.report.detail = "ended outside the goal tolerance";
     }
-    const Pose2D next_pose_value = motion.At(next_t);
-    const int64_t contact = bullet_->FootprintContact(next_pose_value);
-    if (contact >= 0) {
-      report.end = MotionEnd::kCollision;
-      report.detail = "stopped before hitting " + Describe(contact);
-      aborted = true;
-      break;
-    }
-    t = next_t;
-    pose_ = next_pose_value;
-    sim_time_s_ = t_start + t;
-    // Events that fall inside this step are emitted at the step's end pose and time.
-    bool keep_going = true;
-    while (keep_going && next_pose <= t + 1e-9) {
-      keep_going = on_event({MotionEvent::Kind::kPose, pose_, sim_time_s_, nullptr});
-      next_pose += pose_period;
-    }
-    while (keep_going && next_capture <= t + 1e-9) {
-      keep_going = on_event({MotionEvent::Kind::kCapture, pose_, sim_time_s_, &Capture(true)});
-      next_capture += capture_period;
-    }
-    if (!keep_going) {
-      report.end = MotionEnd::kAborted;
-      report.detail = "cancelled";
-      aborted = true;
-      break;
-    }
+    return;
   }
+  const double next_t = std::min(m.motion.duration(), m.t + kStepS);
+  if (next_t > m.limit) {
+    m.over = true;
+    m.report.end = MotionEnd::kAborted;
+    m.report.detail = "timed out after " + std::to_string(m.limit) + " s of sim time";
+    return;
+  }
+  const Pose2D next_pose_value = m.motion.At(next_t);
+  const int64_t contact = bullet_->FootprintContact(next_pose_value);
+  if (contact >= 0) {
+    m.over = true;
+    m.report.end = MotionEnd::kCollision;
+    m.report.detail = "stopped before hitting " + Describe(contact);
+    return;
+  }
+  m.t = next_t;
+  pose_ = next_pose_value;
+  sim_time_s_ = m.t_start + m.t;
+  // Events that fall inside this step are emitted at the step's end pose and time.
+  while (m.next_pose <= m.t + 1e-9) {
+    ++m.pending_poses;
+    m.next_pose += m.pose_period;
+  }
+  while (m.next_capture <= m.t + 1e-9) {
+    ++m.pending_captures;
+    m.next_capture += m.capture_period;
+  }
+}
+
+MotionReport Simulator::End(ActiveMotion& m) {
+  MotionReport report = m.report;
   report.final_pose = pose_;
-  report.travelled_m = motion.TravelledAt(t);
+  report.travelled_m = m.motion.TravelledAt(m.t);
   report.sim_time_s = sim_time_s_;
-  if (!aborted && check_goal) {
-    const RobotModel& robot = world_->robot;
-    const bool near = Distance(pose_, goal) <= robot.goal_tolerance_xy_m &&
-                      std::abs(WrapAngle(pose_.yaw - goal.yaw)) <= robot.goal_tolerance_yaw_rad;
-    report.end = near ? MotionEnd::kReached : MotionEnd::kAborted;
-    if (!near) report.detail = "ended outside the goal tolerance";
-  }
+  active_.reset();
   return report;
+}
+
+uint64_t Simulator::StartPath(const std::vector<Pose2D>& path, const PathOptions& options) {
+  return Begin(Motion::FollowPath(pose_, path, world_->robot), options, path.back(), true);
+}
+
+Simulator::Step Simulator::Advance(uint64_t id) {
+  Step step;
+  if (!active_ || active_->id != id) {
+    step.report = id == ended_id_ ? ended_report_ : MotionReport{MotionEnd::kAborted, pose_, 0.0, sim_time_s_, "no such motion"};
+    if (id == ended_id_) ended_id_ = 0;
+    return step;
+  }
+  ActiveMotion& m = *active_;
+  while (true) {
+    if (m.pending_poses > 0) {
+      --m.pending_poses;
+      step.kind = Step::Kind::kPose;
+      step.event = {MotionEvent::Kind::kPose, pose_, sim_time_s_, nullptr};
+      return step;
+    }
+    if (m.pending_captures > 0) {
+      --m.pending_captures;
+      step.kind = Step::Kind::kCapture;
+      step.event = {MotionEvent::Kind::kCapture, pose_, sim_time_s_, &Capture(true)};
+      return step;
+    }
+    if (m.over) {
+      step.report = End(m);
+      return step;
+    }
+    StepOnce(m);
+  }
+}
+
+void Simulator::Abort(uint64_t id, const std::string& detail) {
+  if (!active_ || active_->id != id) return;
+  active_->report.end = MotionEnd::kAborted;
+  active_->report.detail = detail;
+  ended_report_ = End(*active_);
+  ended_id_ = id;
 }
 
 MotionReport Simulator::ExecutePath(const std::vector<Pose2D>& path, const PathOptions& options,
                                     const MotionCallback& on_event) {
-  const Motion motion = Motion::FollowPath(pose_, path, world_->robot);
-  return Run(motion, options, on_event, path.back(), true);
+  const uint64_t id = StartPath(path, options);
+  while (true) {
+    Step step = Advance(id);
+    if (step.kind == Step::Kind::kEnd) return step.report;
+    if (!on_event(step.event)) {
+      Abort(id, "cancelled");
+      return Advance(id).report;
+    }
+  }
 }
 
 MotionReport Simulator::Drive(double v, double w, double duration_s) {
@@ -123,7 +189,8 @@ MotionReport Simulator::Drive(double v, double w, double duration_s) {
   options.capture_rate_hz = 0;
   options.pose_rate_hz = 0;
   const double t_start = sim_time_s_;
-  MotionReport report = Run(motion, options, [](const MotionEvent&) { return true; }, motion.end(), false);
+  const uint64_t id = Begin(motion, options, motion.end(), false);
+  MotionReport report = Advance(id).report;   // no events: straight to the end
   if (report.end == MotionEnd::kReached) {
     sim_time_s_ = t_start + duration_s;   // a command that ends early still lasts its duration
     report.sim_time_s = sim_time_s_;

@@ -6,6 +6,12 @@
 // clock to 0. The clock only moves with the robot's motions (simulated time, not wall
 // time).
 //
+// A path can also be followed step by step (StartPath, then Advance until kEnd): the
+// service streams each event to its client without holding its lock in between, so other
+// calls (a capture, a reset) run while a slow client reads. One motion runs at a time;
+// Reset, LoadWorld and a new motion (StartPath, Drive) end a motion under way (ABORTED,
+// saying by what), and its next Advance reports that end.
+//
 // Thread-safety: none; the service serialises all calls with one mutex (Bullet's world
 // may only be used by one thread at a time here).
 //
@@ -92,9 +98,26 @@ class Simulator {
   /* A capture at the current pose. The result lives in the simulator and is overwritten
      by the next capture (so repeated captures reuse its buffers). */
   const CaptureData& Capture(bool with_laser);
+  /* Follows `path` to its end, calling `on_event` for each event (StartPath + Advance). */
   MotionReport ExecutePath(const std::vector<Pose2D>& path, const PathOptions& options, const MotionCallback& on_event);
   /* The clock always advances by duration_s unless the robot collides. */
   MotionReport Drive(double v, double w, double duration_s);
+
+  /* Starts following `path` (at least one waypoint); returns the motion's id. A motion
+     under way is ended first. */
+  uint64_t StartPath(const std::vector<Pose2D>& path, const PathOptions& options);
+  struct Step {
+    enum class Kind { kPose, kCapture, kEnd } kind = Kind::kEnd;
+    MotionEvent event{MotionEvent::Kind::kPose, {}, 0.0, nullptr};   // kPose, kCapture
+    MotionReport report;                                           // kEnd
+  };
+  /* The next event of motion `id`, or its end. After kEnd the id is spent; asking again
+     (or for an unknown id) answers kEnd ABORTED. */
+  Step Advance(uint64_t id);
+  /* Ends motion `id` where the robot is, ABORTED with `detail` (the client went away). */
+  void Abort(uint64_t id, const std::string& detail);
+  /* A motion is under way (started and not yet ended). */
+  bool moving() const { return active_ != nullptr; }
 
   /* The id of what the robot touches at `pose` (-1 = free, 0 = a wall). */
   int64_t Contact(const Pose2D& pose) const { return bullet_->FootprintContact(pose); }
@@ -103,8 +126,12 @@ class Simulator {
   const BulletWorld& bullet() const { return *bullet_; }
 
  private:
-  MotionReport Run(const class Motion& motion, const PathOptions& options, const MotionCallback& on_event,
-                   const Pose2D& goal, bool check_goal);
+  struct ActiveMotion;
+  uint64_t Begin(const class Motion& motion, const PathOptions& options, const Pose2D& goal, bool check_goal);
+  /* Moves one collision-check step, or ends the motion. */
+  void StepOnce(ActiveMotion& m);
+  /* The motion's report, and the motion is over. */
+  MotionReport End(ActiveMotion& m);
   std::string Describe(int64_t contact) const;
 
   std::unique_ptr<WorldSpec> world_;
@@ -117,6 +144,10 @@ class Simulator {
   double sim_time_s_ = 0.0;
   uint64_t captures_ = 0;
   CaptureData capture_;   // the latest capture; its buffers are reused
+  std::unique_ptr<ActiveMotion> active_;   // the motion under way, if any
+  uint64_t next_motion_id_ = 1;
+  uint64_t ended_id_ = 0;                  // the latest motion ended from outside (Reset, Abort, ...)
+  MotionReport ended_report_;              // ... and its report, for its next Advance
 };
 
 }  // namespace save::sim

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/log.h"
+
 namespace save::rpc {
 namespace {
 
@@ -91,13 +93,20 @@ grpc::Status CheckEnum(const std::string& field, int value, bool (*is_valid)(int
   return grpc::Status::OK;
 }
 
+std::string Quote(std::string_view value) {
+  constexpr size_t kMaxShown = 64;
+  std::string shown = EscapeControl(value.substr(0, kMaxShown));
+  if (value.size() > kMaxShown) shown += "...";
+  return "'" + shown + "'";
+}
+
 grpc::Status CheckIdentifier(const std::string& field, const std::string& id, bool allow_empty) {
   if (id.empty()) return allow_empty ? grpc::Status::OK : InvalidField(field, "is required");
   if (id.size() > 64) return InvalidField(field, "must be at most 64 characters (got " + std::to_string(id.size()) + ")");
   for (const char c : id) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
                     c == '-' || c == '.';
-    if (!ok) return InvalidField(field, "may only hold [A-Za-z0-9_.-] (got '" + id + "')");
+    if (!ok) return InvalidField(field, "may only hold [A-Za-z0-9_.-] (got " + Quote(id) + ")");
   }
   return grpc::Status::OK;
 }

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include <grpcpp/support/status.h>
 
@@ -24,6 +25,11 @@ namespace save::rpc {
     const ::grpc::Status save_status_ = (expr); \
     if (!save_status_.ok()) return save_status_; \
   } while (false)
+
+/* A value a client sent, for a message: in single quotes, control characters escaped,
+   cut after 64 characters ("..."), so an echo can neither forge log lines nor grow the
+   status without bound. */
+std::string Quote(std::string_view value);
 
 /* A status naming `field`: "field 'F': PROBLEM". */
 grpc::Status FieldError(grpc::StatusCode code, const std::string& field, const std::string& problem);

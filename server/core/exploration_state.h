@@ -11,6 +11,10 @@
 
 namespace save::planner {
 
+// Frontier centroids closer than this are the same frontier, for the records that
+// blacklist a frontier after failed or repeated goals.
+constexpr double kSameFrontierM = 0.5;
+
 /* Per-object progress of an episode. */
 struct ObjectProgress {
   bool processed = false;
@@ -54,5 +58,10 @@ struct ExplorationState {
     return id;
   }
 };
+
+/* ReportOutcome's bookkeeping: the open decision is closed, its object (or frontier)
+   counts the view reached or the goal failed; an object reached views_per_object times
+   is processed. false when the decision is not open. */
+bool RecordOutcome(ExplorationState* state, uint64_t decision_id, bool reached);
 
 }  // namespace save::planner

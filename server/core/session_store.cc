@@ -1,37 +1,16 @@
 #include "server/core/session_store.h"
 
+#include <random>
+
 namespace save::planner {
 
-NavGridConfig NavGridFor(const RobotModel& robot, double resolution_m) {
-  NavGridConfig nav;
-  nav.band_max_m = robot.height_m;
-  // A voxel's extent of margin: obstacles are known as voxels, and the cell test measures
-  // to their centres, so the true surface can be up to half a voxel diagonal nearer.
-  nav.inflation_radius_m = robot.footprint.CircumscribedRadiusM() + resolution_m;
-  return nav;
-}
-
-Session::Session(SessionConfig config)
-    : config_(std::move(config)), map_(config_.resolution_m, config_.sensor_model, NavGridFor(config_.robot, config_.resolution_m)) {}
-
-SessionStore::CreateResult SessionStore::Create(const std::string& id, SessionConfig config) {
-  return Add(id, std::make_shared<Session>(std::move(config)));
-}
-
-SessionStore::CreateResult SessionStore::Add(const std::string& id, std::shared_ptr<Session> session) {
+SessionStore::AddError SessionStore::Add(std::shared_ptr<Session> session) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (static_cast<int>(sessions_.size()) >= max_sessions_) return {nullptr, CreateError::kFull};
-  std::string chosen = id;
-  if (chosen.empty()) {
-    do {
-      chosen = "s" + std::to_string(next_number_++);
-    } while (sessions_.count(chosen) > 0);
-  } else if (sessions_.count(chosen) > 0) {
-    return {nullptr, CreateError::kAlreadyExists};
-  }
-  session->id_ = chosen;
-  sessions_.emplace(chosen, session);
-  return {session, CreateError::kNone};
+  if (sessions_.count(session->id()) > 0) return AddError::kAlreadyExists;
+  if (static_cast<int>(sessions_.size()) >= max_sessions_) return AddError::kFull;
+  const std::string id = session->id();
+  sessions_.emplace(id, std::move(session));
+  return AddError::kNone;
 }
 
 std::shared_ptr<Session> SessionStore::Find(const std::string& id) const {
@@ -40,14 +19,37 @@ std::shared_ptr<Session> SessionStore::Find(const std::string& id) const {
   return it == sessions_.end() ? nullptr : it->second;
 }
 
-bool SessionStore::Erase(const std::string& id) {
+std::shared_ptr<Session> SessionStore::Erase(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return sessions_.erase(id) > 0;
+  const auto it = sessions_.find(id);
+  if (it == sessions_.end()) return nullptr;
+  std::shared_ptr<Session> session = std::move(it->second);
+  sessions_.erase(it);
+  return session;
 }
 
 size_t SessionStore::size() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return sessions_.size();
+}
+
+size_t SessionStore::memory_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  size_t sum = 0;
+  for (const auto& [id, session] : sessions_) sum += session->memory_bytes();
+  return sum;
+}
+
+std::string SessionStore::RandomId() {
+  // std::random_device reads the kernel's random source (getrandom) on Linux.
+  std::random_device device;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id;
+  for (int word = 0; word < 4; ++word) {
+    uint32_t bits = device();
+    for (int i = 0; i < 8; ++i, bits >>= 4) id += kHex[bits & 15];
+  }
+  return id;
 }
 
 }  // namespace save::planner

@@ -25,10 +25,6 @@
 
 namespace save::planner {
 
-// Frontier centroids closer than this are the same frontier, for the records that
-// blacklist a frontier after failed or repeated goals.
-constexpr double kSameFrontierM = 0.5;
-
 struct FrontierParams {
   size_t min_cluster_cells = 10;
   double min_distance_m = 0.5;

@@ -104,6 +104,21 @@ std::vector<uint32_t> NavGrid::AddBump(uint16_t kx, uint16_t ky) {
   return changed;
 }
 
+std::vector<uint32_t> NavGrid::BumpedCells() const {
+  std::vector<uint32_t> cells;
+  for (const auto& [id, tile] : tiles_) {
+    const uint16_t x0 = static_cast<uint16_t>((id >> 16) << kTileBits), y0 = static_cast<uint16_t>((id & 0xFFFF) << kTileBits);
+    for (int i = 0; i < (1 << (2 * kTileBits)); ++i) {
+      if (tile->cells[i].bumped) {
+        cells.push_back(PackCell(static_cast<uint16_t>(x0 + (i & ((1 << kTileBits) - 1))),
+                                 static_cast<uint16_t>(y0 + (i >> kTileBits))));
+      }
+    }
+  }
+  std::sort(cells.begin(), cells.end());
+  return cells;
+}
+
 bool NavGrid::Bumped(uint16_t kx, uint16_t ky) const {
   const Cell* c = Find(kx, ky);
   return c != nullptr && c->bumped;

@@ -54,6 +54,8 @@ class NavGrid {
      Returns the cells whose blocked flag changed; none when it was bumped already. */
   std::vector<uint32_t> AddBump(uint16_t kx, uint16_t ky);
   bool Bumped(uint16_t kx, uint16_t ky) const;
+  /* Every bumped cell (PackCell), ascending. */
+  std::vector<uint32_t> BumpedCells() const;
   /* The key range that holds every known cell: [x_min, x_max] x [y_min, y_max]; empty
      (x_min > x_max) before anything was seen. */
   void Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t* y_max) const;

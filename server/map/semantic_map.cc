@@ -168,17 +168,35 @@ bool SemanticMap::MarkBump(double x, double y, double yaw) {
   return true;
 }
 
-bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point) {
+struct PreparedCloud::State {
   ScratchLease lease;
-  Scratch& s = *lease;
-  *result = IntegrationResult();
+  VoxelKey origin_key;
+  IntegrationResult partial;   // points integrated and skipped
+};
+
+PreparedCloud::PreparedCloud() = default;
+PreparedCloud::~PreparedCloud() = default;
+
+bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point) {
+  PreparedCloud prepared;
+  if (!Prepare(cloud, &prepared, error, bad_point)) return false;
+  Apply(cloud, &prepared, result);
+  return true;
+}
+
+bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, std::string* error,
+                          size_t* bad_point) const {
+  prepared->state_ = std::make_unique<PreparedCloud::State>();
+  Scratch& s = *prepared->state_->lease;
+  IntegrationResult* result = &prepared->state_->partial;
   const size_t n = cloud.size();
   const float ox = static_cast<float>(cloud.p_WS.x()), oy = static_cast<float>(cloud.p_WS.y()),
               oz = static_cast<float>(cloud.p_WS.z());
-  VoxelKey origin_key;
+  VoxelKey& origin_key = prepared->state_->origin_key;
   if (!math_.ToKey(ox, oy, oz, &origin_key)) {
     *error = "the sensor origin lies outside the map's key range";
     *bad_point = static_cast<size_t>(-1);
+    prepared->state_.reset();
     return false;
   }
   const double max_range = sensor_.max_range_m;
@@ -192,6 +210,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
   s.point_slot.assign(n, kNoSlot);
   VoxelKey last_key{0, 0, 0};
   uint32_t last_slot = kNoSlot;
+  uint32_t last_named_id = 0;
   for (size_t i = 0; i < n; ++i) {
     const float x = cloud.xyz_W[3 * i], y = cloud.xyz_W[3 * i + 1], z = cloud.xyz_W[3 * i + 2];
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
@@ -205,10 +224,24 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
       if (std::sqrt(double(dx * dx + dy * dy + dz * dz)) <= max_range) {
         *error = "point " + std::to_string(i) + " lies outside the map's key range";
         *bad_point = i;
+        prepared->state_.reset();
         return false;
       }
       ++result->points_skipped;   // a no-return ray so far out that even its voxel is off the map
       continue;
+    }
+    // Every object a point names must have a class, or the registry would hold a nameless
+    // object that no export could be resumed with. Runs of one id are checked once.
+    const uint32_t id = cloud.instance_ids[i];
+    if (id != 0 && id != last_named_id) {
+      if (cloud.classes.count(id) == 0) {
+        *error = "point " + std::to_string(i) + " has instance id " + std::to_string(id) +
+                 ", which instance_classes does not name";
+        *bad_point = i;
+        prepared->state_.reset();
+        return false;
+      }
+      last_named_id = id;
     }
     // Neighbouring pixels mostly fall into the same voxel: check the previous point's
     // voxel before the hash set.
@@ -247,6 +280,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     if (!math_.ToKey(end.x(), end.y(), end.z(), &ek)) {
       *error = "a ray ends outside the map's key range";
       *bad_point = static_cast<size_t>(-1);
+      prepared->state_.reset();
       return false;
     }
     lo = {std::min(lo.x, ek.x), std::min(lo.y, ek.y), std::min(lo.z, ek.z)};
@@ -308,6 +342,15 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
     cast_rays(0, m, &s.free_keys);
   }
   }
+
+  return true;
+}
+
+void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, IntegrationResult* result) {
+  Scratch& s = *prepared->state_->lease;
+  *result = prepared->state_->partial;
+  const size_t n = cloud.size();
+  const size_t m = s.unique_endpoints.size();
 
   // 4. Apply: free voxels first, then the occupied ones (each voxel once per cloud).
   touched_.clear();
@@ -391,7 +434,7 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
   last_changed_cells_ = nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });
   frontiers_.Update(nav_, last_changed_cells_);
   ++scans_;
-  return true;
+  prepared->state_.reset();
 }
 
 void SemanticMap::OnStateChange(const VoxelKey& key, VoxelState before, VoxelState after) {

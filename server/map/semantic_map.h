@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -71,14 +72,37 @@ struct IntegrationResult {
   std::vector<uint32_t> new_objects;
 };
 
+/* A cloud SemanticMap::Prepare checked and turned into voxel updates, not applied yet: it
+   holds the integration's scratch until Apply (or its destruction). */
+class PreparedCloud {
+ public:
+  PreparedCloud();
+  ~PreparedCloud();
+  PreparedCloud(const PreparedCloud&) = delete;
+  PreparedCloud& operator=(const PreparedCloud&) = delete;
+
+ private:
+  friend class SemanticMap;
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 class SemanticMap {
  public:
   /* @param nav the band and footprint of the navigation grid. */
   SemanticMap(double resolution_m, const SensorModel& sensor, const NavGridConfig& nav);
 
-  /* Integrates one cloud. Returns false with `error` set, and changes nothing, when a point
-     within range (or the origin) lies outside the key range; `bad_point` is its index. */
+  /* Integrates one cloud: Prepare, then Apply. Returns false with `error` set, and changes
+     nothing, when a point within range (or the origin, or the end of a ray) lies outside
+     the key range, or when a point's instance id has no class in the cloud;
+     `bad_point` is the point's index (-1 for the origin or a ray's end). */
   bool Integrate(const LabelledCloud& cloud, IntegrationResult* result, std::string* error, size_t* bad_point);
+  /* The first half of Integrate: every check, the deduplication and the ray casting,
+     changing nothing. A session logs the cloud between the two halves, so a cloud that
+     would fail is never logged. `prepared` is valid until the map changes. */
+  bool Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, std::string* error, size_t* bad_point) const;
+  /* The second half: applies a cloud Prepare accepted (and consumes `prepared`). */
+  void Apply(const LabelledCloud& cloud, PreparedCloud* prepared, IntegrationResult* result);
 
   const KeyMath& keys() const { return math_; }
   double resolution() const { return math_.resolution(); }
@@ -126,6 +150,8 @@ class SemanticMap {
   void RestoreVoxel(const VoxelKey& key, float log_odds) { store_.Slot(key) = log_odds; }
   void RestoreVotes(const VoxelKey& key, const LabelVotes& votes) { votes_[key.Pack()] = votes; }
   void RestoreObject(const ObjectRecord& record) { objects_[record.instance_id] = record; }
+  /* A bump (MarkBump) in navigation cell (kx, ky), as NavGrid::BumpedCells lists them. */
+  void RestoreBump(uint16_t kx, uint16_t ky) { nav_.AddBump(kx, ky); }
   void FinishRestore(uint64_t scans_integrated);
 
  private:

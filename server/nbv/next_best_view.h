@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "common/pose2d.h"
-#include "server/core/session_store.h"
+#include "server/core/session.h"
 #include "server/explore/frontier_goals.h"
 #include "server/nbv/info_gain.h"
 #include "server/nbv/view_geometry.h"
@@ -115,8 +115,5 @@ struct NbvRequest {
 /* Decides; updates `state` (processed objects, the new decision). */
 NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters,
                                const Ontology& ontology, ExplorationState* state, const NbvRequest& request);
-
-/* ReportOutcome: false when the decision id is unknown. */
-bool RecordOutcome(ExplorationState* state, uint64_t decision_id, bool reached);
 
 }  // namespace save::planner

@@ -16,6 +16,7 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
   const v1::LabelledCloudChunk& chunk = request.chunk();
   if (received_ == 0) {
     SAVE_RETURN_IF_ERROR(CheckIdentifier("session_id", request.session_id(), false));
+    SAVE_RETURN_IF_ERROR(CheckIdentifier("scan_id", request.scan_id(), true));
     if (chunk.chunk_index() != 0) {
       return InvalidField("chunk.chunk_index", "expected 0, got " + std::to_string(chunk.chunk_index()) +
                                                    " (out of order or missing)");
@@ -29,6 +30,7 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
     SAVE_RETURN_IF_ERROR(rpc::CheckPose("chunk.sensor_pose", chunk.has_sensor_pose(), chunk.sensor_pose(), true));
     SAVE_RETURN_IF_ERROR(rpc::CheckInRange("chunk.sim_time_s", chunk.sim_time_s(), 0.0, 1e9));
     session_id_ = request.session_id();
+    scan_id_ = request.scan_id();
     num_chunks_ = chunk.num_chunks();
     cloud_.frame_id = chunk.frame_id();
     const v1::Pose& pose = chunk.sensor_pose();
@@ -40,12 +42,16 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
     cloud_.sim_time_s = chunk.sim_time_s();
   } else {
     if (request.session_id() != session_id_) {
-      return InvalidField("session_id", "changed within the stream ('" + session_id_ + "', then '" +
-                                            request.session_id() + "')");
+      return InvalidField("session_id", "changed within the stream (" + rpc::Quote(session_id_) + ", then " +
+                                            rpc::Quote(request.session_id()) + ")");
+    }
+    if (!request.scan_id().empty() && request.scan_id() != scan_id_) {
+      return InvalidField("scan_id", "changed within the stream (" + rpc::Quote(scan_id_) + ", then " +
+                                         rpc::Quote(request.scan_id()) + ")");
     }
     if (chunk.frame_id() != cloud_.frame_id) {
-      return InvalidField("chunk.frame_id", "changed within the stream ('" + cloud_.frame_id + "', then '" +
-                                                chunk.frame_id() + "')");
+      return InvalidField("chunk.frame_id", "changed within the stream (" + rpc::Quote(cloud_.frame_id) + ", then " +
+                                                rpc::Quote(chunk.frame_id()) + ")");
     }
     if (chunk.num_chunks() != num_chunks_) {
       return InvalidField("chunk.num_chunks", "changed within the stream (" + std::to_string(num_chunks_) +
@@ -97,6 +103,18 @@ grpc::Status CloudAssembler::Finish(LabelledCloud* cloud) {
   if (received_ != num_chunks_) {
     return InvalidField("chunk.num_chunks", "the stream ended after " + std::to_string(received_) + " of " +
                                                 std::to_string(num_chunks_) + " chunks");
+  }
+  // Every id a point carries needs its class (id 0 none): the registry must not hold an
+  // object without one. Runs of one id are checked once.
+  uint32_t last_named = 0;
+  for (size_t i = 0; i < cloud_.instance_ids.size(); ++i) {
+    const uint32_t id = cloud_.instance_ids[i];
+    if (id == 0 || id == last_named) continue;
+    if (cloud_.classes.count(id) == 0) {
+      return InvalidField("chunk.instance_classes", "has no class for instance id " + std::to_string(id) +
+                                                        ", which point " + std::to_string(i) + " carries");
+    }
+    last_named = id;
   }
   *cloud = std::move(cloud_);
   return grpc::Status::OK;

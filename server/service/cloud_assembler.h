@@ -29,6 +29,8 @@ class CloudAssembler {
   grpc::Status Add(const v1::IntegrateScanRequest& request);
   /* The session id every chunk named (valid after the first successful Add). */
   const std::string& session_id() const { return session_id_; }
+  /* The client's scan id, empty when it gave none. */
+  const std::string& scan_id() const { return scan_id_; }
   /* OK when all announced chunks arrived; moves the cloud out. */
   grpc::Status Finish(LabelledCloud* cloud);
 
@@ -37,6 +39,7 @@ class CloudAssembler {
   uint32_t received_ = 0;
   uint32_t num_chunks_ = 0;
   std::string session_id_;
+  std::string scan_id_;
   LabelledCloud cloud_;
 };
 

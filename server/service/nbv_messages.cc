@@ -28,12 +28,12 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   r.robot = {request.robot_pose().x(), request.robot_pose().y(), request.robot_pose().yaw()};
   r.frontier_only = request.strategy() == "frontier";
   r.strategy = FindViewStrategy(r.frontier_only ? "s-ave" : request.strategy());
-  if (r.strategy == nullptr) return rpc::InvalidField("strategy", "unknown name '" + request.strategy() + "'");
+  if (r.strategy == nullptr) return rpc::InvalidField("strategy", "unknown name " + rpc::Quote(request.strategy()));
   if (r.frontier_only && request.target_instance_id() != 0) {
     return rpc::InvalidField("target_instance_id", "the frontier strategy does not plan views of objects; leave it 0");
   }
   if (!ParseGainMetric(request.gain_metric(), &r.metric)) {
-    return rpc::InvalidField("gain_metric", "unknown name '" + request.gain_metric() + "'");
+    return rpc::InvalidField("gain_metric", "unknown name " + rpc::Quote(request.gain_metric()));
   }
   const v1::NextBestViewParameters& in = request.parameters();
   NbvParameters& p = r.parameters;

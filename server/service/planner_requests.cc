@@ -30,7 +30,7 @@ grpc::Status CheckName(const std::string& field, const std::string& name, const 
     if (name == k) return grpc::Status::OK;
     list += (list.empty() ? "" : ", ") + std::string(k);
   }
-  return InvalidField(field, "unknown name '" + name + "' (known: " + list + ")");
+  return InvalidField(field, "unknown name " + rpc::Quote(name) + " (known: " + list + ")");
 }
 
 grpc::Status CheckCount(const std::string& field, uint32_t value, uint32_t max) {

@@ -5,7 +5,7 @@
 #include <grpcpp/support/status.h>
 
 #include "save/v1/planner.pb.h"
-#include "server/core/session_store.h"
+#include "server/core/session.h"
 
 namespace save::planner {
 

@@ -2,7 +2,10 @@
 
 #include <chrono>
 
+#include "common/log.h"
+#include "common/memory.h"
 #include "common/packed_keys.h"
+#include "common/rpc/stream_writer.h"
 #include "common/rpc/validate.h"
 #include "server/map/octree_io.h"
 #include "server/service/cloud_assembler.h"
@@ -15,104 +18,282 @@ namespace save::planner {
 using rpc::CheckIdentifier;
 using rpc::FieldError;
 
-PlannerService::PlannerService(PlannerLimits limits, const Ontology* ontology)
-    : limits_(limits), ontology_(ontology), sessions_(limits.max_sessions) {}
+namespace {
 
-grpc::Status PlannerService::FindSession(const std::string& field, const std::string& id,
+/* FNV-1a of the request's bytes: a retry sends the same bytes. */
+uint64_t RequestHash(const google::protobuf::Message& request) {
+  uint64_t h = 1469598103934665603ull;
+  for (const char c : request.SerializeAsString()) h = (h ^ static_cast<uint8_t>(c)) * 1099511628211ull;
+  return h;
+}
+
+grpc::Status NotDurable(const std::string& error) {
+  return grpc::Status(grpc::StatusCode::INTERNAL, "the data dir could not store the change (" + error +
+                                                      "); nothing changed");
+}
+
+/* IntegrateScan: reads the chunks as they arrive (each read armed with the idle limit),
+   and integrates on the pool once the client has closed its side cleanly. */
+class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateScanRequest> {
+ public:
+  IntegrateScanReactor(PlannerService* service, grpc::CallbackServerContext* context,
+                       v1::IntegrateScanResponse* response, std::string principal)
+      : service_(service),
+        calls_(service->calls()),
+        context_(context),
+        response_(response),
+        principal_(std::move(principal)),
+        assembler_(service->limits().max_scan_points) {
+    ReadNext();
+  }
+
+  void OnReadDone(bool ok) override {
+    calls_.watchdog->Disarm(timer_);
+    if (finished()) return;
+    if (!ok) {
+      // The client closed its side, or the call broke (cancelled, deadline, connection):
+      // the worker tells them apart before anything is integrated.
+      if (!calls_.pool->Submit([this] { IntegrateOnPool(); })) End(calls_.pool->BusyStatus());
+      return;
+    }
+    grpc::Status status = assembler_.Add(request_);
+    if (status.ok() && session_ == nullptr) {
+      status = service_->FindSession(principal_, "session_id", assembler_.session_id(), &session_);
+    }
+    if (!status.ok()) return End(status);
+    ReadNext();
+  }
+
+  void OnDone() override {
+    calls_.watchdog->Disarm(timer_);
+    delete this;
+  }
+
+ private:
+  void ReadNext() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (finished_) return;
+      timer_ = calls_.watchdog->Arm(std::chrono::steady_clock::now() + calls_.stream_idle, [this] {
+        End(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                         "no chunk arrived for " + rpc::IdleLimitText(calls_.stream_idle) + "; nothing was integrated"));
+      });
+    }
+    StartRead(&request_);
+  }
+
+  void IntegrateOnPool() {
+    grpc::Status status = rpc::ClientGone(context_);
+    if (!status.ok()) {
+      status = grpc::Status(status.error_code(), status.error_message() + "; nothing was integrated");
+    }
+    LabelledCloud cloud;
+    if (status.ok()) status = assembler_.Finish(&cloud);
+    if (status.ok()) status = service_->Integrate(*session_, cloud, assembler_.scan_id(), response_);
+    End(status);
+  }
+
+  bool finished() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return finished_;
+  }
+  void End(const grpc::Status& status) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (finished_) return;
+      finished_ = true;
+    }
+    Finish(status);
+  }
+
+  PlannerService* const service_;
+  const rpc::CallContext& calls_;
+  grpc::CallbackServerContext* const context_;
+  v1::IntegrateScanResponse* const response_;
+  const std::string principal_;
+  CloudAssembler assembler_;
+  v1::IntegrateScanRequest request_;
+  std::shared_ptr<Session> session_;
+  rpc::Watchdog::Id timer_ = 0;
+  std::mutex mutex_;   // guards finished_
+  bool finished_ = false;
+};
+
+}  // namespace
+
+PlannerService::PlannerService(PlannerLimits limits, const Ontology* ontology, const rpc::CallContext& calls,
+                               DataDir* data_dir)
+    : limits_(limits), ontology_(ontology), calls_(calls), data_dir_(data_dir), sessions_(limits.max_sessions) {}
+
+void PlannerService::Adopt(const std::vector<std::shared_ptr<Session>>& sessions) {
+  for (const auto& session : sessions) {
+    if (sessions_.Add(session) != SessionStore::AddError::kNone) {
+      SAVE_LOG(kWarning) << "restored session '" << session->id() << "' does not fit (max_sessions "
+                         << limits_.max_sessions << "); it stays on disk, unserved";
+    }
+  }
+}
+
+grpc::Status PlannerService::FindSession(const std::string& principal, const std::string& field, const std::string& id,
                                          std::shared_ptr<Session>* session) const {
   SAVE_RETURN_IF_ERROR(CheckIdentifier(field, id, false));
   *session = sessions_.Find(id);
   if (*session == nullptr) return FieldError(grpc::StatusCode::NOT_FOUND, field, "no session '" + id + "'");
+  if ((*session)->owner() != principal) {
+    session->reset();
+    return FieldError(grpc::StatusCode::PERMISSION_DENIED, field, "session '" + id + "' belongs to another principal");
+  }
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest* request,
-                                           v1::CreateSessionResponse* response) {
+size_t PlannerService::MemoryLimitFor(const Session& session) const {
+  const size_t others = sessions_.memory_bytes() - std::min(sessions_.memory_bytes(), session.memory_bytes());
+  const size_t server_left = limits_.max_memory_bytes > others ? limits_.max_memory_bytes - others : 0;
+  return std::min(limits_.max_session_memory_bytes, server_left);
+}
+
+grpc::ServerUnaryReactor* PlannerService::CreateSession(grpc::CallbackServerContext* context,
+                                                        const v1::CreateSessionRequest* request,
+                                                        v1::CreateSessionResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) { return Create(principal, *request, response); });
+}
+
+grpc::Status PlannerService::Create(const std::string& principal, const v1::CreateSessionRequest& request,
+                                    v1::CreateSessionResponse* response) {
   SessionConfig config;
-  SAVE_RETURN_IF_ERROR(ResolveSessionConfig(*request, &config));
-  auto session = std::make_shared<Session>(config);
-  if (request->has_resume() && !request->resume().octree().empty()) {
-    // Built completely before the session becomes visible: a bad file creates nothing.
+  SAVE_RETURN_IF_ERROR(ResolveSessionConfig(request, &config));
+  const bool resume = request.has_resume() && !(request.resume().octree().empty() && request.resume().semantic_layer().empty());
+  if (resume && (request.resume().octree().empty() || request.resume().semantic_layer().empty())) {
+    return rpc::InvalidField(request.resume().octree().empty() ? "resume.octree" : "resume.semantic_layer",
+                             "is required: resume needs both parts of an export");
+  }
+  std::lock_guard<std::mutex> creating(create_mutex_);
+  const std::string id = request.session_id().empty() ? SessionStore::RandomId() : request.session_id();
+  if (sessions_.Find(id) != nullptr) {
+    return FieldError(grpc::StatusCode::ALREADY_EXISTS, "session_id", "'" + id + "' exists");
+  }
+  if (static_cast<int>(sessions_.size()) >= sessions_.max_sessions()) {
+    return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "session_id",
+                      "the server holds its maximum of " + std::to_string(sessions_.max_sessions()) +
+                          " sessions (planner.max_sessions); delete one first");
+  }
+  // Built completely before the session becomes visible: a bad file creates nothing.
+  auto session = std::make_shared<Session>(id, principal, config);
+  if (resume) {
     std::string error;
-    if (!ImportOctree(request->resume().octree(), &session->map(), &error)) {
+    if (!ImportOctree(request.resume().octree(), &session->map_for_restore(), &error)) {
       return rpc::InvalidField("resume.octree", error);
     }
     v1::SemanticLayer layer;
-    if (!layer.ParseFromString(request->resume().semantic_layer())) {
+    if (!layer.ParseFromString(request.resume().semantic_layer())) {
       return rpc::InvalidField("resume.semantic_layer", "is not a serialized save.v1.SemanticLayer");
     }
-    if (!RestoreSemanticLayer(layer, &session->map(), &error)) return rpc::InvalidField("resume.semantic_layer", error);
-    session->counters().scans_integrated = layer.scans_integrated();
+    if (!RestoreSemanticLayer(layer, &session->map_for_restore(), &error)) {
+      return rpc::InvalidField("resume.semantic_layer", error);
+    }
+    session->counters_for_restore().scans_integrated = layer.scans_integrated();
+    session->RestoreDone();
+    const size_t limit = MemoryLimitFor(*session);
+    if (session->memory_bytes() > limit) {
+      return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "resume.octree",
+                        "the map needs " + std::to_string(session->memory_bytes() >> 20) + " MiB, more than the " +
+                            std::to_string(limit >> 20) +
+                            " MiB the server allows it (planner.max_session_memory_mib, planner.max_memory_mib)");
+    }
   }
-  const SessionStore::CreateResult created = sessions_.Add(request->session_id(), session);
-  switch (created.error) {
-    case SessionStore::CreateError::kAlreadyExists:
-      return FieldError(grpc::StatusCode::ALREADY_EXISTS, "session_id", "'" + request->session_id() + "' exists");
-    case SessionStore::CreateError::kFull:
+  if (data_dir_ != nullptr) {
+    std::string error;
+    if (!data_dir_->AddSession(session.get(), &error)) return NotDurable(error);
+  }
+  sessions_.Add(session);   // cannot fail: checked above, under create_mutex_
+  response->set_session_id(id);
+  ToProto(session->config(), response);
+  return grpc::Status::OK;
+}
+
+grpc::ServerUnaryReactor* PlannerService::DeleteSession(grpc::CallbackServerContext* context,
+                                                        const v1::DeleteSessionRequest* request,
+                                                        v1::DeleteSessionResponse*) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) {
+    std::shared_ptr<Session> session;
+    SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
+    std::lock_guard<std::mutex> deleting(create_mutex_);
+    if (data_dir_ != nullptr) {
+      std::string error;
+      if (!data_dir_->RemoveSession(session.get(), &error)) return NotDurable(error);
+    }
+    sessions_.Erase(session->id());
+    session.reset();
+    // The map's memory goes back to the system, not just to the allocator (which the
+    // servers tell to keep what they free, for speed: common/memory.h).
+    ReleaseFreeMemory();
+    return grpc::Status::OK;
+  });
+}
+
+grpc::ServerReadReactor<v1::IntegrateScanRequest>* PlannerService::IntegrateScan(grpc::CallbackServerContext* context,
+                                                                                 v1::IntegrateScanResponse* response) {
+  std::string principal;
+  const grpc::Status auth = calls_.Authenticate(*context, &principal);
+  if (!auth.ok()) {
+    // A reactor that only says no: gRPC still needs one to finish the call.
+    class Refusal final : public grpc::ServerReadReactor<v1::IntegrateScanRequest> {
+     public:
+      explicit Refusal(const grpc::Status& status) { Finish(status); }
+      void OnDone() override { delete this; }
+    };
+    return new Refusal(auth);
+  }
+  return new IntegrateScanReactor(this, context, response, principal);
+}
+
+grpc::Status PlannerService::Integrate(Session& session, const LabelledCloud& cloud, const std::string& scan_id,
+                                       v1::IntegrateScanResponse* response) {
+  std::lock_guard<std::mutex> lock(session.mutex());
+  const auto start = std::chrono::steady_clock::now();
+  const Session::ScanAnswer answer = session.IntegrateScan(cloud, scan_id, MemoryLimitFor(session));
+  using Status = Session::ScanAnswer::Status;
+  switch (answer.status) {
+    case Status::kBadPoint:
+      return FieldError(grpc::StatusCode::OUT_OF_RANGE,
+                        answer.bad_point == static_cast<size_t>(-1) ? "chunk.sensor_pose" : "chunk.xyz",
+                        answer.error + "; nothing was integrated");
+    case Status::kOverBudget:
       return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "session_id",
-                        "the server holds its maximum of " + std::to_string(sessions_.max_sessions()) +
-                            " sessions; delete one first");
-    case SessionStore::CreateError::kNone:
+                        "session '" + session.id() + "': " + answer.error +
+                            " (planner.max_session_memory_mib, planner.max_memory_mib); nothing was integrated");
+    case Status::kNotDurable:
+      return NotDurable(answer.error);
+    case Status::kIntegrated:
+    case Status::kAlreadyApplied:
       break;
   }
-  response->set_session_id(created.session->id());
-  ToProto(created.session->config(), response);
-  return grpc::Status::OK;
-}
-
-grpc::Status PlannerService::DeleteSession(grpc::ServerContext*, const v1::DeleteSessionRequest* request,
-                                           v1::DeleteSessionResponse*) {
-  SAVE_RETURN_IF_ERROR(CheckIdentifier("session_id", request->session_id(), false));
-  if (!sessions_.Erase(request->session_id())) {
-    return FieldError(grpc::StatusCode::NOT_FOUND, "session_id", "no session '" + request->session_id() + "'");
-  }
-  return grpc::Status::OK;
-}
-
-grpc::Status PlannerService::IntegrateScan(grpc::ServerContext* context,
-                                           grpc::ServerReader<v1::IntegrateScanRequest>* reader,
-                                           v1::IntegrateScanResponse* response) {
-  CloudAssembler assembler(limits_.max_scan_points);
-  v1::IntegrateScanRequest request;
-  std::shared_ptr<Session> session;
-  while (reader->Read(&request)) {
-    if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
-    SAVE_RETURN_IF_ERROR(assembler.Add(request));
-    if (session == nullptr) SAVE_RETURN_IF_ERROR(FindSession("session_id", assembler.session_id(), &session));
-  }
-  LabelledCloud cloud;
-  SAVE_RETURN_IF_ERROR(assembler.Finish(&cloud));
-  std::lock_guard<std::mutex> lock(session->mutex());
-  const auto start = std::chrono::steady_clock::now();
-  IntegrationResult result;
-  std::string error;
-  size_t bad_point = 0;
-  if (!session->map().Integrate(cloud, &result, &error, &bad_point)) {
-    return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE,
-                           bad_point == static_cast<size_t>(-1) ? "chunk.sensor_pose" : "chunk.xyz",
-                           error + "; nothing was integrated");
-  }
-  SessionCounters& counters = session->counters();
-  ++counters.scans_integrated;
-  counters.points_integrated += result.points_integrated;
-  counters.points_skipped += result.points_skipped;
-  counters.last_sim_time_s = std::max(counters.last_sim_time_s, cloud.sim_time_s);
+  const IntegrationResult& result = answer.result;
   response->set_points_integrated(result.points_integrated);
   response->set_points_skipped(result.points_skipped);
   response->set_voxels_changed(result.voxels_changed);
   for (const uint32_t id : result.new_objects) response->add_new_object_ids(id);
+  response->set_already_applied(answer.status == Status::kAlreadyApplied);
   response->set_integrate_ms(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1::NextBestViewRequest* request,
-                                          v1::NextBestViewResponse* response) {
-  SAVE_RETURN_IF_ERROR(CheckNextBestView(*request));
+grpc::ServerUnaryReactor* PlannerService::NextBestView(grpc::CallbackServerContext* context,
+                                                       const v1::NextBestViewRequest* request,
+                                                       v1::NextBestViewResponse* response) {
+  return rpc::Unary(calls_, context,
+                    [=](const std::string& principal) { return Decide(principal, context, *request, response); });
+}
+
+grpc::Status PlannerService::Decide(const std::string& principal, grpc::CallbackServerContext* context,
+                                    const v1::NextBestViewRequest& request, v1::NextBestViewResponse* response) {
+  SAVE_RETURN_IF_ERROR(CheckNextBestView(request));
+  SAVE_RETURN_IF_ERROR(CheckIdentifier("request_id", request.request_id(), true));
   NbvRequest nbv;
-  SAVE_RETURN_IF_ERROR(ResolveNbvRequest(*request, &nbv));
+  SAVE_RETURN_IF_ERROR(ResolveNbvRequest(request, &nbv));
   // The planning budget: the request's limit, cut to the client's deadline less a margin
   // for the answer's way back.
-  const double limit_s = request->planning_time_limit_s() > 0 ? request->planning_time_limit_s() : 5.0;
+  const double limit_s = request.planning_time_limit_s() > 0 ? request.planning_time_limit_s() : 5.0;
   auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<int64_t>(limit_s * 1e6));
   const auto client_left = context->deadline() - std::chrono::system_clock::now();
   if (context->deadline() != std::chrono::system_clock::time_point::max()) {
@@ -126,160 +307,209 @@ grpc::Status PlannerService::NextBestView(grpc::ServerContext* context, const v1
   nbv.deadline = deadline;
   nbv.cancelled = [context] { return context->IsCancelled(); };
   std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
+  SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request.session_id(), &session));
   std::lock_guard<std::mutex> lock(session->mutex());
+  const uint64_t hash = RequestHash(request);
+  bool conflict = false;
+  if (const std::string* answer = session->AnswerFor(request.request_id(), hash, &conflict)) {
+    response->ParseFromString(*answer);
+    return grpc::Status::OK;
+  }
+  if (conflict) {
+    return rpc::InvalidField("request_id", "was answered before for a different request; use a new id per request");
+  }
+  const SemanticMap& map = session->map();
   uint16_t key;
-  if (!session->map().keys().ToKey(nbv.robot.x, &key) || !session->map().keys().ToKey(nbv.robot.y, &key)) {
+  if (!map.keys().ToKey(nbv.robot.x, &key) || !map.keys().ToKey(nbv.robot.y, &key)) {
     return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE, "robot_pose", "lies outside the map's key range");
   }
-  if (nbv.target_id != 0 && session->map().objects().count(nbv.target_id) == 0) {
+  if (nbv.target_id != 0 && map.objects().count(nbv.target_id) == 0) {
     return rpc::FieldError(grpc::StatusCode::NOT_FOUND, "target_instance_id",
                            "the session knows no object " + std::to_string(nbv.target_id));
   }
-  const NbvDecision decision = DecideNextBestView(session->map(), session->config(), session->counters(), *ontology_,
-                                                  &session->exploration(), nbv);
-  if (context->IsCancelled()) {
-    if (decision.decision_id != 0) session->exploration().decisions.erase(decision.decision_id);   // never delivered
-    return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
-  }
+  // Decided on a copy of the episode's state: a decision that fails, or whose client is
+  // gone, leaves the session as it was.
+  DecisionCommit commit;
+  commit.exploration = session->exploration();
+  const NbvDecision decision =
+      DecideNextBestView(map, session->config(), session->counters(), *ontology_, &commit.exploration, nbv);
+  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client; nothing changed");
   if (decision.timed_out) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
-                        decision.done_detail + "; raise planning_time_limit_s or the call's deadline, or lower gain_rays_*");
+                        decision.done_detail +
+                            "; nothing changed: raise planning_time_limit_s or the call's deadline, or lower gain_rays_*");
   }
-  ++session->counters().decisions;
-  ToProto(decision, session->config().camera, request->strategy().empty() ? "s-ave" : request->strategy(), response);
+  ToProto(decision, session->config().camera, request.strategy().empty() ? "s-ave" : request.strategy(), response);
+  commit.request_id = request.request_id();
+  commit.request_hash = hash;
+  if (!commit.request_id.empty()) commit.answer = response->SerializeAsString();
+  std::string error;
+  if (!session->CommitDecision(std::move(commit), &error)) {
+    response->Clear();
+    return NotDurable(error);
+  }
   return grpc::Status::OK;
 }
 
-grpc::Status PlannerService::ReportOutcome(grpc::ServerContext*, const v1::ReportOutcomeRequest* request,
-                                           v1::ReportOutcomeResponse*) {
-  SAVE_RETURN_IF_ERROR(CheckReportOutcome(*request));
+grpc::ServerUnaryReactor* PlannerService::ReportOutcome(grpc::CallbackServerContext* context,
+                                                        const v1::ReportOutcomeRequest* request,
+                                                        v1::ReportOutcomeResponse*) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) { return Report(principal, *request); });
+}
+
+grpc::Status PlannerService::Report(const std::string& principal, const v1::ReportOutcomeRequest& request) {
+  SAVE_RETURN_IF_ERROR(CheckReportOutcome(request));
   std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
+  SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request.session_id(), &session));
+  OutcomeReport report;
+  report.decision_id = request.decision_id();
+  report.kind = request.outcome() == v1::OUTCOME_REACHED   ? OutcomeReport::Kind::kReached
+                : request.outcome() == v1::OUTCOME_FAILED  ? OutcomeReport::Kind::kFailed
+                                                           : OutcomeReport::Kind::kCollision;
+  report.final_pose = {request.final_pose().x(), request.final_pose().y(), request.final_pose().yaw()};
+  report.travelled_m = request.travelled_m();
+  report.sim_time_s = request.sim_time_s();
   std::lock_guard<std::mutex> lock(session->mutex());
-  if (!RecordOutcome(&session->exploration(), request->decision_id(), request->outcome() == v1::OUTCOME_REACHED)) {
-    return FieldError(grpc::StatusCode::NOT_FOUND, "decision_id",
-                      "no open decision " + std::to_string(request->decision_id()) + " in session '" +
-                          request->session_id() + "' (unknown, or already reported)");
+  std::string error;
+  switch (session->ReportOutcome(report, &error)) {
+    case Session::OutcomeStatus::kRecorded:
+    case Session::OutcomeStatus::kRepeated:
+      return grpc::Status::OK;
+    case Session::OutcomeStatus::kUnknownDecision:
+      return FieldError(grpc::StatusCode::NOT_FOUND, "decision_id",
+                        "no decision " + std::to_string(request.decision_id()) + " in session '" + request.session_id() +
+                            "' (unknown, or forgotten: a session keeps its latest 1024)");
+    case Session::OutcomeStatus::kConflict:
+      return FieldError(grpc::StatusCode::FAILED_PRECONDITION, "outcome",
+                        "decision " + std::to_string(request.decision_id()) + " was reported with another outcome already");
+    case Session::OutcomeStatus::kNotDurable:
+      return NotDurable(error);
   }
-  if (request->outcome() == v1::OUTCOME_COLLISION) {
-    const v1::Pose2D& p = request->final_pose();
-    session->map().MarkBump(p.x(), p.y(), p.yaw());
-  }
-  SessionCounters& c = session->counters();
-  if (request->outcome() == v1::OUTCOME_REACHED) ++c.views_reached;
-  else ++c.views_failed;
-  c.path_length_m += request->travelled_m();
-  c.last_sim_time_s = std::max(c.last_sim_time_s, request->sim_time_s());
-  return grpc::Status::OK;
+  return grpc::Status(grpc::StatusCode::INTERNAL, "unreachable");
 }
 
-grpc::Status PlannerService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
-                                         v1::ListObjectsResponse* response) {
-  std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  std::lock_guard<std::mutex> lock(session->mutex());
-  for (const auto& [id, record] : session->map().objects()) {
-    v1::ObjectInfo* info = response->add_objects();
-    ToProto(record, info);
-    const auto progress = session->exploration().objects.find(id);
-    if (progress != session->exploration().objects.end()) ToProto(progress->second, info);
-  }
-  return grpc::Status::OK;
-}
-
-grpc::Status PlannerService::ExportMap(grpc::ServerContext*, const v1::ExportMapRequest* request,
-                                       grpc::ServerWriter<v1::ExportMapChunk>* writer) {
-  SAVE_RETURN_IF_ERROR(rpc::CheckEnum("format", request->format(), v1::MapFormat_IsValid, true));
-  std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  std::string bytes;
-  {
+grpc::ServerUnaryReactor* PlannerService::ListObjects(grpc::CallbackServerContext* context,
+                                                      const v1::ListObjectsRequest* request,
+                                                      v1::ListObjectsResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) {
+    std::shared_ptr<Session> session;
+    SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
     std::lock_guard<std::mutex> lock(session->mutex());
-    switch (request->format()) {
-      case v1::MAP_FORMAT_BT: bytes = ExportOctree(session->map(), OctreeFormat::kBinary); break;
-      case v1::MAP_FORMAT_OT: bytes = ExportOctree(session->map(), OctreeFormat::kFull); break;
-      default: bytes = ToSemanticLayer(session->map()).SerializeAsString(); break;
+    for (const auto& [id, record] : session->map().objects()) {
+      v1::ObjectInfo* info = response->add_objects();
+      ToProto(record, info);
+      const auto progress = session->exploration().objects.find(id);
+      if (progress != session->exploration().objects.end()) ToProto(progress->second, info);
     }
-  }
-  constexpr size_t kPiece = 1 << 20;
-  for (size_t offset = 0; offset < bytes.size() || offset == 0; offset += kPiece) {
-    v1::ExportMapChunk chunk;
-    chunk.set_data(bytes.substr(offset, kPiece));
-    chunk.set_total_bytes(bytes.size());
-    if (!writer->Write(chunk)) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
-    if (bytes.empty()) break;
-  }
-  return grpc::Status::OK;
+    return grpc::Status::OK;
+  });
 }
 
-grpc::Status PlannerService::GetSessionStats(grpc::ServerContext*, const v1::GetSessionStatsRequest* request,
-                                             v1::SessionStats* response) {
-  std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  std::lock_guard<std::mutex> lock(session->mutex());
-  const SessionCounters& c = session->counters();
-  response->set_session_id(session->id());
-  response->set_resolution_m(session->config().resolution_m);
-  response->set_scans_integrated(c.scans_integrated);
-  response->set_points_integrated(c.points_integrated);
-  response->set_points_skipped(c.points_skipped);
-  response->set_views_reached(c.views_reached);
-  response->set_views_failed(c.views_failed);
-  response->set_path_length_m(c.path_length_m);
-  response->set_last_sim_time_s(c.last_sim_time_s);
-  response->set_decisions(c.decisions);
-  const SemanticMap& map = session->map();
-  uint64_t occupied = 0, free = 0;
-  map.CountStates(&occupied, &free);
-  response->set_occupied_voxels(occupied);
-  response->set_free_voxels(free);
-  response->set_storage_blocks(map.store().num_blocks());
-  response->set_memory_bytes(map.memory_bytes());
-  response->set_objects_known(static_cast<uint32_t>(map.objects().size()));
-  uint32_t processed = 0;
-  for (const auto& [id, progress] : session->exploration().objects) processed += progress.processed;
-  response->set_objects_processed(processed);
-  response->set_map_checksum(map.Checksum());
-  return grpc::Status::OK;
-}
-
-grpc::Status PlannerService::QueryVoxels(grpc::ServerContext*, const v1::QueryVoxelsRequest* request,
-                                         v1::QueryVoxelsResponse* response) {
-  const std::string& keys = request->keys();
-  if (keys.size() % 6 != 0) {
-    return rpc::InvalidField("keys", "must be packed uint16 triples, a multiple of 6 bytes (got " +
-                                         std::to_string(keys.size()) + ")");
-  }
-  const size_t n = keys.size() / 6;
-  if (n > limits_.max_query_keys) {
-    return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "keys",
-                           std::to_string(n) + " keys, at most " + std::to_string(limits_.max_query_keys) + " per call");
-  }
-  std::shared_ptr<Session> session;
-  SAVE_RETURN_IF_ERROR(FindSession("session_id", request->session_id(), &session));
-  std::string states(n, '\0');
-  uint64_t counts[3] = {0, 0, 0};
-  {
-    std::lock_guard<std::mutex> lock(session->mutex());
-    const SemanticMap& map = session->map();
-    for (size_t i = 0; i < n; ++i) {
-      const PackedKey k = PackedKeyAt(keys, i);
-      v1::VoxelState state = v1::VOXEL_STATE_UNKNOWN;
-      switch (map.State({k[0], k[1], k[2]})) {
-        case VoxelState::kUnknown: break;
-        case VoxelState::kFree: state = v1::VOXEL_STATE_FREE; break;
-        case VoxelState::kOccupied: state = v1::VOXEL_STATE_OCCUPIED; break;
+grpc::ServerWriteReactor<v1::ExportMapChunk>* PlannerService::ExportMap(grpc::CallbackServerContext* context,
+                                                                        const v1::ExportMapRequest* request) {
+  using Writer = rpc::StreamWriter<v1::ExportMapChunk>;
+  std::string principal;
+  grpc::Status status = calls_.Authenticate(*context, &principal);
+  return Writer::Start(calls_.pool, calls_.watchdog, context, calls_.stream_idle,
+                       [this, request, principal, status](Writer::Batch* batch) {
+    SAVE_RETURN_IF_ERROR(status);
+    SAVE_RETURN_IF_ERROR(rpc::CheckEnum("format", request->format(), v1::MapFormat_IsValid, true));
+    std::shared_ptr<Session> session;
+    SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
+    std::string bytes;
+    {
+      std::lock_guard<std::mutex> lock(session->mutex());
+      switch (request->format()) {
+        case v1::MAP_FORMAT_BT: bytes = ExportOctree(session->map(), OctreeFormat::kBinary); break;
+        case v1::MAP_FORMAT_OT: bytes = ExportOctree(session->map(), OctreeFormat::kFull); break;
+        default: bytes = ToSemanticLayer(session->map()).SerializeAsString(); break;
       }
-      states[i] = static_cast<char>(state);
-      ++counts[state];
     }
-  }
-  response->set_states(std::move(states));
-  response->set_unknown(counts[v1::VOXEL_STATE_UNKNOWN]);
-  response->set_free(counts[v1::VOXEL_STATE_FREE]);
-  response->set_occupied(counts[v1::VOXEL_STATE_OCCUPIED]);
-  return grpc::Status::OK;
+    constexpr size_t kPiece = 1 << 20;
+    for (size_t offset = 0; offset < bytes.size() || offset == 0; offset += kPiece) {
+      v1::ExportMapChunk& chunk = batch->messages.emplace_back();
+      chunk.set_data(bytes.substr(offset, kPiece));
+      chunk.set_total_bytes(bytes.size());
+      if (bytes.empty()) break;
+    }
+    batch->last = true;
+    return grpc::Status::OK;
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::GetSessionStats(grpc::CallbackServerContext* context,
+                                                          const v1::GetSessionStatsRequest* request,
+                                                          v1::SessionStats* response) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) {
+    std::shared_ptr<Session> session;
+    SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
+    std::lock_guard<std::mutex> lock(session->mutex());
+    const SessionCounters& c = session->counters();
+    response->set_session_id(session->id());
+    response->set_resolution_m(session->config().resolution_m);
+    response->set_scans_integrated(c.scans_integrated);
+    response->set_points_integrated(c.points_integrated);
+    response->set_points_skipped(c.points_skipped);
+    response->set_views_reached(c.views_reached);
+    response->set_views_failed(c.views_failed);
+    response->set_path_length_m(c.path_length_m);
+    response->set_last_sim_time_s(c.last_sim_time_s);
+    response->set_decisions(c.decisions);
+    const SemanticMap& map = session->map();
+    uint64_t occupied = 0, free = 0;
+    map.CountStates(&occupied, &free);
+    response->set_occupied_voxels(occupied);
+    response->set_free_voxels(free);
+    response->set_storage_blocks(map.store().num_blocks());
+    response->set_memory_bytes(map.memory_bytes());
+    response->set_objects_known(static_cast<uint32_t>(map.objects().size()));
+    uint32_t processed = 0;
+    for (const auto& [id, progress] : session->exploration().objects) processed += progress.processed;
+    response->set_objects_processed(processed);
+    response->set_map_checksum(map.Checksum());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::ServerUnaryReactor* PlannerService::QueryVoxels(grpc::CallbackServerContext* context,
+                                                      const v1::QueryVoxelsRequest* request,
+                                                      v1::QueryVoxelsResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string& principal) {
+    const std::string& keys = request->keys();
+    if (keys.size() % 6 != 0) {
+      return rpc::InvalidField("keys", "must be packed uint16 triples, a multiple of 6 bytes (got " +
+                                           std::to_string(keys.size()) + ")");
+    }
+    const size_t n = keys.size() / 6;
+    if (n > limits_.max_query_keys) {
+      return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "keys",
+                             std::to_string(n) + " keys, at most " + std::to_string(limits_.max_query_keys) + " per call");
+    }
+    std::shared_ptr<Session> session;
+    SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
+    std::string states(n, '\0');
+    uint64_t counts[3] = {0, 0, 0};
+    {
+      std::lock_guard<std::mutex> lock(session->mutex());
+      const SemanticMap& map = session->map();
+      for (size_t i = 0; i < n; ++i) {
+        const PackedKey k = PackedKeyAt(keys, i);
+        v1::VoxelState state = v1::VOXEL_STATE_UNKNOWN;
+        switch (map.State({k[0], k[1], k[2]})) {
+          case VoxelState::kUnknown: break;
+          case VoxelState::kFree: state = v1::VOXEL_STATE_FREE; break;
+          case VoxelState::kOccupied: state = v1::VOXEL_STATE_OCCUPIED; break;
+        }
+        states[i] = static_cast<char>(state);
+        ++counts[state];
+      }
+    }
+    response->set_states(std::move(states));
+    response->set_unknown(counts[v1::VOXEL_STATE_UNKNOWN]);
+    response->set_free(counts[v1::VOXEL_STATE_FREE]);
+    response->set_occupied(counts[v1::VOXEL_STATE_OCCUPIED]);
+    return grpc::Status::OK;
+  });
 }
 
 }  // namespace save::planner

@@ -6,6 +6,7 @@
 #include "common/yaml_file.h"
 #include "common/rpc/cloud_chunks.h"
 #include "common/rpc/proto_convert.h"
+#include "common/rpc/stream_writer.h"
 #include "common/rpc/validate.h"
 #include "sim_server/world/world_loader.h"
 
@@ -120,53 +121,63 @@ std::vector<v1::CaptureResponse> CaptureMessages(const CaptureData& capture, con
   return messages;
 }
 
-SimulatorService::SimulatorService(SimulatorSettings settings) : settings_(std::move(settings)) {}
+SimulatorService::SimulatorService(SimulatorSettings settings, const rpc::CallContext& calls)
+    : settings_(std::move(settings)), calls_(calls) {}
 
 grpc::Status SimulatorService::RequireWorld() const {
   if (sim_.loaded()) return grpc::Status::OK;
   return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, "no world is loaded: call LoadWorld first");
 }
 
-grpc::Status SimulatorService::ListWorlds(grpc::ServerContext*, const v1::ListWorldsRequest*,
-                                          v1::ListWorldsResponse* response) {
-  std::vector<std::string> errors;
-  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
-    v1::WorldSummary* world = response->add_worlds();
-    world->set_name(entry.name);
-    world->set_description(entry.description);
-    world->set_num_objects(entry.num_objects);
-  }
-  for (const std::string& e : errors) SAVE_LOG(kWarning) << "ListWorlds: skipping " << e;
-  return grpc::Status::OK;
+grpc::ServerUnaryReactor* SimulatorService::ListWorlds(grpc::CallbackServerContext* context,
+                                                       const v1::ListWorldsRequest*, v1::ListWorldsResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) {
+    std::vector<std::string> errors;
+    for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
+      v1::WorldSummary* world = response->add_worlds();
+      world->set_name(entry.name);
+      world->set_description(entry.description);
+      world->set_num_objects(entry.num_objects);
+    }
+    for (const std::string& e : errors) SAVE_LOG(kWarning) << "ListWorlds: skipping " << e;
+    return grpc::Status::OK;
+  });
 }
 
-grpc::Status SimulatorService::LoadWorld(grpc::ServerContext*, const v1::LoadWorldRequest* request,
-                                         v1::LoadWorldResponse* response) {
-  SAVE_RETURN_IF_ERROR(CheckLoadWorld(*request));
+grpc::ServerUnaryReactor* SimulatorService::LoadWorld(grpc::CallbackServerContext* context,
+                                                      const v1::LoadWorldRequest* request,
+                                                      v1::LoadWorldResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) { return Load(*request, response); });
+}
+
+grpc::Status SimulatorService::Load(const v1::LoadWorldRequest& request, v1::LoadWorldResponse* response) {
+  SAVE_RETURN_IF_ERROR(CheckLoadWorld(request));
   std::vector<std::string> errors;
   std::string path, known;
   for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
-    if (entry.name == request->world()) path = entry.path;
+    if (entry.name == request.world()) path = entry.path;
     known += (known.empty() ? "" : ", ") + entry.name;
   }
   if (path.empty()) {
-    return FieldError(grpc::StatusCode::NOT_FOUND, "world",
-                      "no world '" + request->world() + "' in " + settings_.worlds_dir + " (known: " + known + ")");
+    // The server's directories are its own business: the client learns the names only.
+    return FieldError(grpc::StatusCode::NOT_FOUND, "world", "no world '" + request.world() + "' (known: " + known + ")");
   }
   WorldSpec world;
   try {
     world = LoadWorldFile(path);
   } catch (const YamlError& e) {
-    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, std::string("the world file is malformed: ") + e.what());
+    SAVE_LOG(kWarning) << "LoadWorld '" << request.world() << "': " << e.what();
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "the file of world '" + request.world() + "' is malformed (the server's log says where)");
   }
-  SAVE_RETURN_IF_ERROR(rpc::ResolveRobot("robot", request->robot(), &world.robot));
-  SAVE_RETURN_IF_ERROR(rpc::ResolveCamera("camera", request->camera(), &world.camera));
-  SAVE_RETURN_IF_ERROR(rpc::ResolveLaser("laser", request->laser(), &world.laser));
+  SAVE_RETURN_IF_ERROR(rpc::ResolveRobot("robot", request.robot(), &world.robot));
+  SAVE_RETURN_IF_ERROR(rpc::ResolveCamera("camera", request.camera(), &world.camera));
+  SAVE_RETURN_IF_ERROR(rpc::ResolveLaser("laser", request.laser(), &world.laser));
 
   std::lock_guard<std::mutex> lock(mutex_);
   std::string error;
   if (!sim_.LoadWorld(std::move(world), &error)) return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION, error);
-  sim_.set_seed(request->seed());
+  sim_.set_seed(request.seed());
   sim_.Reset();
   const WorldSpec& loaded = sim_.world();
   response->set_world(loaded.name);
@@ -187,99 +198,134 @@ grpc::Status SimulatorService::LoadWorld(grpc::ServerContext*, const v1::LoadWor
   return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::Reset(grpc::ServerContext*, const v1::ResetRequest*, v1::ResetResponse* response) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  SAVE_RETURN_IF_ERROR(RequireWorld());
-  sim_.Reset();
-  ToProto(sim_.pose(), response->mutable_robot_pose());
-  response->set_sim_time_s(sim_.sim_time_s());
-  return grpc::Status::OK;
-}
-
-grpc::Status SimulatorService::Capture(grpc::ServerContext*, const v1::CaptureRequest* request,
-                                       grpc::ServerWriter<v1::CaptureResponse>* writer) {
-  std::vector<v1::CaptureResponse> messages;
-  {
+grpc::ServerUnaryReactor* SimulatorService::Reset(grpc::CallbackServerContext* context, const v1::ResetRequest*,
+                                                  v1::ResetResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) {
     std::lock_guard<std::mutex> lock(mutex_);
     SAVE_RETURN_IF_ERROR(RequireWorld());
-    messages = CaptureMessages(sim_.Capture(!request->skip_laser()), sim_);
-  }
-  for (const auto& message : messages) {
-    if (!writer->Write(message)) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
-  }
-  return grpc::Status::OK;
-}
-
-grpc::Status SimulatorService::ExecutePath(grpc::ServerContext* context, const v1::ExecutePathRequest* request,
-                                           grpc::ServerWriter<v1::ExecutePathProgress>* writer) {
-  SAVE_RETURN_IF_ERROR(CheckExecutePath(*request));
-  std::lock_guard<std::mutex> lock(mutex_);
-  SAVE_RETURN_IF_ERROR(RequireWorld());
-  std::vector<Pose2D> path;
-  for (const v1::Pose2D& p : request->path()) path.push_back({p.x(), p.y(), p.yaw()});
-  PathOptions options;
-  options.capture_rate_hz = request->no_captures() ? 0.0 : request->capture_rate_hz() > 0 ? request->capture_rate_hz() : 1.0;
-  options.pose_rate_hz = request->pose_rate_hz() > 0 ? request->pose_rate_hz() : 5.0;
-  options.timeout_sim_s = request->timeout_sim_s();
-  const MotionReport report = sim_.ExecutePath(path, options, [&](const MotionEvent& event) {
-    if (context->IsCancelled()) return false;
-    if (event.kind == MotionEvent::Kind::kPose) {
-      v1::ExecutePathProgress progress;
-      ToProto(event.pose, progress.mutable_pose());
-      progress.set_sim_time_s(event.sim_time_s);
-      return writer->Write(progress);
-    }
-    for (auto& message : CaptureMessages(*event.capture, sim_)) {
-      v1::ExecutePathProgress progress;
-      *progress.mutable_capture() = std::move(message);
-      progress.set_sim_time_s(event.sim_time_s);
-      if (!writer->Write(progress)) return false;
-    }
-    return true;
+    sim_.Reset();
+    ToProto(sim_.pose(), response->mutable_robot_pose());
+    response->set_sim_time_s(sim_.sim_time_s());
+    return grpc::Status::OK;
   });
-  v1::ExecutePathProgress last;
-  ToProto(report, last.mutable_result());
-  last.set_sim_time_s(report.sim_time_s);
-  writer->Write(last);
-  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorService::Drive(grpc::ServerContext*, const v1::DriveRequest* request, v1::DriveResponse* response) {
-  SAVE_RETURN_IF_ERROR(CheckDrive(*request));
-  std::lock_guard<std::mutex> lock(mutex_);
-  SAVE_RETURN_IF_ERROR(RequireWorld());
-  ToProto(sim_.Drive(request->linear_mps(), request->angular_radps(), request->duration_s()), response->mutable_result());
-  return grpc::Status::OK;
+grpc::ServerWriteReactor<v1::CaptureResponse>* SimulatorService::Capture(grpc::CallbackServerContext* context,
+                                                                        const v1::CaptureRequest* request) {
+  using Writer = rpc::StreamWriter<v1::CaptureResponse>;
+  std::string principal;
+  const grpc::Status auth = calls_.Authenticate(*context, &principal);
+  return Writer::Start(calls_.pool, calls_.watchdog, context, calls_.stream_idle, [this, request, auth](Writer::Batch* batch) {
+    SAVE_RETURN_IF_ERROR(auth);
+    std::lock_guard<std::mutex> lock(mutex_);
+    SAVE_RETURN_IF_ERROR(RequireWorld());
+    for (auto& message : CaptureMessages(sim_.Capture(!request->skip_laser()), sim_)) {
+      batch->messages.push_back(std::move(message));
+    }
+    batch->last = true;
+    return grpc::Status::OK;
+  });
 }
 
-grpc::Status SimulatorService::GetGroundTruth(grpc::ServerContext*, const v1::GetGroundTruthRequest* request,
-                                              v1::GetGroundTruthResponse* response) {
-  SAVE_RETURN_IF_ERROR(CheckGetGroundTruth(*request));
-  std::lock_guard<std::mutex> lock(mutex_);
-  SAVE_RETURN_IF_ERROR(RequireWorld());
-  const WorldSpec& world = sim_.world();
-  std::vector<uint32_t> ids(request->instance_ids().begin(), request->instance_ids().end());
-  for (size_t i = 0; i < ids.size(); ++i) {
-    if (world.FindObject(ids[i]) == nullptr) {
-      return FieldError(grpc::StatusCode::NOT_FOUND, "instance_ids[" + std::to_string(i) + "]",
-                        "no object " + std::to_string(ids[i]) + " in world '" + world.name + "'");
+grpc::ServerWriteReactor<v1::ExecutePathProgress>* SimulatorService::ExecutePath(grpc::CallbackServerContext* context,
+                                                                                 const v1::ExecutePathRequest* request) {
+  using Writer = rpc::StreamWriter<v1::ExecutePathProgress>;
+  std::string principal;
+  const grpc::Status auth = calls_.Authenticate(*context, &principal);
+  // The motion's id once started; 0 before. Shared by the producer and the abandon hook,
+  // which never run at once (the writer calls abandon only when no batch is produced).
+  auto motion = std::make_shared<uint64_t>(0);
+  return Writer::Start(
+      calls_.pool, calls_.watchdog, context, calls_.stream_idle,
+      [this, request, auth, motion](Writer::Batch* batch) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (*motion == 0) {
+          SAVE_RETURN_IF_ERROR(auth);
+          SAVE_RETURN_IF_ERROR(CheckExecutePath(*request));
+          SAVE_RETURN_IF_ERROR(RequireWorld());
+          std::vector<Pose2D> path;
+          for (const v1::Pose2D& p : request->path()) path.push_back({p.x(), p.y(), p.yaw()});
+          PathOptions options;
+          options.capture_rate_hz =
+              request->no_captures() ? 0.0 : request->capture_rate_hz() > 0 ? request->capture_rate_hz() : 1.0;
+          options.pose_rate_hz = request->pose_rate_hz() > 0 ? request->pose_rate_hz() : 5.0;
+          options.timeout_sim_s = request->timeout_sim_s();
+          *motion = sim_.StartPath(path, options);
+        }
+        const Simulator::Step step = sim_.Advance(*motion);
+        switch (step.kind) {
+          case Simulator::Step::Kind::kPose: {
+            v1::ExecutePathProgress& progress = batch->messages.emplace_back();
+            ToProto(step.event.pose, progress.mutable_pose());
+            progress.set_sim_time_s(step.event.sim_time_s);
+            break;
+          }
+          case Simulator::Step::Kind::kCapture:
+            for (auto& message : CaptureMessages(*step.event.capture, sim_)) {
+              v1::ExecutePathProgress& progress = batch->messages.emplace_back();
+              *progress.mutable_capture() = std::move(message);
+              progress.set_sim_time_s(step.event.sim_time_s);
+            }
+            break;
+          case Simulator::Step::Kind::kEnd: {
+            v1::ExecutePathProgress& last = batch->messages.emplace_back();
+            ToProto(step.report, last.mutable_result());
+            last.set_sim_time_s(step.report.sim_time_s);
+            batch->last = true;
+            *motion = 0;
+            break;
+          }
+        }
+        return grpc::Status::OK;
+      },
+      [this, motion](const grpc::Status& why) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (*motion != 0) sim_.Abort(*motion, "the stream ended: " + why.error_message());
+      });
+}
+
+grpc::ServerUnaryReactor* SimulatorService::Drive(grpc::CallbackServerContext* context, const v1::DriveRequest* request,
+                                                  v1::DriveResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) {
+    SAVE_RETURN_IF_ERROR(CheckDrive(*request));
+    std::lock_guard<std::mutex> lock(mutex_);
+    SAVE_RETURN_IF_ERROR(RequireWorld());
+    ToProto(sim_.Drive(request->linear_mps(), request->angular_radps(), request->duration_s()), response->mutable_result());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::ServerUnaryReactor* SimulatorService::GetGroundTruth(grpc::CallbackServerContext* context,
+                                                           const v1::GetGroundTruthRequest* request,
+                                                           v1::GetGroundTruthResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) {
+    SAVE_RETURN_IF_ERROR(CheckGetGroundTruth(*request));
+    std::lock_guard<std::mutex> lock(mutex_);
+    SAVE_RETURN_IF_ERROR(RequireWorld());
+    const WorldSpec& world = sim_.world();
+    std::vector<uint32_t> ids(request->instance_ids().begin(), request->instance_ids().end());
+    for (size_t i = 0; i < ids.size(); ++i) {
+      if (world.FindObject(ids[i]) == nullptr) {
+        return FieldError(grpc::StatusCode::NOT_FOUND, "instance_ids[" + std::to_string(i) + "]",
+                          "no object " + std::to_string(ids[i]) + " in world '" + world.name + "'");
+      }
     }
-  }
-  response->set_resolution_m(request->resolution_m());
-  for (const ObjectSurface& surface : SurfaceVoxels(world, request->resolution_m(), ids)) {
-    const ObjectSpec& object = *world.FindObject(surface.instance_id);
-    v1::ObjectTruth* truth = response->add_objects();
-    truth->set_instance_id(object.id);
-    truth->set_name(object.name);
-    truth->set_class_name(object.class_name);
-    truth->set_voxel_count(surface.keys.size());
-    ToProto(ObjectBoundsW(object), truth->mutable_box());
-    if (request->include_keys()) {
-      static_assert(sizeof(VoxelKey) == 6, "keys are sent as three packed uint16");
-      truth->set_keys(reinterpret_cast<const char*>(surface.keys.data()), 6 * surface.keys.size());
+    response->set_resolution_m(request->resolution_m());
+    for (const ObjectSurface& surface : SurfaceVoxels(world, request->resolution_m(), ids)) {
+      const ObjectSpec& object = *world.FindObject(surface.instance_id);
+      v1::ObjectTruth* truth = response->add_objects();
+      truth->set_instance_id(object.id);
+      truth->set_name(object.name);
+      truth->set_class_name(object.class_name);
+      truth->set_voxel_count(surface.keys.size());
+      ToProto(ObjectBoundsW(object), truth->mutable_box());
+      if (request->include_keys()) {
+        static_assert(sizeof(VoxelKey) == 6, "keys are sent as three packed uint16");
+        truth->set_keys(reinterpret_cast<const char*>(surface.keys.data()), 6 * surface.keys.size());
+      }
     }
-  }
-  return grpc::Status::OK;
+    return grpc::Status::OK;
+  });
 }
 
 }  // namespace save::sim

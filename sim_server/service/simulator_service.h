@@ -1,6 +1,11 @@
-// The save.v1.Simulator service: validates each request, calls the Simulator core, and
-// maps its results and errors to gRPC statuses. One world at a time; a mutex serialises
-// every call that touches the simulation.
+// The save.v1.Simulator service: authenticates and validates each request, calls the
+// Simulator core, and maps its results and errors to gRPC statuses. One world at a time; a
+// mutex serialises every call that touches the simulation, and no stream is written while
+// it is held: Capture renders under it and then streams, ExecutePath advances the motion
+// one event at a time under it and streams each event after releasing it. A client that
+// stops reading therefore stalls only its own motion, which ends ABORTED once it has read
+// nothing for the stream idle limit, or when another call resets the world or starts a
+// new motion (the latest motion command preempts the one under way).
 #pragma once
 
 #include <mutex>
@@ -8,6 +13,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "common/rpc/call_context.h"
 #include "save/v1/simulator.grpc.pb.h"
 #include "sim_server/simulator.h"
 
@@ -18,30 +24,33 @@ struct SimulatorSettings {
   std::string worlds_dir;   // where <name>.yaml world files are found
 };
 
-class SimulatorService final : public v1::Simulator::Service {
+class SimulatorService final : public v1::Simulator::CallbackService {
  public:
-  explicit SimulatorService(SimulatorSettings settings);
+  SimulatorService(SimulatorSettings settings, const rpc::CallContext& calls);
 
-  grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
-                          v1::ListWorldsResponse* response) override;
-  grpc::Status LoadWorld(grpc::ServerContext* context, const v1::LoadWorldRequest* request,
-                         v1::LoadWorldResponse* response) override;
-  grpc::Status Reset(grpc::ServerContext* context, const v1::ResetRequest* request,
-                     v1::ResetResponse* response) override;
-  grpc::Status Capture(grpc::ServerContext* context, const v1::CaptureRequest* request,
-                       grpc::ServerWriter<v1::CaptureResponse>* writer) override;
-  grpc::Status ExecutePath(grpc::ServerContext* context, const v1::ExecutePathRequest* request,
-                           grpc::ServerWriter<v1::ExecutePathProgress>* writer) override;
-  grpc::Status Drive(grpc::ServerContext* context, const v1::DriveRequest* request,
-                     v1::DriveResponse* response) override;
-  grpc::Status GetGroundTruth(grpc::ServerContext* context, const v1::GetGroundTruthRequest* request,
-                              v1::GetGroundTruthResponse* response) override;
+  grpc::ServerUnaryReactor* ListWorlds(grpc::CallbackServerContext* context, const v1::ListWorldsRequest* request,
+                                       v1::ListWorldsResponse* response) override;
+  grpc::ServerUnaryReactor* LoadWorld(grpc::CallbackServerContext* context, const v1::LoadWorldRequest* request,
+                                      v1::LoadWorldResponse* response) override;
+  grpc::ServerUnaryReactor* Reset(grpc::CallbackServerContext* context, const v1::ResetRequest* request,
+                                  v1::ResetResponse* response) override;
+  grpc::ServerWriteReactor<v1::CaptureResponse>* Capture(grpc::CallbackServerContext* context,
+                                                         const v1::CaptureRequest* request) override;
+  grpc::ServerWriteReactor<v1::ExecutePathProgress>* ExecutePath(grpc::CallbackServerContext* context,
+                                                                 const v1::ExecutePathRequest* request) override;
+  grpc::ServerUnaryReactor* Drive(grpc::CallbackServerContext* context, const v1::DriveRequest* request,
+                                  v1::DriveResponse* response) override;
+  grpc::ServerUnaryReactor* GetGroundTruth(grpc::CallbackServerContext* context,
+                                           const v1::GetGroundTruthRequest* request,
+                                           v1::GetGroundTruthResponse* response) override;
 
  private:
   /* FAILED_PRECONDITION unless a world is loaded; call with mutex_ held. */
   grpc::Status RequireWorld() const;
+  grpc::Status Load(const v1::LoadWorldRequest& request, v1::LoadWorldResponse* response);
 
   const SimulatorSettings settings_;
+  const rpc::CallContext calls_;
   std::mutex mutex_;   // guards sim_: one call at a time drives the simulation
   Simulator sim_;
 };

@@ -113,11 +113,16 @@ TEST_F(NbvTest, SaveGoalsAreReachedByTheSimulator) {
     const v1::MotionResult motion = Execute(decision);
     EXPECT_EQ(motion.outcome(), v1::MOTION_OUTCOME_REACHED) << motion.detail();
     ASSERT_TRUE(Report(decision, motion).ok());
-    EXPECT_EQ(Report(decision, motion).error_code(), grpc::StatusCode::NOT_FOUND);   // each decision once
+    EXPECT_TRUE(Report(decision, motion).ok());   // a retry of the same report is acknowledged, and counted once
     reached += motion.outcome() == v1::MOTION_OUTCOME_REACHED;
     Capture();
   }
   EXPECT_GE(reached, 2);
+  v1::GetSessionStatsRequest stats_request;
+  stats_request.set_session_id("robot");
+  v1::SessionStats stats;
+  ASSERT_TRUE(planner_stub_->GetSessionStats(Context().get(), stats_request, &stats).ok());
+  EXPECT_EQ(stats.views_reached(), static_cast<uint32_t>(reached));   // the repeated reports counted nothing
   v1::ListObjectsRequest list;
   list.set_session_id("robot");
   v1::ListObjectsResponse objects;

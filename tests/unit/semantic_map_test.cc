@@ -32,6 +32,7 @@ LabelledCloud Cloud(const Eigen::Vector3d& origin, const std::vector<Eigen::Vect
   for (size_t i = 0; i < points.size(); ++i) {
     c.xyz_W.insert(c.xyz_W.end(), {points[i].x(), points[i].y(), points[i].z()});
     c.instance_ids.push_back(ids[i]);
+    if (ids[i] != 0) c.classes[ids[i]] = "class" + std::to_string(ids[i]);   // every id needs a class
   }
   return c;
 }
@@ -118,7 +119,9 @@ TEST(SemanticMapTest, RegistryBoxesCentroidsAndTimes) {
   IntegrationResult r;
   Integrate(map, first, &r);
   ASSERT_EQ(r.new_objects, std::vector<uint32_t>{4});
-  Integrate(map, Cloud({0.05, 0.05, 0.05}, {{1.05f, 0.05f, 0.05f}}, {4}, 5.0));
+  LabelledCloud second = Cloud({0.05, 0.05, 0.05}, {{1.05f, 0.05f, 0.05f}}, {4}, 5.0);
+  second.classes[4] = "chair";
+  Integrate(map, second);
   const ObjectRecord& o = map.objects().at(4);
   EXPECT_EQ(o.class_name, "chair");
   EXPECT_EQ(o.occupied_voxels, 2u);
@@ -376,6 +379,7 @@ TEST(SemanticMapLimitsTest, CloudsTooWideForTheByteGridMarkInHashSetsWithTheSame
     cloud.xyz_W.insert(cloud.xyz_W.end(), {u(rng), u(rng), std::abs(u(rng)) / 3});
     cloud.instance_ids.push_back(1 + i % 3);
   }
+  cloud.classes = {{1, "a"}, {2, "b"}, {3, "c"}};
   IntegrationResult r;
   std::string error;
   size_t bad = 0;
@@ -390,6 +394,7 @@ TEST(SemanticMapLimitsTest, CloudsFarApartCostTilesNotTheAreaBetween) {
     cloud.p_WS = {x, x, 0.6};
     cloud.xyz_W = {float(x + 1.0), float(x), 0.0f, float(x + 1.0), float(x + 0.3), 0.3f};
     cloud.instance_ids = {0, 5};
+    cloud.classes[5] = "chair";
     IntegrationResult r;
     std::string error;
     size_t bad = 0;

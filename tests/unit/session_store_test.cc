@@ -1,5 +1,6 @@
 #include "server/core/session_store.h"
 
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -7,39 +8,50 @@
 namespace save::planner {
 namespace {
 
-TEST(SessionStoreTest, CreatesFindsAndErases) {
+std::shared_ptr<Session> NewSession(const std::string& id, const std::string& owner = "") {
+  return std::make_shared<Session>(id, owner, SessionConfig{});
+}
+
+TEST(SessionStoreTest, AddsFindsAndErases) {
   SessionStore store(4);
   SessionConfig config;
   config.resolution_m = 0.1;
-  const auto named = store.Create("robot1", config);
-  ASSERT_NE(named.session, nullptr);
-  EXPECT_EQ(named.session->id(), "robot1");
+  ASSERT_EQ(store.Add(std::make_shared<Session>("robot1", "alice", config)), SessionStore::AddError::kNone);
   EXPECT_EQ(store.Find("robot1")->config().resolution_m, 0.1);
-  EXPECT_EQ(store.Create("robot1", config).error, SessionStore::CreateError::kAlreadyExists);
-  EXPECT_TRUE(store.Erase("robot1"));
-  EXPECT_FALSE(store.Erase("robot1"));
+  EXPECT_EQ(store.Find("robot1")->owner(), "alice");
+  EXPECT_EQ(store.Add(NewSession("robot1")), SessionStore::AddError::kAlreadyExists);
+  EXPECT_NE(store.Erase("robot1"), nullptr);
+  EXPECT_EQ(store.Erase("robot1"), nullptr);
   EXPECT_EQ(store.Find("robot1"), nullptr);
 }
 
-TEST(SessionStoreTest, ChoosesIdsThatAreFreeAndRespectsTheLimit) {
-  SessionStore store(3);
-  ASSERT_NE(store.Create("s1", {}).session, nullptr);
-  const auto a = store.Create("", {});
-  const auto b = store.Create("", {});
-  ASSERT_NE(a.session, nullptr);
-  ASSERT_NE(b.session, nullptr);
-  EXPECT_EQ(a.session->id(), "s2");  // "s1" is taken by the client's choice
-  EXPECT_EQ(b.session->id(), "s3");
-  EXPECT_EQ(store.Create("", {}).error, SessionStore::CreateError::kFull);
-  EXPECT_EQ(store.size(), 3u);
+TEST(SessionStoreTest, RespectsTheLimit) {
+  SessionStore store(2);
+  EXPECT_EQ(store.Add(NewSession("a")), SessionStore::AddError::kNone);
+  EXPECT_EQ(store.Add(NewSession("b")), SessionStore::AddError::kNone);
+  EXPECT_EQ(store.Add(NewSession("c")), SessionStore::AddError::kFull);
+  EXPECT_EQ(store.size(), 2u);
 }
 
-TEST(SessionStoreTest, ConcurrentCreatesGiveDistinctIds) {
+TEST(SessionStoreTest, RandomIdsAre32HexDigitsAndDistinct) {
+  std::set<std::string> ids;
+  for (int i = 0; i < 1000; ++i) {
+    const std::string id = SessionStore::RandomId();
+    ASSERT_EQ(id.size(), 32u);
+    ASSERT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos) << id;
+    ids.insert(id);
+  }
+  EXPECT_EQ(ids.size(), 1000u);
+}
+
+TEST(SessionStoreTest, ConcurrentAddsAllLand) {
   SessionStore store(1000);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&store] {
-      for (int i = 0; i < 100; ++i) ASSERT_NE(store.Create("", {}).session, nullptr);
+      for (int i = 0; i < 100; ++i) {
+        ASSERT_EQ(store.Add(NewSession(SessionStore::RandomId())), SessionStore::AddError::kNone);
+      }
     });
   }
   for (auto& t : threads) t.join();

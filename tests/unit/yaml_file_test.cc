@@ -19,24 +19,38 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(YamlFileTest, ReadsTheServerSection) {
-  const YamlFile file = ParseYamlText("server:\n  listen: 0.0.0.0:7000\n  max_threads: 4\n  shutdown_grace_s: 1.5\n",
-                                      "cfg.yaml");
+  const YamlFile file = ParseYamlText(
+      "server:\n  listen: 0.0.0.0:7000\n  workers: 3\n  max_queued_calls: 9\n  shutdown_grace_s: 1.5\n"
+      "  stream_idle_timeout_s: 2.5\n  tls_cert: c.pem\n  tls_key: k.pem\n  tls_client_ca: ca.pem\n"
+      "  tokens: t.yaml\n  allow_insecure: true\n",
+      "cfg.yaml");
   rpc::ServerOptions options;
   rpc::ReadServerOptions(file, &options);
   EXPECT_EQ(options.listen, "0.0.0.0:7000");
-  EXPECT_EQ(options.max_threads, 4);
+  EXPECT_EQ(options.workers, 3);
+  EXPECT_EQ(options.max_queued_calls, 9);
+  EXPECT_EQ(options.stream_idle_timeout_s, 2.5);
+  EXPECT_EQ(options.tls_cert_file, "c.pem");
+  EXPECT_EQ(options.tls_key_file, "k.pem");
+  EXPECT_EQ(options.tls_client_ca_file, "ca.pem");
+  EXPECT_EQ(options.tokens_file, "t.yaml");
+  EXPECT_TRUE(options.allow_insecure);
   EXPECT_EQ(options.shutdown_grace_s, 1.5);
   EXPECT_EQ(options.max_message_bytes, 64 << 20);  // untouched default
 }
 
 TEST(YamlFileTest, ErrorsNameFileLineAndKey) {
-  EXPECT_EQ(ErrorOf("server:\n  listen: a:1\n  max_threads: many\n"),
-            "cfg.yaml:3: 'max_threads': expected an integer, got 'many'");
+  EXPECT_EQ(ErrorOf("server:\n  listen: a:1\n  workers: many\n"),
+            "cfg.yaml:3: 'workers': expected an integer, got 'many'");
   EXPECT_EQ(ErrorOf("server:\n  lisen: a:1\n"),
-            "cfg.yaml:2: unknown key 'lisen' in 'server' (known: listen, max_threads, max_message_mib, shutdown_grace_s, compute_threads)");
+            "cfg.yaml:2: unknown key 'lisen' in 'server' (known: listen, workers, max_queued_calls, "
+            "stream_idle_timeout_s, max_message_mib, shutdown_grace_s, compute_threads, tls_cert, tls_key, "
+            "tls_client_ca, tokens, allow_insecure)");
   EXPECT_EQ(ErrorOf("server:\n  shutdown_grace_s: .nan\n"),
             "cfg.yaml:2: 'shutdown_grace_s': expected a finite number, got '.nan'");
-  EXPECT_EQ(ErrorOf("server:\n  max_threads: 1\n"), "cfg.yaml:2: 'max_threads': must be in [2, 256]");
+  EXPECT_EQ(ErrorOf("server:\n  workers: 0\n"), "cfg.yaml:2: 'workers': must be in [1, 256]");
+  // The old key says what replaced it.
+  EXPECT_NE(ErrorOf("server:\n  max_threads: 16\n").find("set 'workers'"), std::string::npos);
   EXPECT_EQ(ErrorOf("server: [1, 2]\n"), "cfg.yaml:1: 'server': expected a map, got a list");
   EXPECT_NE(ErrorOf("server: {listen: [\n").find("cfg.yaml:"), std::string::npos);
 }

@@ -1,0 +1,326 @@
+#include "server/store/data_dir.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <system_error>
+
+#include "common/log.h"
+#include "server/store/record_file.h"
+#include "server/store/session_codec.h"
+
+namespace save::planner {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::string_view kJournalMagic = "SAVEJNL1";
+constexpr std::string_view kSnapshotMagic = "SAVESNP1";
+constexpr const char* kSessionPrefix = "session-";
+constexpr const char* kDeletingPrefix = "deleting-";
+constexpr const char* kCreatingPrefix = "creating-";
+
+std::string SnapshotName(uint64_t generation) { return "snapshot-" + std::to_string(generation); }
+std::string JournalName(uint64_t generation) { return "journal-" + std::to_string(generation); }
+
+/* The generation in a file name "PREFIX-N", or -1. */
+int64_t GenerationOf(const std::string& name, const std::string& prefix) {
+  if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size() || name.size() - prefix.size() > 18) return -1;
+  int64_t n = 0;
+  for (size_t i = prefix.size(); i < name.size(); ++i) {
+    if (name[i] < '0' || name[i] > '9') return -1;
+    n = n * 10 + (name[i] - '0');
+  }
+  return n;
+}
+
+/* The snapshot file's bytes: the magic and one framed record. */
+std::string FramedSnapshot(const std::string& payload) {
+  std::string out(kSnapshotMagic);
+  char header[8];
+  const uint32_t length = static_cast<uint32_t>(payload.size()), crc = Crc32c(payload);
+  for (int i = 0; i < 4; ++i) {
+    header[i] = static_cast<char>((length >> (8 * i)) & 0xFF);
+    header[4 + i] = static_cast<char>((crc >> (8 * i)) & 0xFF);
+  }
+  out.append(header, 8);
+  out += payload;
+  return out;
+}
+
+bool RemoveTree(const fs::path& path, std::string* error) {
+  std::error_code ec;
+  fs::remove_all(path, ec);
+  if (ec) {
+    *error = "cannot remove '" + path.string() + "': " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+/* One session's journal: the SessionLog its changes go to, and its snapshots. */
+class SessionJournal final : public SessionLog {
+ public:
+  SessionJournal(std::string dir, const DataDir::Options& options) : dir_(std::move(dir)), options_(options) {}
+
+  /* Starts generation `generation`: writes the session as its snapshot, then an empty
+     journal, then deletes the generations before it. */
+  bool StartGeneration(const Session& session, uint64_t generation, std::string* error) {
+    const std::string payload = SnapshotOf(session).SerializeAsString();
+    if (!WriteFileAtomically(dir_ + "/" + SnapshotName(generation), FramedSnapshot(payload), options_.sync, error)) {
+      return false;
+    }
+    RecordFile journal;
+    if (!journal.Create(dir_ + "/" + JournalName(generation), kJournalMagic, options_.sync, error) ||
+        (options_.sync && !SyncDirectory(dir_, error))) {
+      return false;
+    }
+    file_ = std::move(journal);
+    generation_ = generation;
+    changes_ = 0;
+    DropGenerationsBefore(generation);
+    return true;
+  }
+
+  /* Continues generation `generation` after a restore: appends after `valid_bytes`. */
+  bool Resume(uint64_t generation, uint64_t valid_bytes, size_t changes, std::string* error) {
+    generation_ = generation;
+    changes_ = changes;
+    return file_.OpenForAppend(dir_ + "/" + JournalName(generation), valid_bytes, options_.sync, error);
+  }
+
+  bool LogScan(const std::string& scan_id, const LabelledCloud& cloud, std::string* error) override {
+    return Append(RecordOfScan(scan_id, cloud), error);
+  }
+  bool LogDecision(const DecisionCommit& commit, std::string* error) override {
+    return Append(RecordOfDecision(commit), error);
+  }
+  bool LogOutcome(const OutcomeReport& report, std::string* error) override {
+    return Append(RecordOfOutcome(report), error);
+  }
+
+  void Applied(const Session& session) override {
+    if (changes_ < options_.snapshot_every && file_.size() < options_.snapshot_bytes) return;
+    // The change is in the journal already: a snapshot that fails only costs replay time.
+    std::string error;
+    if (!StartGeneration(session, generation_ + 1, &error)) {
+      SAVE_LOG(kWarning) << "session '" << session.id() << "': could not write a snapshot (" << error
+                         << "); its journal goes on";
+      changes_ = 0;   // try again after as many changes
+    }
+  }
+
+  void DropGenerationsBefore(uint64_t generation) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir_, ec)) {
+      const std::string name = entry.path().filename().string();
+      const int64_t s = GenerationOf(name, "snapshot-"), j = GenerationOf(name, "journal-");
+      const bool older = (s >= 0 && static_cast<uint64_t>(s) < generation) || (j >= 0 && static_cast<uint64_t>(j) < generation);
+      if (older || name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) fs::remove(entry.path(), ec);
+    }
+  }
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  bool Append(const store::v1::Record& record, std::string* error) {
+    if (!file_.Append(record.SerializeAsString(), error)) return false;
+    ++changes_;
+    return true;
+  }
+
+  const std::string dir_;
+  const DataDir::Options& options_;
+  RecordFile file_;
+  uint64_t generation_ = 0;
+  size_t changes_ = 0;   // records in the current generation
+};
+
+DataDir::DataDir(Options options) : options_(std::move(options)) {}
+DataDir::~DataDir() = default;
+
+std::string DataDir::SessionPath(const std::string& id) const {
+  // Ids may be "." or ".."; the prefix keeps every one a plain name inside sessions/.
+  return options_.path + "/sessions/" + kSessionPrefix + id;
+}
+
+bool DataDir::Open(std::string* error) {
+  std::error_code ec;
+  fs::create_directories(options_.path + "/sessions", ec);
+  if (ec) {
+    *error = "cannot create the data dir '" + options_.path + "/sessions': " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+bool DataDir::AddSession(Session* session, std::string* error) {
+  const std::string final_dir = SessionPath(session->id());
+  const std::string tmp_dir = options_.path + "/sessions/" + kCreatingPrefix + session->id();
+  std::error_code ec;
+  fs::remove_all(tmp_dir, ec);
+  if (!fs::create_directory(tmp_dir, ec)) {
+    *error = "cannot create '" + tmp_dir + "': " + ec.message();
+    return false;
+  }
+  auto journal = std::make_unique<SessionJournal>(tmp_dir, options_);
+  if (!journal->StartGeneration(*session, 0, error)) {
+    RemoveTree(tmp_dir, error);
+    return false;
+  }
+  fs::rename(tmp_dir, final_dir, ec);
+  if (ec || (options_.sync && !SyncDirectory(options_.path + "/sessions", error))) {
+    if (ec) *error = "cannot create '" + final_dir + "': " + ec.message();
+    std::string ignored;
+    RemoveTree(tmp_dir, &ignored);
+    return false;
+  }
+  // The journal writes into the directory under its final name from now on.
+  auto attached = std::make_unique<SessionJournal>(final_dir, options_);
+  if (!attached->Resume(0, fs::file_size(final_dir + "/" + JournalName(0), ec), 0, error)) return false;
+  session->set_log(attached.get());
+  std::lock_guard<std::mutex> lock(mutex_);
+  journals_[session->id()] = std::move(attached);
+  return true;
+}
+
+bool DataDir::RemoveSession(Session* session, std::string* error) {
+  {
+    std::lock_guard<std::mutex> session_lock(session->mutex());
+    session->set_log(nullptr);
+  }
+  std::unique_ptr<SessionJournal> journal;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = journals_.find(session->id());
+    if (it != journals_.end()) {
+      journal = std::move(it->second);
+      journals_.erase(it);
+    }
+  }
+  const std::string dir = SessionPath(session->id());
+  const std::string gone = options_.path + "/sessions/" + kDeletingPrefix + session->id();
+  std::error_code ec;
+  fs::remove_all(gone, ec);
+  fs::rename(dir, gone, ec);
+  if (ec) {
+    *error = "cannot remove '" + dir + "': " + ec.message();
+    return false;
+  }
+  if (options_.sync && !SyncDirectory(options_.path + "/sessions", error)) return false;
+  journal.reset();
+  return RemoveTree(gone, error);
+}
+
+DataDir::RestoreReport DataDir::Restore(std::vector<std::shared_ptr<Session>>* sessions) {
+  const auto start = std::chrono::steady_clock::now();
+  RestoreReport report;
+  std::vector<std::string> dirs;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(options_.path + "/sessions", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(kDeletingPrefix, 0) == 0 || name.rfind(kCreatingPrefix, 0) == 0) {
+      // A delete acknowledged (or a create not acknowledged) before a crash: finish it.
+      fs::remove_all(entry.path(), ec);
+    } else if (name.rfind(kSessionPrefix, 0) == 0 && entry.is_directory()) {
+      dirs.push_back(entry.path().string());
+    }
+  }
+  std::sort(dirs.begin(), dirs.end());
+  for (const std::string& dir : dirs) {
+    std::shared_ptr<Session> session;
+    std::string error;
+    if (RestoreOne(dir, &session, &report, &error)) {
+      sessions->push_back(std::move(session));
+      ++report.sessions;
+      continue;
+    }
+    ++report.unreadable;
+    const std::string aside = options_.path + "/unreadable-" + fs::path(dir).filename().string() + "-" +
+                              std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
+    fs::rename(dir, aside, ec);
+    SAVE_LOG(kError) << "data dir: cannot restore '" << dir << "' (" << error << "); moved it to '" << aside << "'";
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+bool DataDir::RestoreOne(const std::string& dir, std::shared_ptr<Session>* session, RestoreReport* report,
+                         std::string* error) {
+  std::vector<int64_t> generations;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const int64_t g = GenerationOf(entry.path().filename().string(), "snapshot-");
+    if (g >= 0) generations.push_back(g);
+  }
+  std::sort(generations.rbegin(), generations.rend());
+  const std::string id = fs::path(dir).filename().string().substr(std::string(kSessionPrefix).size());
+  for (const int64_t generation : generations) {
+    RecordFile::Contents snapshot_file;
+    store::v1::Snapshot snapshot;
+    std::string problem;
+    const std::string snapshot_path = dir + "/" + SnapshotName(generation);
+    if (!RecordFile::Read(snapshot_path, kSnapshotMagic, &snapshot_file, &problem) || snapshot_file.records.size() != 1 ||
+        !snapshot_file.tail_problem.empty() || !snapshot.ParseFromString(snapshot_file.records[0]) ||
+        snapshot.session_id() != id) {
+      SAVE_LOG(kWarning) << "data dir: '" << snapshot_path << "' is not a whole snapshot of session '" << id
+                         << "'; trying an older one";
+      continue;
+    }
+    std::shared_ptr<Session> restored = SessionOf(snapshot, &problem);
+    if (!restored) {
+      *error = "'" + snapshot_path + "': " + problem;
+      return false;
+    }
+    // The journal of that generation: every record up to a torn tail.
+    const std::string journal_path = dir + "/" + JournalName(generation);
+    RecordFile::Contents journal_file;
+    auto journal = std::make_unique<SessionJournal>(dir, options_);
+    if (fs::exists(journal_path)) {
+      if (!RecordFile::Read(journal_path, kJournalMagic, &journal_file, &problem)) {
+        SAVE_LOG(kWarning) << "data dir: " << problem << "; session '" << id << "' restarts its journal";
+        journal_file = RecordFile::Contents();
+      }
+    }
+    size_t replayed = 0;
+    for (const std::string& bytes : journal_file.records) {
+      store::v1::Record record;
+      if (!record.ParseFromString(bytes) || !Replay(record, restored.get(), &problem)) {
+        // A record that passed its checksum but does not apply was never written by a
+        // planner that applied it: stop there, as at a torn tail.
+        journal_file.tail_problem = "record " + std::to_string(replayed + 1) + " does not apply (" + problem + ")";
+        break;
+      }
+      ++replayed;
+    }
+    report->records += replayed;
+    if (!journal_file.tail_problem.empty()) {
+      ++report->torn_tails;
+      SAVE_LOG(kWarning) << "data dir: the journal of session '" << id << "' ends in " << journal_file.tail_problem
+                         << " after " << replayed << " record(s); the rest (" << journal_file.file_bytes - journal_file.valid_bytes
+                         << " bytes) is dropped";
+    }
+    bool attached = false;
+    if (journal_file.valid_bytes > 0 && replayed == journal_file.records.size()) {
+      attached = journal->Resume(generation, journal_file.valid_bytes, replayed, &problem);
+    }
+    // A journal that cannot be continued (or a record that did not apply): start a new
+    // generation from the state restored so far, which also drops the bad bytes.
+    if (!attached && !journal->StartGeneration(*restored, generation + 1, &problem)) {
+      *error = problem;
+      return false;
+    }
+    journal->DropGenerationsBefore(generation);
+    restored->set_log(journal.get());
+    std::lock_guard<std::mutex> lock(mutex_);
+    journals_[id] = std::move(journal);
+    *session = std::move(restored);
+    return true;
+  }
+  *error = "no readable snapshot";
+  return false;
+}
+
+}  // namespace save::planner

@@ -1,0 +1,35 @@
+// A session's state and changes as the data dir's messages (proto/save/store/v1), and
+// back: exact, so a session restored from a snapshot and its journal is the session that
+// was written.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "save/store/v1/journal.pb.h"
+#include "server/core/session.h"
+
+namespace save::planner {
+
+store::v1::Record RecordOfScan(const std::string& scan_id, const LabelledCloud& cloud);
+store::v1::Record RecordOfDecision(const DecisionCommit& commit);
+store::v1::Record RecordOfOutcome(const OutcomeReport& report);
+
+LabelledCloud CloudOf(const store::v1::Scan& scan);
+DecisionCommit CommitOf(const store::v1::Decision& decision);
+OutcomeReport ReportOf(const store::v1::Outcome& outcome);
+
+store::v1::Exploration ToRecord(const ExplorationState& state);
+ExplorationState FromRecord(const store::v1::Exploration& record);
+
+/* Everything of a session (hold its mutex). */
+store::v1::Snapshot SnapshotOf(const Session& session);
+/* The session a snapshot describes; null with `error` when it does not make one (a
+   setting out of range, a map that does not import). */
+std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, std::string* error);
+
+/* Applies one journal record to a session (no log attached); false with `error` when the
+   record does not apply, which a journal the planner wrote never holds. */
+bool Replay(const store::v1::Record& record, Session* session, std::string* error);
+
+}  // namespace save::planner
