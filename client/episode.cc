@@ -61,8 +61,12 @@ class Episode {
       request.set_strategy(options_.strategy);
       request.mutable_budget()->set_max_sim_time_s(options_.budget_sim_s);
       if (options_.views_per_object > 0) request.mutable_parameters()->set_views_per_object(options_.views_per_object);
+      request.set_request_id("decision-" + std::to_string(step));
       v1::NextBestViewResponse decision;
-      if (!Check(planner_.NextBestView(Context().get(), request, &decision), "NextBestView")) return false;
+      if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.NextBestView(c, request, &decision); }),
+                 "NextBestView")) {
+        return false;
+      }
       if (decision.done()) {
         result_.end_reason = v1::DoneReason_Name(decision.done_reason());
         result_.end_detail = decision.done_detail();
@@ -95,7 +99,9 @@ class Episode {
       report.set_sim_time_s(motion.sim_time_s());
       *report.mutable_final_pose() = motion.final_pose();
       v1::ReportOutcomeResponse ack;
-      if (!Check(planner_.ReportOutcome(Context().get(), report, &ack), "ReportOutcome")) return false;
+      if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.ReportOutcome(c, report, &ack); }), "ReportOutcome")) {
+        return false;
+      }
       const double asked_at = result_.timeline.back().sim_time_s;
       if (!Capture() || !Measure(progress)) return false;
       Record(decision, motion, asked_at);
@@ -113,6 +119,14 @@ class Episode {
     }
     return true;
   }
+
+  /* A planner call, retried while the planner is away (options_.planner_retry). */
+  grpc::Status Planner(const std::function<grpc::Status(grpc::ClientContext*)>& call, int seconds = 120) {
+    return CallWithRetry(options_.planner_retry, std::chrono::seconds(seconds), call);
+  }
+
+  /* The next capture's scan id: the episode's own count, so a retry names the same one. */
+  std::string NextScanId() { return "scan-" + std::to_string(++scans_sent_); }
 
   bool Check(const grpc::Status& s, const std::string& what) {
     if (s.ok()) return true;
@@ -139,12 +153,21 @@ class Episode {
     v1::DeleteSessionRequest del;
     del.set_session_id(options_.session_id);
     v1::DeleteSessionResponse deleted;
-    planner_.DeleteSession(Context().get(), del, &deleted).ok();   // NOT_FOUND is fine
+    Planner([&](grpc::ClientContext* c) { return planner_.DeleteSession(c, del, &deleted); });   // NOT_FOUND is fine
     v1::CreateSessionRequest create;
     create.set_session_id(options_.session_id);
     create.set_resolution_m(options_.resolution_m);
     v1::CreateSessionResponse created;
-    if (!Check(planner_.CreateSession(Context().get(), create, &created), "CreateSession")) return false;
+    bool retried = false;
+    grpc::Status status = Planner([&](grpc::ClientContext* c) {
+      const grpc::Status s = planner_.CreateSession(c, create, &created);
+      retried = retried || s.error_code() == grpc::StatusCode::UNAVAILABLE;
+      return s;
+    });
+    // A create that reached the planner before it went away: the session is ours.
+    if (retried && status.error_code() == grpc::StatusCode::ALREADY_EXISTS) status = grpc::Status::OK;
+    if (!Check(status, "CreateSession")) return false;
+    scans_sent_ = 0;
     v1::GetGroundTruthRequest truth_request;
     truth_request.set_resolution_m(options_.resolution_m);
     truth_request.set_include_keys(true);
@@ -188,8 +211,8 @@ class Episode {
     if (capture.empty()) return Check(grpc::Status(grpc::StatusCode::INTERNAL, "the stream ended without a chunk"), "Capture");
     pose_ = capture.front().robot_pose();
     v1::IntegrateScanResponse r;
-    if (!Check(IntegrateCapture(planner_, options_.session_id, std::move(capture), &r), "IntegrateScan")) return false;
-    return true;
+    return Check(IntegrateCapture(planner_, options_.session_id, &capture, NextScanId(), &r, options_.planner_retry),
+                 "IntegrateScan");
   }
 
   /* Drives the path, integrating the captures streamed on the way. */
@@ -202,7 +225,7 @@ class Episode {
     bool got_result = false, cancelled = false;
     *result = {};
     // The planner integrates each capture while the simulator renders the next.
-    IntegrationQueue integration(planner_, options_.session_id);
+    IntegrationQueue integration(planner_, options_.session_id, options_.planner_retry);
     while (reader->Read(&progress)) {
       if (!cancelled && Stopped()) {
         context->TryCancel();
@@ -212,7 +235,7 @@ class Episode {
         const uint32_t num_chunks = progress.capture().chunk().num_chunks();
         capture.emplace_back().Swap(progress.mutable_capture());
         if (capture.size() == num_chunks) {
-          integration.Push(std::move(capture));
+          integration.Push(std::move(capture), NextScanId());
           capture.clear();
         }
       }
@@ -288,12 +311,15 @@ class Episode {
     v1::ExportMapRequest request;
     request.set_session_id(options_.session_id);
     request.set_format(format);
-    auto context = Context();
-    auto reader = planner_.ExportMap(context.get(), request);
-    v1::ExportMapChunk chunk;
     std::string bytes;
-    while (reader->Read(&chunk)) bytes += chunk.data();
-    return Check(reader->Finish(), "ExportMap") ? bytes : std::string();
+    const grpc::Status status = Planner([&](grpc::ClientContext* c) {
+      auto reader = planner_.ExportMap(c, request);
+      v1::ExportMapChunk chunk;
+      bytes.clear();
+      while (reader->Read(&chunk)) bytes += chunk.data();
+      return reader->Finish();
+    });
+    return Check(status, "ExportMap") ? bytes : std::string();
   }
 
   /* The planner's state of every key of query_keys_, one byte each, asked in batches of
@@ -306,7 +332,9 @@ class Episode {
       query.set_session_id(options_.session_id);
       query.set_keys(query_keys_.substr(offset, kBatchBytes));
       v1::QueryVoxelsResponse answer;
-      if (!Check(planner_.QueryVoxels(Context().get(), query, &answer), "QueryVoxels")) return false;
+      if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.QueryVoxels(c, query, &answer); }), "QueryVoxels")) {
+        return false;
+      }
       if (answer.states().size() != query.keys().size() / 6) {
         return Check(grpc::Status(grpc::StatusCode::INTERNAL, std::to_string(answer.states().size()) + " states for " +
                                                                   std::to_string(query.keys().size() / 6) + " keys"),
@@ -325,7 +353,9 @@ class Episode {
     v1::ListObjectsRequest list;
     list.set_session_id(options_.session_id);
     v1::ListObjectsResponse objects;
-    if (!Check(planner_.ListObjects(Context().get(), list, &objects), "ListObjects")) return false;
+    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.ListObjects(c, list, &objects); }), "ListObjects")) {
+      return false;
+    }
     std::set<uint32_t> known;
     std::map<uint32_t, std::string> reasons;
     uint32_t processed = 0;
@@ -352,7 +382,10 @@ class Episode {
     v1::GetSessionStatsRequest stats_request;
     stats_request.set_session_id(options_.session_id);
     v1::SessionStats stats;
-    if (!Check(planner_.GetSessionStats(Context().get(), stats_request, &stats), "GetSessionStats")) return false;
+    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, stats_request, &stats); }),
+               "GetSessionStats")) {
+      return false;
+    }
     TimelineRow row;
     row.sim_time_s = stats.last_sim_time_s();
     row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -390,6 +423,7 @@ class Episode {
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
   double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats
+  uint64_t scans_sent_ = 0;  // captures sent to the planner this episode, for their scan ids
 };
 
 namespace {

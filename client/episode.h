@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "client/metrics.h"
+#include "client/channel.h"
 #include "save/v1/planner.grpc.pb.h"
 #include "save/v1/simulator.grpc.pb.h"
 
@@ -47,6 +48,11 @@ struct EpisodeOptions {
   std::vector<VisibleVoxels> visible;
   // Polled between steps and while a path is driven; true ends the episode INTERRUPTED.
   std::function<bool()> stop_requested;
+  // How long calls to a planner that went away (restarting) are retried. Every change the
+  // episode sends carries its idempotency key (scan ids, request ids, the decision id),
+  // so a retry never applies twice; with a planner that keeps its data dir the episode
+  // goes on where it was.
+  RetryPolicy planner_retry;
 };
 
 /* The state after one step: a row of timeline.csv. */

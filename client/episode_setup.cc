@@ -10,7 +10,7 @@ namespace save::client {
 
 bool EpisodeServers::Connect(const std::string& planner_address, const std::string& sim_address,
                              const std::string& worlds_dir, const std::string& log_dir, std::string* error,
-                             int compute_threads) {
+                             int compute_threads, const ClientSecurity& security) {
   std::string planner_at = planner_address, sim_at = sim_address;
   if (planner_at.empty()) {
     std::vector<std::string> planner_args, sim_args;
@@ -27,8 +27,10 @@ bool EpisodeServers::Connect(const std::string& planner_address, const std::stri
     planner_at = planner_process_->address();
     sim_at = sim_process_->address();
   }
-  planner_ = v1::Planner::NewStub(MakeChannel(planner_at));
-  sim_ = v1::Simulator::NewStub(MakeChannel(sim_at));
+  const ClientSecurity none;
+  const ClientSecurity& used = embedded() ? none : security;
+  planner_ = v1::Planner::NewStub(MakeChannel(planner_at, used));
+  sim_ = v1::Simulator::NewStub(MakeChannel(sim_at, used));
   return true;
 }
 
@@ -70,7 +72,7 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
   CatchStopSignals();
   if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
   return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error,
-                          setup.compute_threads);
+                          setup.compute_threads, setup.security);
 }
 
 }  // namespace save::client

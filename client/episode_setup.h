@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "client/channel.h"
 #include "client/episode.h"
 #include "client/server_process.h"
 
@@ -21,8 +22,10 @@ class EpisodeServers {
      directory; the simulator with `worlds_dir` when given) on free loopback ports, their
      logs in log_dir/{planner,sim}.log. False with `error` when they do not come up. */
   /* compute_threads > 0 is passed to servers it starts (--compute-threads). */
+  /* `security`: TLS and token for servers given by address (the ones it starts need none). */
   bool Connect(const std::string& planner_address, const std::string& sim_address, const std::string& worlds_dir,
-               const std::string& log_dir, std::string* error, int compute_threads = 0);
+               const std::string& log_dir, std::string* error, int compute_threads = 0,
+               const ClientSecurity& security = {});
   bool embedded() const { return planner_process_ != nullptr; }
   v1::Planner::Stub& planner() { return *planner_; }
   v1::Simulator::Stub& sim() { return *sim_; }
@@ -48,6 +51,7 @@ struct EpisodeSetup {
   std::string worlds_dir, oracle_cache, out;
   bool no_oracle = false;
   int compute_threads = 0;                 // for the servers it starts; 0 = their default
+  ClientSecurity security;                 // for servers given by address
 };
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
                     std::string* error);

@@ -68,6 +68,12 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddInt("compute-threads", &compute_threads, "N",
                "threads each server it starts computes one call on, [0, 64] (default 0: the cores, at most 2; "
                "save benchmark gives its episodes their share)");
+  ClientSecurity security;
+  AddSecurityFlags(&flags, &security);
+  flags.AddDouble("reconnect-s", &options.planner_retry.reconnect_s, "S",
+                  "with --planner: how long to keep retrying a planner that went away (restarting), [0, 3600] "
+                  "(default 30; every change carries its idempotency key, so nothing applies twice)");
+  options.planner_retry.reconnect_s = 30.0;
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
       "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
@@ -98,6 +104,12 @@ int RunExplore(int argc, const char* const* argv) {
     return flags.UsageError("--compute-threads sets the servers explore starts; give it to running servers themselves");
   }
   if (options.session_id.empty()) return flags.UsageError("--session must not be empty");
+  if (!(options.planner_retry.reconnect_s >= 0 && options.planner_retry.reconnect_s <= 3600)) {
+    return flags.UsageError("--reconnect-s must be in [0, 3600]");
+  }
+  if (planner_address.empty()) options.planner_retry.reconnect_s = 0;   // its own planner does not come back
+  std::string security_error;
+  if (!security.Load(&security_error)) return flags.UsageError(security_error);
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
   options.max_steps = static_cast<int>(max_steps);
@@ -107,7 +119,7 @@ int RunExplore(int argc, const char* const* argv) {
   EpisodeServers servers;
   std::string connect_error;
   if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle,
-                       static_cast<int>(compute_threads)},
+                       static_cast<int>(compute_threads), security},
                       live, &options,
                       &servers, &connect_error)) {
     std::cerr << "save explore: " << connect_error << "\n";

@@ -17,8 +17,12 @@ int RunHealth(int argc, const char* const* argv) {
   flags.AddString("planner", &planner, "HOST:PORT", "the planning server; empty to skip it");
   flags.AddString("sim", &sim, "HOST:PORT", "the simulation server; empty to skip it");
   flags.AddDouble("timeout-s", &timeout_s, "S", "how long to wait for each answer");
+  ClientSecurity security;
+  AddSecurityFlags(&flags, &security);
   flags.SetEpilog("Exit codes: 0 when every checked server is SERVING, 1 otherwise, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
+  std::string security_error;
+  if (!security.Load(&security_error)) return flags.UsageError(security_error);
   if (timeout_s <= 0 || timeout_s > 600) {
     std::cerr << "save health: --timeout-s must be in (0, 600]\n";
     return 2;
@@ -31,7 +35,7 @@ int RunHealth(int argc, const char* const* argv) {
   bool all_serving = true;
   const auto check = [&](const char* label, const std::string& address, const std::string& service) {
     if (address.empty()) return;
-    auto channel = MakeChannel(address);
+    auto channel = MakeChannel(address, security);
     const HealthAnswer live = CheckHealth(*channel, "", timeout);
     const HealthAnswer ready = live.reached ? CheckHealth(*channel, service, timeout) : live;
     all_serving = all_serving && live.status == "SERVING" && ready.status == "SERVING";

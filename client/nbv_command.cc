@@ -76,6 +76,8 @@ int RunNbv(int argc, const char* const* argv) {
   flags.AddString("strategy", &strategy, "NAME", "s-ave, ave or frontier");
   flags.AddString("gain-metric", &metric, "NAME", "information-gain metric (default: the planner's)");
   flags.AddDouble("timeout-s", &timeout_s, "S", "deadline of the call");
+  ClientSecurity security;
+  AddSecurityFlags(&flags, &security);
   flags.SetEpilog(
       "Example: save nbv --session robot --pose 1.0,0.5,1.57 --strategy ave\n"
       "The decision is not executed: report it with ReportOutcome once the robot has moved.\n"
@@ -86,10 +88,12 @@ int RunNbv(int argc, const char* const* argv) {
   if (pose_text.empty()) return flags.UsageError("--pose is required");
   if (!ParsePose(pose_text, request.mutable_robot_pose())) return flags.UsageError("--pose must be X,Y,YAW (got '" + pose_text + "')");
   if (!(timeout_s > 0 && timeout_s <= 600)) return flags.UsageError("--timeout-s must be in (0, 600]");
+  std::string security_error;
+  if (!security.Load(&security_error)) return flags.UsageError(security_error);
   request.set_session_id(session);
   request.set_strategy(strategy);
   request.set_gain_metric(metric);
-  auto stub = v1::Planner::NewStub(MakeChannel(planner));
+  auto stub = v1::Planner::NewStub(MakeChannel(planner, security));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000)));
   v1::NextBestViewResponse response;

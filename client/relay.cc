@@ -18,19 +18,19 @@ grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureRespon
 
 namespace {
 
-/* Writes each chunk of `messages` as a request; `take` moves a chunk in (the messages
-   are then spent) or copies it. */
-grpc::Status WriteChunks(v1::Planner::Stub& planner, const std::string& session, size_t count,
-                         const std::function<void(size_t, v1::LabelledCloudChunk*)>& take,
-                         v1::IntegrateScanResponse* response, std::chrono::milliseconds timeout) {
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + timeout);
-  auto writer = planner.IntegrateScan(&context, response);
+/* Writes each chunk of `messages` as a request: swapped in, written, swapped back. */
+grpc::Status WriteChunks(v1::Planner::Stub& planner, const std::string& session, const std::string& scan_id,
+                         std::vector<v1::CaptureResponse>* messages, v1::IntegrateScanResponse* response,
+                         grpc::ClientContext* context) {
+  auto writer = planner.IntegrateScan(context, response);
   v1::IntegrateScanRequest request;
   request.set_session_id(session);
-  for (size_t i = 0; i < count; ++i) {
-    take(i, request.mutable_chunk());
-    if (!writer->Write(request)) break;   // the server ended the call early: Finish says why
+  request.set_scan_id(scan_id);
+  for (v1::CaptureResponse& message : *messages) {
+    request.mutable_chunk()->Swap(message.mutable_chunk());
+    const bool written = writer->Write(request);   // serialised before it returns
+    request.mutable_chunk()->Swap(message.mutable_chunk());
+    if (!written) break;   // the server ended the call early: Finish says why
   }
   writer->WritesDone();
   return writer->Finish();
@@ -39,23 +39,30 @@ grpc::Status WriteChunks(v1::Planner::Stub& planner, const std::string& session,
 }  // namespace
 
 grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
-                              const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
+                              std::vector<v1::CaptureResponse>* messages, const std::string& scan_id,
+                              v1::IntegrateScanResponse* response, const RetryPolicy& retry,
                               std::chrono::milliseconds timeout) {
-  return WriteChunks(
-      planner, session, messages.size(), [&](size_t i, v1::LabelledCloudChunk* chunk) { *chunk = messages[i].chunk(); },
-      response, timeout);
+  // Without a scan id a repeat could integrate the cloud twice: no retries then.
+  const RetryPolicy policy = scan_id.empty() ? RetryPolicy{} : retry;
+  return CallWithRetry(policy, timeout, [&](grpc::ClientContext* context) {
+    response->Clear();
+    return WriteChunks(planner, session, scan_id, messages, response, context);
+  });
 }
 
 grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
-                              std::vector<v1::CaptureResponse>&& messages, v1::IntegrateScanResponse* response,
+                              const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
                               std::chrono::milliseconds timeout) {
-  return WriteChunks(
-      planner, session, messages.size(),
-      [&](size_t i, v1::LabelledCloudChunk* chunk) { chunk->Swap(messages[i].mutable_chunk()); }, response, timeout);
+  std::vector<v1::CaptureResponse> copy = messages;
+  return IntegrateCapture(planner, session, &copy, "", response, {}, timeout);
 }
 
-IntegrationQueue::IntegrationQueue(v1::Planner::Stub& planner, std::string session, size_t depth)
-    : planner_(planner), session_(std::move(session)), depth_(std::max<size_t>(depth, 1)), worker_([this] { Loop(); }) {}
+IntegrationQueue::IntegrationQueue(v1::Planner::Stub& planner, std::string session, RetryPolicy retry, size_t depth)
+    : planner_(planner),
+      session_(std::move(session)),
+      retry_(retry),
+      depth_(std::max<size_t>(depth, 1)),
+      worker_([this] { Loop(); }) {}
 
 IntegrationQueue::~IntegrationQueue() {
   {
@@ -66,10 +73,10 @@ IntegrationQueue::~IntegrationQueue() {
   worker_.join();
 }
 
-void IntegrationQueue::Push(std::vector<v1::CaptureResponse> capture) {
+void IntegrationQueue::Push(std::vector<v1::CaptureResponse> capture, std::string scan_id) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return waiting_.size() < depth_; });
-  waiting_.push_back(std::move(capture));
+  waiting_.emplace_back(std::move(capture), std::move(scan_id));
   changed_.notify_all();
 }
 
@@ -84,7 +91,7 @@ void IntegrationQueue::Loop() {
   while (true) {
     changed_.wait(lock, [&] { return closing_ || !waiting_.empty(); });
     if (waiting_.empty()) return;   // closing, nothing left
-    std::vector<v1::CaptureResponse> capture = std::move(waiting_.front());
+    auto [capture, scan_id] = std::move(waiting_.front());
     waiting_.pop_front();
     busy_ = true;
     const bool failed = !first_error_.ok();
@@ -93,7 +100,7 @@ void IntegrationQueue::Loop() {
     grpc::Status status;
     if (!failed) {
       v1::IntegrateScanResponse response;
-      status = IntegrateCapture(planner_, session_, std::move(capture), &response);
+      status = IntegrateCapture(planner_, session_, &capture, scan_id, &response, retry_);
     }
     lock.lock();
     if (!status.ok() && first_error_.ok()) first_error_ = status;

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "client/channel.h"
 #include "save/v1/planner.grpc.pb.h"
 #include "save/v1/simulator.grpc.pb.h"
 
@@ -19,13 +20,18 @@ namespace save::client {
 grpc::Status TakeCapture(v1::Simulator::Stub& sim, std::vector<v1::CaptureResponse>* messages,
                          std::chrono::milliseconds timeout = std::chrono::seconds(60));
 
-/* Streams the chunks of one capture into `session` with IntegrateScan. */
+/* Streams the chunks of one capture into `session` with IntegrateScan, tagged `scan_id`
+   (empty: none). The chunks are swapped into each request and back once written, so
+   `messages` is whole afterwards (a retry sends it again) and never copied. With a scan id
+   and a retry policy, a planner that went away is called again until it is back; the
+   scan id keeps a capture it had integrated already from being integrated twice. */
+grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
+                              std::vector<v1::CaptureResponse>* messages, const std::string& scan_id,
+                              v1::IntegrateScanResponse* response, const RetryPolicy& retry = {},
+                              std::chrono::milliseconds timeout = std::chrono::seconds(60));
+/* The same from messages the caller keeps, without a scan id (tests). */
 grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
                               const std::vector<v1::CaptureResponse>& messages, v1::IntegrateScanResponse* response,
-                              std::chrono::milliseconds timeout = std::chrono::seconds(60));
-/* The same, moving the chunks out of `messages` instead of copying them. */
-grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& session,
-                              std::vector<v1::CaptureResponse>&& messages, v1::IntegrateScanResponse* response,
                               std::chrono::milliseconds timeout = std::chrono::seconds(60));
 
 /* Integrates captures into a session on a thread of its own, in the order pushed, so that
@@ -33,17 +39,17 @@ grpc::Status IntegrateCapture(v1::Planner::Stub& planner, const std::string& ses
    last one. Push blocks while `depth` captures wait. The first failed IntegrateScan is
    kept and returned by Drain(); later captures are then dropped.
 
-     IntegrationQueue queue(planner, "robot");
-     while (...) queue.Push(std::move(capture));
+     IntegrationQueue queue(planner, "robot", retry);
+     while (...) queue.Push(std::move(capture), "scan-7");
      grpc::Status s = queue.Drain();   // every pushed capture is in the map */
 class IntegrationQueue {
  public:
-  IntegrationQueue(v1::Planner::Stub& planner, std::string session, size_t depth = 2);
+  IntegrationQueue(v1::Planner::Stub& planner, std::string session, RetryPolicy retry = {}, size_t depth = 2);
   ~IntegrationQueue();
   IntegrationQueue(const IntegrationQueue&) = delete;
   IntegrationQueue& operator=(const IntegrationQueue&) = delete;
 
-  void Push(std::vector<v1::CaptureResponse> capture);
+  void Push(std::vector<v1::CaptureResponse> capture, std::string scan_id = "");
   /* Waits until every pushed capture is integrated (or dropped after a failure). */
   grpc::Status Drain();
 
@@ -52,10 +58,11 @@ class IntegrationQueue {
 
   v1::Planner::Stub& planner_;
   const std::string session_;
+  const RetryPolicy retry_;
   const size_t depth_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<std::vector<v1::CaptureResponse>> waiting_;
+  std::deque<std::pair<std::vector<v1::CaptureResponse>, std::string>> waiting_;   // capture, scan id
   bool busy_ = false, closing_ = false;
   grpc::Status first_error_;
   std::thread worker_;

@@ -158,6 +158,8 @@ int RunTeleop(int argc, const char* const* argv) {
   flags.AddDouble("speedup", &speedup, "X", "sim seconds per wall second while driving (default 1: real time)");
   flags.AddString("script", &script_text, "KEYS",
                   "drive by a script instead of the keyboard, e.g. 'w:5,d:1.5,w:3,q' (key, then sim seconds)");
+  EpisodeSetup setup{"save teleop"};
+  AddSecurityFlags(&flags, &setup.security);
   flags.SetEpilog("Example: save teleop --world prof_office --out runs/human/office1\n"
                   "Exit codes: 0 when the files were written, 1 when a server failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
@@ -170,12 +172,19 @@ int RunTeleop(int argc, const char* const* argv) {
   std::string script_error;
   if (!script_text.empty() && !ParseScript(script_text, &script, &script_error)) return flags.UsageError("--script: " + script_error);
   if (script.empty() && !isatty(STDIN_FILENO)) return flags.UsageError("the keyboard needs a terminal on stdin (or give --script)");
+  std::string security_error;
+  if (!setup.security.Load(&security_error)) return flags.UsageError(security_error);
 
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;
   std::string error;
-  if (!PrepareEpisode({"save teleop", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle}, live, &options,
-                      &servers, &error)) {
+  setup.planner_address = planner_address;
+  setup.sim_address = sim_address;
+  setup.worlds_dir = worlds_dir;
+  setup.oracle_cache = oracle_cache;
+  setup.out = out;
+  setup.no_oracle = no_oracle;
+  if (!PrepareEpisode(setup, live, &options, &servers, &error)) {
     std::cerr << "save teleop: " << error << "\n";
     return 1;
   }

@@ -59,9 +59,8 @@ PlannedPath GoalReacher::Plan(const Pose2D& goal, std::chrono::steady_clock::tim
   const GridReach* route = known.Reachable(goal.x, goal.y) ? &known : grid_.get();
   if (route == nullptr) return {false, {}, "not connected to the robot on the navigation grid"};
   // OMPL plans the path; the grid search already proved one exists, so when RRT-Connect
-  // does not find it within its share of the time, the grid's own path is used.
-  PlannedPath path = PlanPath(*route, map_, start_, goal,
-                              std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)), cancelled);
+  // does not find it within its iterations, the grid's own path is used.
+  PlannedPath path = PlanPath(*route, map_, start_, goal, deadline, cancelled);
   if (!path.found) {
     path.waypoints = route->GridPath(goal);
     path.found = !path.waypoints.empty();

@@ -76,8 +76,13 @@ struct PlannedPath {
   std::string detail;
 };
 
-/* OMPL RRT-Connect over the cells GridReach calls traversable. Gives up at `deadline`
-   or when `cancelled` returns true. */
+/* RRT-Connect's iterations per path. A plan that needs more gives up, and the caller takes
+   the grid search's path. */
+inline constexpr uint64_t kPathPlannerIterations = 20000;
+
+/* OMPL RRT-Connect over the cells GridReach calls traversable, seeded from the query, so
+   the same query on the same map gives the same path. Gives up after
+   kPathPlannerIterations, at `deadline` or when `cancelled` returns true. */
 PlannedPath PlanPath(const GridReach& grid, const SemanticMap& map, const Pose2D& start, const Pose2D& goal,
                      std::chrono::steady_clock::time_point deadline, const std::function<bool()>& cancelled);
 
