@@ -144,6 +144,16 @@ bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error)
   return false;
 }
 
+int ServerProcess::Kill() {
+  if (pid_ <= 0) return -1;
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+  ::unlink(port_file_.c_str());
+  return DecodeExitStatus(status);
+}
+
 int ServerProcess::Stop(std::chrono::milliseconds timeout) {
   if (pid_ <= 0) return -1;
   ::kill(pid_, SIGTERM);

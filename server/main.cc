@@ -48,10 +48,10 @@ void ReadPlannerSection(const YamlFile& file, PlannerSettings* s) {
       ReadBounded(file, planner, "max_scan_points", static_cast<int64_t>(l.max_scan_points), 1, 50'000'000));
   l.max_session_memory_bytes = static_cast<size_t>(ReadBounded(file, planner, "max_session_memory_mib",
                                                                static_cast<int64_t>(l.max_session_memory_bytes >> 20),
-                                                               16, 1 << 20))
+                                                               1, 1 << 20))
                                << 20;
   l.max_memory_bytes = static_cast<size_t>(ReadBounded(file, planner, "max_memory_mib",
-                                                       static_cast<int64_t>(l.max_memory_bytes >> 20), 16, 1 << 22))
+                                                       static_cast<int64_t>(l.max_memory_bytes >> 20), 1, 1 << 22))
                        << 20;
   s->data_dir.path = save::ReadString(file, planner, "data_dir", s->data_dir.path);
   s->data_dir.sync = save::ReadBool(file, planner, "fsync", s->data_dir.sync);

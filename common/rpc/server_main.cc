@@ -43,8 +43,9 @@ int RunServerMain(const ServerProgram& program, int argc, char** argv) {
   if (const int code = flags.ParseOrExit(argc, argv); code >= 0) return code;
 
   try {
-    if (!config_path.empty()) {
-      const YamlFile file = LoadYamlFile(config_path);
+    const YamlFile file = config_path.empty() ? YamlFile() : LoadYamlFile(config_path);
+    // A file of comments only (every key left at its default) is a config too.
+    if (!config_path.empty() && !file.root.IsNull()) {
       std::vector<std::string> known = {"server", "log_level"};
       known.insert(known.end(), program.config_sections.begin(), program.config_sections.end());
       CheckKeys(file, file.root, known, "top level");

@@ -162,11 +162,8 @@ grpc::Status PlannerService::Create(const std::string& principal, const v1::Crea
                                     v1::CreateSessionResponse* response) {
   SessionConfig config;
   SAVE_RETURN_IF_ERROR(ResolveSessionConfig(request, &config));
-  const bool resume = request.has_resume() && !(request.resume().octree().empty() && request.resume().semantic_layer().empty());
-  if (resume && (request.resume().octree().empty() || request.resume().semantic_layer().empty())) {
-    return rpc::InvalidField(request.resume().octree().empty() ? "resume.octree" : "resume.semantic_layer",
-                             "is required: resume needs both parts of an export");
-  }
+  // ResolveSessionConfig checked that resume has both parts, or neither.
+  const bool resume = request.has_resume() && !request.resume().octree().empty();
   std::lock_guard<std::mutex> creating(create_mutex_);
   const std::string id = request.session_id().empty() ? SessionStore::RandomId() : request.session_id();
   if (sessions_.Find(id) != nullptr) {

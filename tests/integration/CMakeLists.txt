@@ -25,3 +25,13 @@ target_compile_definitions(explore_integration_test PRIVATE SAVE_CLI_BIN="$<TARG
   SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>" SAVE_SIM_BIN="$<TARGET_FILE:save-sim>"
   SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(explore_integration_test save save-planner save-sim)
+
+save_test(hardening_test SOURCES hardening_test.cc LIBS save_client LABELS integration)
+target_compile_definitions(hardening_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(hardening_test save-planner save-sim)
+
+save_test(security_test SOURCES security_test.cc LIBS save_client LABELS integration)
+target_compile_definitions(security_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(security_test save-planner save-sim save)

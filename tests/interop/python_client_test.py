@@ -2,7 +2,10 @@
 
 Stubs are generated at test time from the project's protos with protoc and
 grpc_python_plugin, the servers are started on free loopback ports, and the test checks
-health, a good call and bad calls with their documented status codes.
+health, a good call and bad calls with their documented status codes. A second planner
+serves TLS with bearer tokens (a CA made with openssl at test time): a call with the
+token works, one without is UNAUTHENTICATED, another principal's session is
+PERMISSION_DENIED.
 
 usage: /usr/bin/python3 python_client_test.py PLANNER_BIN SIM_BIN PROTO_DIR GRPC_PROTO_DIR PY_PLUGIN
 """
@@ -28,10 +31,32 @@ def generate_stubs(out_dir, proto_dir, grpc_proto_dir, plugin):
                    + protos + ["health_stub/health.proto"], check=True)
 
 
-def start_server(binary, work_dir, name):
+def make_pki(work_dir):
+    """A CA, a server certificate for 127.0.0.1 and a token file; returns their paths."""
+    pki = os.path.join(work_dir, "pki")
+    os.makedirs(pki)
+    with open(os.path.join(pki, "server.ext"), "w") as f:
+        f.write("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
+    for command in (
+            "openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=py-ca -keyout ca.key -out ca.pem",
+            "openssl req -newkey rsa:2048 -nodes -subj /CN=localhost -keyout server.key -out server.csr",
+            "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -days 2 "
+            "-extfile server.ext -out server.pem"):
+        subprocess.run(command.split(), cwd=pki, check=True, capture_output=True)
+    with open(os.path.join(pki, "tokens.yaml"), "w") as f:
+        f.write("tokens:\n  - principal: py-robot\n    token: %s\n  - principal: other\n    token: %s\n"
+                % (TOKEN, OTHER_TOKEN))
+    return pki
+
+
+TOKEN = "python-interop-token-0123456789"
+OTHER_TOKEN = "another-principal-token-987654"
+
+
+def start_server(binary, work_dir, name, extra=()):
     port_file = os.path.join(work_dir, name + ".port")
     log = open(os.path.join(work_dir, name + ".log"), "w")
-    process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--port-file", port_file],
+    process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--port-file", port_file] + list(extra),
                                stdout=log, stderr=subprocess.STDOUT)
     deadline = time.time() + 30
     while time.time() < deadline:
@@ -58,6 +83,11 @@ def main():
 
     planner, planner_address = start_server(planner_bin, work_dir, "planner")
     sim, sim_address = start_server(sim_bin, work_dir, "sim")
+    pki = make_pki(work_dir)
+    secure, secure_address = start_server(
+        planner_bin, work_dir, "secure_planner",
+        ["--tls-cert", os.path.join(pki, "server.pem"), "--tls-key", os.path.join(pki, "server.key"),
+         "--tokens", os.path.join(pki, "tokens.yaml")])
     passed, failed = 0, 0
 
     def check(name, condition, detail=""):
@@ -103,10 +133,30 @@ def main():
         code, details = code_of(sim_stub.Drive, simulator_pb2.DriveRequest(duration_s=0.0))
         check("Drive without a duration is INVALID_ARGUMENT",
               code == grpc.StatusCode.INVALID_ARGUMENT and "duration_s" in details, (code, details))
+
+        with open(os.path.join(pki, "ca.pem"), "rb") as f:
+            credentials = grpc.ssl_channel_credentials(root_certificates=f.read())
+        secure_stub = planner_pb2_grpc.PlannerStub(grpc.secure_channel(secure_address, credentials))
+        created = secure_stub.CreateSession(planner_pb2.CreateSessionRequest(session_id="py-secure"), timeout=10,
+                                            metadata=(("authorization", "Bearer " + TOKEN),))
+        check("TLS with a token creates a session", created.session_id == "py-secure", created)
+        request = planner_pb2.GetSessionStatsRequest(session_id="py-secure")
+        try:
+            secure_stub.GetSessionStats(request, timeout=10)
+            code = grpc.StatusCode.OK
+        except grpc.RpcError as error:
+            code = error.code()
+        check("without the token: UNAUTHENTICATED", code == grpc.StatusCode.UNAUTHENTICATED, code)
+        try:
+            secure_stub.GetSessionStats(request, timeout=10, metadata=(("authorization", "Bearer " + OTHER_TOKEN),))
+            code = grpc.StatusCode.OK
+        except grpc.RpcError as error:
+            code = error.code()
+        check("another principal's session: PERMISSION_DENIED", code == grpc.StatusCode.PERMISSION_DENIED, code)
     finally:
-        for process in (planner, sim):
+        for process in (planner, sim, secure):
             process.terminate()
-        for label, process in (("planner", planner), ("sim", sim)):
+        for label, process in (("planner", planner), ("sim", sim), ("secure planner", secure)):
             try:
                 code = process.wait(timeout=20)
             except subprocess.TimeoutExpired:
