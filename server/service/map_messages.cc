@@ -1,7 +1,9 @@
 #include "server/service/map_messages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "common/rpc/proto_convert.h"
 
@@ -27,7 +29,14 @@ v1::SemanticLayer ToSemanticLayer(const SemanticMap& map) {
   v1::SemanticLayer layer;
   layer.set_resolution_m(map.resolution());
   layer.set_scans_integrated(map.scans_integrated());
-  for (const auto& [packed, votes] : map.labels()) {
+  // By ascending key, whatever order the map's table holds them in: the same map gives the
+  // same bytes, so an export, resumed and exported again, is the export.
+  std::vector<uint64_t> keys;
+  keys.reserve(map.labels().size());
+  for (const auto& [packed, votes] : map.labels()) keys.push_back(packed);
+  std::sort(keys.begin(), keys.end());
+  for (const uint64_t packed : keys) {
+    const LabelVotes& votes = map.labels().at(packed);
     const VoxelKey k = VoxelKey::Unpack(packed);
     v1::SemanticLayer::VoxelLabel* label = layer.add_voxels();
     label->set_key_x(k.x);

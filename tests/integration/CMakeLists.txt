@@ -35,3 +35,8 @@ save_test(security_test SOURCES security_test.cc LIBS save_client LABELS integra
 target_compile_definitions(security_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(security_test save-planner save-sim save)
+
+save_test(crash_test SOURCES crash_test.cc LIBS save_client LABELS integration)
+target_compile_definitions(crash_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(crash_test save-planner save-sim save)

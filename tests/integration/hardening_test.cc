@@ -96,12 +96,12 @@ class HardeningTest : public ::testing::Test {
   std::string Readiness() {
     return client::CheckHealth(*planner_channel_, "save.v1.Planner", std::chrono::seconds(5)).status;
   }
-  /* A NextBestView that computes for seconds: 8 views of 2000 x 1500 gain rays. */
+  /* A NextBestView that computes for a second or more: 8 views of 4000 x 1500 gain rays. */
   static v1::NextBestViewRequest HeavyDecision(const std::string& session) {
     v1::NextBestViewRequest request;
     request.set_session_id(session);
     request.mutable_robot_pose();
-    request.mutable_parameters()->set_gain_rays_h(2000);
+    request.mutable_parameters()->set_gain_rays_h(4000);
     request.mutable_parameters()->set_gain_rays_v(1500);
     request.set_planning_time_limit_s(60);
     return request;
@@ -239,11 +239,13 @@ TEST_F(HardeningTest, AFullCallQueueRefusesCallsAndTurnsReadinessOff) {
   // Four heavy decisions at once: one runs, one waits, the others are refused.
   std::atomic<int> ok{0}, busy{0};
   std::atomic<bool> saw_not_serving{false};
+  std::atomic<int> ready{0};
   std::vector<std::thread> calls;
   for (int i = 0; i < 4; ++i) {
     calls.emplace_back([&] {
       auto stub = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
       v1::NextBestViewResponse response;
+      for (++ready; ready.load() < 4;) std::this_thread::yield();   // all four go out together
       const grpc::Status status = stub->NextBestView(Context(120).get(), HeavyDecision("robot"), &response);
       if (status.ok()) ++ok;
       if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&

@@ -274,6 +274,67 @@ TEST(SemanticMapTest, ExportThenImportGivesAnIdenticalMapAndRegistry) {
   EXPECT_FALSE(ImportOctree("not a map", &coarse, &error));
 }
 
+/* Exports a map (.ot and semantic layer), resumes them into a map of the same settings
+   and exports that: every export must resume, and give the same bytes again. */
+void ExpectExportResumesByteForByte(const SemanticMap& map, double resolution, const SensorModel& sensor,
+                                    const std::string& what) {
+  const std::string ot = ExportOctree(map, OctreeFormat::kFull);
+  const std::string bt = ExportOctree(map, OctreeFormat::kBinary);
+  const std::string layer = ToSemanticLayer(map).SerializeAsString();
+  SemanticMap resumed(resolution, sensor, NavGridConfig{});
+  std::string error;
+  ASSERT_TRUE(ImportOctree(ot, &resumed, &error)) << what << ": " << error;
+  v1::SemanticLayer parsed;
+  ASSERT_TRUE(parsed.ParseFromString(layer)) << what;
+  ASSERT_TRUE(RestoreSemanticLayer(parsed, &resumed, &error)) << what << ": " << error;
+  EXPECT_EQ(resumed.Checksum(), map.Checksum()) << what;
+  EXPECT_TRUE(ExportOctree(resumed, OctreeFormat::kFull) == ot) << what;
+  EXPECT_TRUE(ExportOctree(resumed, OctreeFormat::kBinary) == bt) << what;
+  EXPECT_TRUE(ToSemanticLayer(resumed).SerializeAsString() == layer) << what;
+}
+
+TEST(SemanticMapTest, EveryExportResumesAndExportsAgainByteForByte) {
+  // Varied sessions: real captures of two worlds from several poses, thinned at random and
+  // relabelled with many ids (more than a voxel's four vote slots), NaN points, rays beyond
+  // range, other sensor models and resolutions, and an empty map.
+  const std::vector<std::pair<std::string, Pose2D>> views = {
+      {"prof_office", {}}, {"prof_office", {0.5, -0.6, -0.8}}, {"apartment_4", {}}, {"apartment_4", {0.4, 0.3, 2.0}}};
+  std::vector<LabelledCloud> clouds;
+  for (const auto& [world, pose] : views) clouds.push_back(SimCapture(world, pose));
+  std::mt19937 rng(7);
+  for (int variant = 0; variant < 8; ++variant) {
+    const double resolution = variant % 3 == 2 ? 0.1 : 0.05;
+    SensorModel sensor;
+    if (variant % 2 == 1) {
+      sensor.prob_hit = 0.65 + 0.01 * variant;
+      sensor.prob_miss = 0.45;
+      sensor.free_threshold = 0.4;
+    }
+    SemanticMap map(resolution, sensor, NavGridConfig{});
+    const int scans = variant == 0 ? 0 : 1 + variant % 4;
+    for (int k = 0; k < scans; ++k) {
+      LabelledCloud cloud = clouds[(variant + k) % clouds.size()];
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      LabelledCloud thinned = cloud;
+      thinned.xyz_W.clear();
+      thinned.instance_ids.clear();
+      for (size_t i = 0; i < cloud.size(); ++i) {
+        if (u(rng) < 0.3) continue;
+        float x = cloud.xyz_W[3 * i], y = cloud.xyz_W[3 * i + 1], z = cloud.xyz_W[3 * i + 2];
+        if (u(rng) < 0.01) x = std::numeric_limits<float>::quiet_NaN();
+        thinned.xyz_W.insert(thinned.xyz_W.end(), {x, y, z});
+        uint32_t id = cloud.instance_ids[i];
+        if (variant >= 4 && u(rng) < 0.2) id = 1 + static_cast<uint32_t>(u(rng) * 40);   // many ids per voxel
+        thinned.instance_ids.push_back(id);
+        if (id != 0 && !thinned.classes.count(id)) thinned.classes[id] = "class-" + std::to_string(id % 7);
+      }
+      thinned.sim_time_s = 1.5 * k;
+      Integrate(map, thinned);
+    }
+    ExpectExportResumesByteForByte(map, resolution, sensor, "variant " + std::to_string(variant));
+  }
+}
+
 TEST(KeySetTest, GrowsPastItsSizeKeepingNumbersAndEmptiesOnReset) {
   KeySet fresh;   // no Reset yet: the first insertion sizes it, and it grows from there
   EXPECT_FALSE(fresh.Contains(42));
