@@ -13,5 +13,6 @@ int RunNbv(int argc, const char* const* argv);
 int RunOracle(int argc, const char* const* argv);
 int RunBenchmark(int argc, const char* const* argv);
 int RunTeleop(int argc, const char* const* argv);
+int RunLoad(int argc, const char* const* argv);
 
 }  // namespace save::client
