@@ -22,6 +22,18 @@ if(SAVE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The libFuzzer targets of tests/fuzz (preset `fuzz`, clang): every decoder of outside
+# bytes, instrumented for coverage, under AddressSanitizer and UndefinedBehaviorSanitizer.
+option(SAVE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(SAVE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SAVE_FUZZ needs clang (the `fuzz` preset uses clang++-15)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(cmake/dependencies.cmake)
 include(cmake/save_target.cmake)
 
@@ -34,3 +46,6 @@ add_subdirectory(sim_server)
 add_subdirectory(client)
 add_subdirectory(bench)
 add_subdirectory(tests)
+if(SAVE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

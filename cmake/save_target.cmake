@@ -1,6 +1,9 @@
 # Warnings for the project's own code; third-party headers come in as SYSTEM includes.
 function(save_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wshadow=local)
+  endif()
 endfunction()
 
 # save_test(NAME SOURCES... LIBS ...): one GoogleTest executable registered with ctest.

@@ -17,6 +17,15 @@ std::string Quote(const YAML::Node& node) {
   return "nothing";
 }
 
+/* node[key] of a map; yaml-cpp throws its own exception for a key of anything else, which
+   no caller expects: it would escape as a crash instead of a message naming the line. */
+YAML::Node Child(const YamlFile& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsMap()) {
+    throw YamlError(Where(file, node) + ": expected a map holding '" + key + "', got " + Quote(node));
+  }
+  return node[key];
+}
+
 }  // namespace
 
 YamlFile ParseYamlText(const std::string& text, const std::string& path) {
@@ -24,6 +33,8 @@ YamlFile ParseYamlText(const std::string& text, const std::string& path) {
     return YamlFile{path, YAML::Load(text)};
   } catch (const YAML::ParserException& e) {
     throw YamlError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw YamlError(path + ": cannot be read as YAML: " + e.msg);
   }
 }
 
@@ -75,18 +86,18 @@ double AsDouble(const YamlFile& file, const YAML::Node& value, const std::string
 }
 
 YAML::Node Require(const YamlFile& file, const YAML::Node& node, const std::string& key) {
-  const YAML::Node value = node[key];
+  const YAML::Node value = Child(file, node, key);
   if (!value) throw YamlError(Where(file, node) + ": missing required key '" + key + "'");
   return value;
 }
 
 double ReadDouble(const YamlFile& file, const YAML::Node& node, const std::string& key, double fallback) {
-  const YAML::Node value = node[key];
+  const YAML::Node value = Child(file, node, key);
   return value ? AsDouble(file, value, key) : fallback;
 }
 
 int64_t ReadInt(const YamlFile& file, const YAML::Node& node, const std::string& key, int64_t fallback) {
-  const YAML::Node value = node[key];
+  const YAML::Node value = Child(file, node, key);
   if (!value) return fallback;
   if (value.IsScalar()) {
     const std::string& text = value.Scalar();
@@ -99,7 +110,7 @@ int64_t ReadInt(const YamlFile& file, const YAML::Node& node, const std::string&
 }
 
 bool ReadBool(const YamlFile& file, const YAML::Node& node, const std::string& key, bool fallback) {
-  const YAML::Node value = node[key];
+  const YAML::Node value = Child(file, node, key);
   if (!value) return fallback;
   if (value.IsScalar()) {
     const std::string& text = value.Scalar();
@@ -111,7 +122,7 @@ bool ReadBool(const YamlFile& file, const YAML::Node& node, const std::string& k
 
 std::string ReadString(const YamlFile& file, const YAML::Node& node, const std::string& key,
                        const std::string& fallback) {
-  const YAML::Node value = node[key];
+  const YAML::Node value = Child(file, node, key);
   if (!value) return fallback;
   if (!value.IsScalar()) {
     throw YamlError(Where(file, value) + ": '" + key + "': expected a string, got " + Quote(value));

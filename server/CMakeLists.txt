@@ -19,7 +19,7 @@ target_link_libraries(save_planner_store PUBLIC save_planner_api)
 save_warnings(save_planner_store)
 
 # save_planner_service: the thin gRPC layer over the core.
-add_library(save_planner_service STATIC service/planner_service.cc)
+add_library(save_planner_service STATIC service/planner_service.cc service/planner_config.cc)
 target_link_libraries(save_planner_service PUBLIC save_planner_store save_planner_api)
 save_warnings(save_planner_service)
 

@@ -35,8 +35,9 @@ bool SameBytes(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-TokenTable TokenTable::Load(const std::string& path) {
-  const YamlFile file = LoadYamlFile(path);
+TokenTable TokenTable::Load(const std::string& path) { return Parse(LoadYamlFile(path)); }
+
+TokenTable TokenTable::Parse(const YamlFile& file) {
   RequireMap(file, file.root, "top level");
   CheckKeys(file, file.root, {"tokens"}, "top level");
   const YAML::Node list = Require(file, file.root, "tokens");
@@ -47,8 +48,10 @@ TokenTable TokenTable::Load(const std::string& path) {
   for (const YAML::Node& entry : list) {
     RequireMap(file, entry, "tokens[]");
     CheckKeys(file, entry, {"principal", "token"}, "tokens[]");
-    const std::string principal = Require(file, entry, "principal").as<std::string>();
-    const std::string token = Require(file, entry, "token").as<std::string>();
+    Require(file, entry, "principal");
+    Require(file, entry, "token");
+    const std::string principal = ReadString(file, entry, "principal", "");
+    const std::string token = ReadString(file, entry, "token", "");
     if (!ValidPrincipal(principal)) {
       throw YamlError(Where(file, entry["principal"]) + ": 'principal': 1-64 characters of [A-Za-z0-9_.@-]");
     }

@@ -21,6 +21,8 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "common/yaml_file.h"
+
 namespace save::rpc {
 
 class TokenTable {
@@ -29,6 +31,8 @@ class TokenTable {
   TokenTable() = default;
   /* Reads a token file; throws YamlError naming the file, line and problem. */
   static TokenTable Load(const std::string& path);
+  /* The same from a parsed file. */
+  static TokenTable Parse(const YamlFile& file);
 
   bool enabled() const { return !principals_.empty(); }
   size_t size() const { return principals_.size(); }

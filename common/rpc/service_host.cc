@@ -89,6 +89,7 @@ class RequestLogFactory final : public grpc::experimental::ServerInterceptorFact
 void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   const YAML::Node server = file.root["server"];
   if (!server) return;
+  RequireMap(file, server, "server");
   if (server["max_threads"]) {
     throw YamlError(Where(file, server["max_threads"]) +
                     ": 'max_threads' is gone: calls no longer hold a thread each; set 'workers' (threads that do "

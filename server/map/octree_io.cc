@@ -235,9 +235,9 @@ bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, s
   return true;
 }
 
-bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error) {
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, double max_voxels) {
   ParsedOctree parsed;
-  if (!ParseOctree(bytes, kMaxImportVoxels, &parsed, error)) return false;
+  if (!ParseOctree(bytes, max_voxels, &parsed, error)) return false;
   if (std::abs(parsed.resolution_m - map->resolution()) > 1e-9) {
     *error = "the map's resolution is " + std::to_string(parsed.resolution_m) + " m, the session's " +
              std::to_string(map->resolution()) + " m";

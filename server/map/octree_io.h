@@ -56,8 +56,8 @@ struct ParsedOctree {
 bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error);
 
 /* Reads a .bt or .ot file into `map`, which must be empty and have the file's
-   resolution: ParseOctree with kMaxImportVoxels, then every voxel of every leaf. false with
+   resolution: ParseOctree with `max_voxels`, then every voxel of every leaf. false with
    `error` set otherwise; `map` is then unchanged. */
-bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error);
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, double max_voxels = kMaxImportVoxels);
 
 }  // namespace save::planner

@@ -4,8 +4,9 @@
 
 namespace save::planner {
 
-Ontology Ontology::Load(const std::string& path) {
-  const YamlFile file = LoadYamlFile(path);
+Ontology Ontology::Load(const std::string& path) { return Parse(LoadYamlFile(path)); }
+
+Ontology Ontology::Parse(const YamlFile& file) {
   CheckKeys(file, file.root, {"classes"}, "ontology");
   const YAML::Node classes = Require(file, file.root, "classes");
   RequireMap(file, classes, "classes");

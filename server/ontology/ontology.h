@@ -19,6 +19,8 @@ class Ontology {
  public:
   /* Reads a typical-sizes file; throws YamlError naming file, line and key. */
   static Ontology Load(const std::string& path);
+  /* The same from a parsed file. */
+  static Ontology Parse(const YamlFile& file);
   /* The class's typical size, or null when the class is not in the ontology. */
   const TypicalSize* Find(const std::string& class_name) const;
   size_t size() const { return sizes_.size(); }

@@ -89,10 +89,12 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
   }
   // All checks passed: only now does the chunk become part of the cloud.
   const size_t old_size = cloud_.size();
-  cloud_.xyz_W.resize(3 * (old_size + points));
-  cloud_.instance_ids.resize(old_size + points);
-  std::memcpy(cloud_.xyz_W.data() + 3 * old_size, chunk.xyz().data(), chunk.xyz().size());
-  std::memcpy(cloud_.instance_ids.data() + old_size, chunk.instance_ids().data(), chunk.instance_ids().size());
+  if (points > 0) {   // memcpy may not take the null data() of an empty vector, even for 0 bytes
+    cloud_.xyz_W.resize(3 * (old_size + points));
+    cloud_.instance_ids.resize(old_size + points);
+    std::memcpy(cloud_.xyz_W.data() + 3 * old_size, chunk.xyz().data(), chunk.xyz().size());
+    std::memcpy(cloud_.instance_ids.data() + old_size, chunk.instance_ids().data(), chunk.instance_ids().size());
+  }
   for (const auto& [id, name] : chunk.instance_classes()) cloud_.classes[id] = name;
   ++received_;
   return grpc::Status::OK;

@@ -118,7 +118,8 @@ class SessionJournal final : public SessionLog {
       const std::string name = entry.path().filename().string();
       const int64_t s = GenerationOf(name, "snapshot-"), j = GenerationOf(name, "journal-");
       const bool older = (s >= 0 && static_cast<uint64_t>(s) < generation) || (j >= 0 && static_cast<uint64_t>(j) < generation);
-      if (older || name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) fs::remove(entry.path(), ec);
+      const bool temporary = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+      if (older || temporary) fs::remove(entry.path(), ec);
     }
   }
 

@@ -140,13 +140,17 @@ bool RecordFile::Read(const std::string& path, std::string_view magic, Contents*
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  const std::string bytes = buffer.str();
-  *contents = Contents();
-  contents->file_bytes = bytes.size();
-  if (bytes.size() < kMagicBytes || std::string_view(bytes).substr(0, kMagicBytes) != magic) {
+  if (!Parse(buffer.str(), magic, contents)) {
     *error = "'" + path + "' is not a " + std::string(magic.substr(0, 7)) + " file (its first bytes differ)";
     return false;
   }
+  return true;
+}
+
+bool RecordFile::Parse(std::string_view bytes, std::string_view magic, Contents* contents) {
+  *contents = Contents();
+  contents->file_bytes = bytes.size();
+  if (bytes.size() < kMagicBytes || bytes.substr(0, kMagicBytes) != magic) return false;
   size_t at = kMagicBytes;
   while (at < bytes.size()) {
     if (bytes.size() - at < kHeaderBytes) {
@@ -159,7 +163,7 @@ bool RecordFile::Read(const std::string& path, std::string_view magic, Contents*
       contents->tail_problem = "a record cut short (" + std::to_string(length) + " bytes announced)";
       break;
     }
-    const std::string_view payload(bytes.data() + at + kHeaderBytes, length);
+    const std::string_view payload = bytes.substr(at + kHeaderBytes, length);
     if (Crc32c(payload) != crc) {
       contents->tail_problem = "a record whose checksum does not match";
       break;

@@ -59,6 +59,8 @@ class RecordFile {
   /* Reads a whole file; false with `error` when it cannot be read or its magic is not
      `magic`. A torn tail is not an error: see Contents. */
   static bool Read(const std::string& path, std::string_view magic, Contents* contents, std::string* error);
+  /* The same from bytes in memory; false when the magic is not `magic`. */
+  static bool Parse(std::string_view bytes, std::string_view magic, Contents* contents);
 
  private:
   int fd_ = -1;

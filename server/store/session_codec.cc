@@ -54,9 +54,12 @@ LabelledCloud CloudOf(const store::v1::Scan& scan) {
   cloud.sim_time_s = scan.sim_time_s();
   const size_t points = scan.instance_ids().size() / 4;
   cloud.xyz_W.resize(std::min(3 * points, scan.xyz().size() / sizeof(float)));
-  std::memcpy(cloud.xyz_W.data(), scan.xyz().data(), cloud.xyz_W.size() * sizeof(float));
   cloud.instance_ids.resize(cloud.xyz_W.size() / 3);
-  std::memcpy(cloud.instance_ids.data(), scan.instance_ids().data(), cloud.instance_ids.size() * 4);
+  // An empty vector's data() may be null, which memcpy may not take even for 0 bytes.
+  if (!cloud.instance_ids.empty()) {
+    std::memcpy(cloud.xyz_W.data(), scan.xyz().data(), cloud.xyz_W.size() * sizeof(float));
+    std::memcpy(cloud.instance_ids.data(), scan.instance_ids().data(), cloud.instance_ids.size() * 4);
+  }
   for (const auto& [id, name] : scan.instance_classes()) cloud.classes[id] = name;
   return cloud;
 }

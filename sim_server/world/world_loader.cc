@@ -288,8 +288,10 @@ TriangleMesh LoadObjFile(const std::string& path) {
   return mesh;
 }
 
-WorldSpec LoadWorldFile(const std::string& path) {
-  const YamlFile file = LoadYamlFile(path);
+WorldSpec LoadWorldFile(const std::string& path) { return LoadWorld(LoadYamlFile(path)); }
+
+WorldSpec LoadWorld(const YamlFile& file) {
+  const std::string& path = file.path;
   const YAML::Node& root = file.root;
   CheckKeys(file, root, {"name", "description", "spawn", "floor", "walls", "models", "objects", "robot", "camera", "laser"},
             "world");

@@ -12,6 +12,9 @@ namespace save::sim {
 
 /* Reads a world file and the model files it uses. */
 WorldSpec LoadWorldFile(const std::string& path);
+/* The same from a parsed file: its path names the world (the file name's stem) and the
+   directory its models are found in. */
+WorldSpec LoadWorld(const YamlFile& file);
 
 /* Reads an OBJ file's vertices and faces (polygons are fanned into triangles). */
 TriangleMesh LoadObjFile(const std::string& path);

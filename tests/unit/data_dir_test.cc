@@ -77,6 +77,22 @@ TEST(RecordFileTest, AppendedRecordsAreInTheFileAndATornTailIsCutWhereverItFalls
   EXPECT_FALSE(RecordFile::Read(path, "OTHERMG1", &contents, &error));
 }
 
+// Found by the journal fuzzer: a scan record without points copied zero bytes from a null
+// pointer (undefined behaviour, reported by the sanitizer presets).
+TEST(SessionCodecTest, AScanRecordWithoutPointsReplaysAsAnEmptyCloud) {
+  LabelledCloud empty;
+  empty.p_WS = {0.0, 0.0, 0.6};
+  const store::v1::Record record = RecordOfScan("scan-0", empty);
+  const LabelledCloud back = CloudOf(record.scan());
+  EXPECT_EQ(back.size(), 0u);
+  EXPECT_EQ(back.p_WS, empty.p_WS);
+  Session session("s", "", SessionConfig{});
+  std::lock_guard<std::mutex> lock(session.mutex());
+  std::string error;
+  EXPECT_TRUE(Replay(record, &session, &error)) << error;
+  EXPECT_EQ(session.counters().scans_integrated, 1u);
+}
+
 /* Drives a session through prof_office as an episode does: captures, decisions, motions,
    outcomes, every change through the Session (and so through its log). */
 class Episode {

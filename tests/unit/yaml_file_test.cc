@@ -52,6 +52,12 @@ TEST(YamlFileTest, ErrorsNameFileLineAndKey) {
   // The old key says what replaced it.
   EXPECT_NE(ErrorOf("server:\n  max_threads: 16\n").find("set 'workers'"), std::string::npos);
   EXPECT_EQ(ErrorOf("server: [1, 2]\n"), "cfg.yaml:1: 'server': expected a map, got a list");
+  // Found by the config fuzzer: a section that is a scalar made yaml-cpp throw its own
+  // exception past every handler, and the server died with "terminate called".
+  EXPECT_EQ(ErrorOf("server:\n 0052\n"), "cfg.yaml:2: 'server': expected a map, got '0052'");
+  const YamlFile scalar = ParseYamlText("just text", "cfg.yaml");
+  EXPECT_THROW(ReadInt(scalar, scalar.root, "workers", 1), YamlError);
+  EXPECT_THROW(Require(scalar, scalar.root, "workers"), YamlError);
   EXPECT_NE(ErrorOf("server: {listen: [\n").find("cfg.yaml:"), std::string::npos);
 }
 

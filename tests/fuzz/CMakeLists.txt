@@ -1,0 +1,25 @@
+# libFuzzer targets: every decoder of outside bytes (preset `fuzz`; scripts/fuzz runs them).
+set(SAVE_FUZZ_TARGETS)
+function(save_fuzz name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+  save_warnings(${name})
+  set(SAVE_FUZZ_TARGETS ${SAVE_FUZZ_TARGETS} ${name} PARENT_SCOPE)
+endfunction()
+
+save_fuzz(cloud_chunks_fuzz LIBS save_planner_api)
+save_fuzz(octree_import_fuzz LIBS save_planner_core)
+save_fuzz(semantic_layer_fuzz LIBS save_planner_api)
+save_fuzz(world_yaml_fuzz LIBS save_sim_core)
+save_fuzz(ontology_yaml_fuzz LIBS save_planner_core)
+save_fuzz(config_yaml_fuzz LIBS save_planner_service)
+save_fuzz(journal_fuzz LIBS save_planner_store)
+add_custom_target(fuzz_targets DEPENDS ${SAVE_FUZZ_TARGETS})
+
+# The seed corpora's writer (scripts/fuzz --make-seeds): valid inputs of each decoder.
+add_executable(make_fuzz_seeds make_fuzz_seeds.cc)
+target_link_libraries(make_fuzz_seeds PRIVATE save_planner_store)
+save_warnings(make_fuzz_seeds)
