@@ -275,37 +275,39 @@ bool DataDir::RestoreOne(const std::string& dir, std::shared_ptr<Session>* sessi
       *error = "'" + snapshot_path + "': " + problem;
       return false;
     }
-    // The journal of that generation: every record up to a torn tail.
+    // The journal of that generation: every record up to a torn tail, read one at a time
+    // (it can hold hundreds of megabytes of clouds).
     const std::string journal_path = dir + "/" + JournalName(generation);
-    RecordFile::Contents journal_file;
     auto journal = std::make_unique<SessionJournal>(dir, options_);
-    if (fs::exists(journal_path)) {
-      if (!RecordFile::Read(journal_path, kJournalMagic, &journal_file, &problem)) {
-        SAVE_LOG(kWarning) << "data dir: " << problem << "; session '" << id << "' restarts its journal";
-        journal_file = RecordFile::Contents();
-      }
+    RecordReader reader;
+    const bool readable = fs::exists(journal_path) && reader.Open(journal_path, kJournalMagic, &problem);
+    if (fs::exists(journal_path) && !readable) {
+      SAVE_LOG(kWarning) << "data dir: " << problem << "; session '" << id << "' restarts its journal";
     }
     size_t replayed = 0;
-    for (const std::string& bytes : journal_file.records) {
+    std::string stop;   // why the replay ended before the journal did
+    for (std::string_view bytes; readable && reader.Next(&bytes);) {
       store::v1::Record record;
-      if (!record.ParseFromString(bytes) || !Replay(record, restored.get(), &problem)) {
+      if (!record.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) ||
+          !Replay(record, restored.get(), &problem)) {
         // A record that passed its checksum but does not apply was never written by a
         // planner that applied it: stop there, as at a torn tail.
-        journal_file.tail_problem = "record " + std::to_string(replayed + 1) + " does not apply (" + problem + ")";
+        stop = "record " + std::to_string(replayed + 1) + " does not apply (" + problem + ")";
         break;
       }
       ++replayed;
     }
+    if (stop.empty()) stop = reader.tail_problem();
     report->records += replayed;
-    if (!journal_file.tail_problem.empty()) {
+    if (!stop.empty()) {
       ++report->torn_tails;
-      SAVE_LOG(kWarning) << "data dir: the journal of session '" << id << "' ends in " << journal_file.tail_problem
-                         << " after " << replayed << " record(s); the rest (" << journal_file.file_bytes - journal_file.valid_bytes
+      SAVE_LOG(kWarning) << "data dir: the journal of session '" << id << "' ends in " << stop << " after "
+                         << replayed << " record(s); the rest (" << reader.file_bytes() - reader.valid_bytes()
                          << " bytes) is dropped";
     }
     bool attached = false;
-    if (journal_file.valid_bytes > 0 && replayed == journal_file.records.size()) {
-      attached = journal->Resume(generation, journal_file.valid_bytes, replayed, &problem);
+    if (readable && reader.tail_problem() == stop) {   // not stopped by a record that did not apply
+      attached = journal->Resume(generation, reader.valid_bytes(), replayed, &problem);
     }
     // A journal that cannot be continued (or a record that did not apply): start a new
     // generation from the state restored so far, which also drops the bad bytes.

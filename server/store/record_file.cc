@@ -57,11 +57,100 @@ uint32_t GetU32(const char* in) {
 
 }  // namespace
 
-uint32_t Crc32c(std::string_view bytes, uint32_t crc) {
+namespace {
+
+uint32_t Crc32cTable(std::string_view bytes, uint32_t crc) {
   static const std::array<uint32_t, 256> table = MakeCrcTable();
-  crc = ~crc;
   for (const char c : bytes) crc = table[(crc ^ static_cast<uint8_t>(c)) & 0xFF] ^ (crc >> 8);
-  return ~crc;
+  return crc;
+}
+
+#if defined(__x86_64__)
+/* The same polynomial in hardware: 8 bytes per instruction, some 20 times the table's
+   speed (a journal of 500 MB was checked in 1.2 s with the table). */
+__attribute__((target("sse4.2"))) uint32_t Crc32cHardware(std::string_view bytes, uint32_t crc) {
+  const char* p = bytes.data();
+  size_t n = bytes.size();
+  uint64_t c = crc;
+  for (; n >= 8; p += 8, n -= 8) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    c = __builtin_ia32_crc32di(c, word);
+  }
+  uint32_t c32 = static_cast<uint32_t>(c);
+  for (; n > 0; ++p, --n) c32 = __builtin_ia32_crc32qi(c32, static_cast<uint8_t>(*p));
+  return c32;
+}
+#endif
+
+}  // namespace
+
+uint32_t Crc32c(std::string_view bytes, uint32_t crc) {
+#if defined(__x86_64__)
+  static const bool hardware = __builtin_cpu_supports("sse4.2");
+  if (hardware) return ~Crc32cHardware(bytes, ~crc);
+#endif
+  return ~Crc32cTable(bytes, ~crc);
+}
+
+RecordReader::~RecordReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool RecordReader::ReadExactly(char* out, size_t n, size_t* got) {
+  *got = 0;
+  while (*got < n) {
+    const ssize_t r = ::read(fd_, out + *got, n - *got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    *got += static_cast<size_t>(r);
+  }
+  return true;
+}
+
+bool RecordReader::Open(const std::string& path, std::string_view magic, std::string* error) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  struct stat st;
+  if (fd_ < 0 || ::fstat(fd_, &st) != 0) {
+    *error = Errno("cannot read", path);
+    return false;
+  }
+  file_bytes_ = static_cast<uint64_t>(st.st_size);
+  char head[kMagicBytes];
+  size_t got = 0;
+  if (!ReadExactly(head, kMagicBytes, &got) || std::string_view(head, kMagicBytes) != magic) {
+    *error = "'" + path + "' is not a " + std::string(magic.substr(0, 7)) + " file (its first bytes differ)";
+    return false;
+  }
+  valid_ = kMagicBytes;
+  return true;
+}
+
+bool RecordReader::Next(std::string_view* payload) {
+  if (fd_ < 0 || !tail_problem_.empty() || valid_ >= file_bytes_) return false;
+  char header[kHeaderBytes];
+  size_t got = 0;
+  if (!ReadExactly(header, kHeaderBytes, &got)) {
+    tail_problem_ = "a record header cut short";
+    return false;
+  }
+  const uint32_t length = GetU32(header), crc = GetU32(header + 4);
+  if (length > kMaxRecordBytes || file_bytes_ - valid_ - kHeaderBytes < length) {
+    tail_problem_ = "a record cut short (" + std::to_string(length) + " bytes announced)";
+    return false;
+  }
+  buffer_.resize(length);
+  if (!ReadExactly(buffer_.data(), length, &got)) {
+    tail_problem_ = "a record cut short (" + std::to_string(length) + " bytes announced)";
+    return false;
+  }
+  if (Crc32c(buffer_) != crc) {
+    tail_problem_ = "a record whose checksum does not match";
+    return false;
+  }
+  valid_ += kHeaderBytes + length;
+  *payload = buffer_;
+  return true;
 }
 
 RecordFile::~RecordFile() { Close(); }

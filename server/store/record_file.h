@@ -19,8 +19,42 @@
 
 namespace save::planner {
 
-/* CRC-32C (Castagnoli), the checksum of iSCSI, ext4 and LevelDB. */
+/* CRC-32C (Castagnoli), the checksum of iSCSI, ext4 and LevelDB: with the CPU's crc32
+   instruction where it has one (SSE 4.2), 8 bytes a step, else a table. */
 uint32_t Crc32c(std::string_view bytes, uint32_t crc = 0);
+
+/* Reads a record file one record at a time into a buffer it reuses, so a journal of
+   hundreds of megabytes costs the memory of its largest record, not of the file.
+
+     RecordReader reader;
+     if (!reader.Open(path, "SAVEJNL1", &error)) ...
+     for (std::string_view record; reader.Next(&record);) Apply(record);
+     if (!reader.tail_problem().empty()) ...   // torn or corrupt from valid_bytes() on */
+class RecordReader {
+ public:
+  RecordReader() = default;
+  ~RecordReader();
+  RecordReader(const RecordReader&) = delete;
+  RecordReader& operator=(const RecordReader&) = delete;
+
+  /* false with `error` when the file cannot be read or its magic is not `magic`. */
+  bool Open(const std::string& path, std::string_view magic, std::string* error);
+  /* The next whole, checksummed record (valid until the next call); false at the end of
+     the file or at a torn or corrupt record. */
+  bool Next(std::string_view* payload);
+  /* Why Next stopped before the end of the file; empty when it did not. */
+  const std::string& tail_problem() const { return tail_problem_; }
+  /* The magic and the whole records read so far. */
+  uint64_t valid_bytes() const { return valid_; }
+  uint64_t file_bytes() const { return file_bytes_; }
+
+ private:
+  bool ReadExactly(char* out, size_t n, size_t* got);
+  int fd_ = -1;
+  std::string buffer_;
+  uint64_t valid_ = 0, file_bytes_ = 0;
+  std::string tail_problem_;
+};
 
 class RecordFile {
  public:

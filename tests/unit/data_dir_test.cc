@@ -29,9 +29,26 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
-TEST(RecordFileTest, Crc32cMatchesTheStandardCheckValue) {
+TEST(RecordFileTest, Crc32cMatchesTheStandardCheckValueAndABitwiseReference) {
   EXPECT_EQ(Crc32c("123456789"), 0xE3069283u);   // the CRC-32C catalogue's check value
   EXPECT_EQ(Crc32c(""), 0u);
+  // Every length around the 8-byte steps of the crc32 instruction, and chaining.
+  const auto reference = [](std::string_view bytes) {
+    uint32_t crc = ~0u;
+    for (const char c : bytes) {
+      crc ^= static_cast<uint8_t>(c);
+      for (int k = 0; k < 8; ++k) crc = (crc & 1) ? (crc >> 1) ^ 0x82F63B78u : crc >> 1;
+    }
+    return ~crc;
+  };
+  std::string bytes;
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(Crc32c(bytes), reference(bytes)) << i;
+    EXPECT_EQ(Crc32c(std::string_view(bytes).substr(i / 2), Crc32c(std::string_view(bytes).substr(0, i / 2))),
+              reference(bytes))
+        << i;
+    bytes += static_cast<char>(i * 37 + 11);
+  }
 }
 
 TEST(RecordFileTest, AppendedRecordsAreInTheFileAndATornTailIsCutWhereverItFalls) {
