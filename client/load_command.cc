@@ -48,6 +48,10 @@ class CallStats {
       if (first_error_.empty()) first_error_ = call + ": " + status.error_message();
     }
   }
+  void Answer(bool done) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++(done ? done_ : goals_);
+  }
   size_t errors() const {
     size_t n = 0;
     for (const auto& [what, count] : errors_) n += count;
@@ -63,6 +67,7 @@ class CallStats {
           << std::setprecision(1) << std::setw(10) << at(0.50) << std::setw(10) << at(0.99) << std::setw(10)
           << values.back() << "\n";
     }
+    out << "NextBestView answers: " << goals_ << " goals (reported reached), " << done_ << " done\n";
     out << "errors: " << errors();
     for (const auto& [what, count] : errors_) out << "  [" << what << "] " << count;
     if (!first_error_.empty()) out << "\nfirst error: " << first_error_;
@@ -74,6 +79,7 @@ class CallStats {
   std::map<std::string, std::vector<double>> ms_;
   std::map<std::string, size_t> errors_;
   std::string first_error_;
+  size_t goals_ = 0, done_ = 0;
 };
 
 std::unique_ptr<grpc::ClientContext> Deadline() {
@@ -122,8 +128,11 @@ void RunRobot(const std::string& address, const ClientSecurity& security, const 
     request.set_request_id("decision-" + std::to_string(d));
     v1::NextBestViewResponse decision;
     if (!Timed(stats, "NextBestView", [&] { return planner->NextBestView(Deadline().get(), request, &decision); })
-             .ok() ||
-        decision.done()) {
+             .ok()) {
+      continue;
+    }
+    stats->Answer(decision.done());
+    if (decision.done()) {
       integrate(static_cast<size_t>(d));
       continue;
     }

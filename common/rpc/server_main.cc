@@ -1,6 +1,7 @@
 #include "common/rpc/server_main.h"
 
 #include <iostream>
+#include <thread>
 
 #include "common/log.h"
 #include "common/memory.h"
@@ -9,6 +10,7 @@ namespace save::rpc {
 
 int RunServerMain(const ServerProgram& program, int argc, char** argv) {
   ReuseLargeAllocations();
+  OneArenaPerCore(std::thread::hardware_concurrency());
   BlockShutdownSignals();
   ServerOptions options;
   options.listen = program.default_listen;

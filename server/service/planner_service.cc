@@ -220,10 +220,9 @@ grpc::ServerUnaryReactor* PlannerService::DeleteSession(grpc::CallbackServerCont
       if (!data_dir_->RemoveSession(session.get(), &error)) return NotDurable(error);
     }
     sessions_.Erase(session->id());
-    session.reset();
     // The map's memory goes back to the system, not just to the allocator (which the
     // servers tell to keep what they free, for speed: common/memory.h).
-    ReleaseFreeMemory();
+    FreeAndReleaseMemory(&session);
     return grpc::Status::OK;
   });
 }
