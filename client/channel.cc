@@ -7,6 +7,7 @@
 
 #include <grpcpp/support/client_interceptor.h>
 
+#include "common/net_address.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace save::client {
@@ -76,6 +77,12 @@ bool ClientSecurity::Load(std::string* error) {
     if (!file->empty() && !ReadFile(*file, "TLS file", &ignored, error)) return false;
   }
   return true;
+}
+
+bool ClientSecurity::SafeFor(const std::string& address, std::string* error) const {
+  if (token.empty() || tls() || IsLoopbackAddress(address)) return true;
+  *error = "refusing to send the token to " + address + " in the clear: give --tls-ca (docs/security.md)";
+  return false;
 }
 
 void AddSecurityFlags(FlagParser* flags, ClientSecurity* security) {

@@ -25,6 +25,9 @@ struct ClientSecurity {
   bool tls() const { return !tls_ca_file.empty(); }
   /* Reads the token file (and checks the TLS files exist); false with `error`. */
   bool Load(std::string* error);
+  /* false with `error` when the token would cross the network in the clear: a token, no
+     TLS, and an address other hosts can reach. */
+  bool SafeFor(const std::string& address, std::string* error) const;
 };
 
 /* --tls-ca, --tls-cert, --tls-key, --tls-server-name and --token-file; the token file

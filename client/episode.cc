@@ -153,7 +153,8 @@ class Episode {
     v1::DeleteSessionRequest del;
     del.set_session_id(options_.session_id);
     v1::DeleteSessionResponse deleted;
-    Planner([&](grpc::ClientContext* c) { return planner_.DeleteSession(c, del, &deleted); });   // NOT_FOUND is fine
+    const grpc::Status removed = Planner([&](grpc::ClientContext* c) { return planner_.DeleteSession(c, del, &deleted); });
+    if (removed.error_code() != grpc::StatusCode::NOT_FOUND && !Check(removed, "DeleteSession")) return false;
     v1::CreateSessionRequest create;
     create.set_session_id(options_.session_id);
     create.set_resolution_m(options_.resolution_m);
@@ -164,8 +165,18 @@ class Episode {
       retried = retried || s.error_code() == grpc::StatusCode::UNAVAILABLE;
       return s;
     });
-    // A create that reached the planner before it went away: the session is ours.
-    if (retried && status.error_code() == grpc::StatusCode::ALREADY_EXISTS) status = grpc::Status::OK;
+    // A create that reached the planner before it went away: the session is ours if it is
+    // as new as the one just created (no scan, no decision), not an older one's.
+    if (retried && status.error_code() == grpc::StatusCode::ALREADY_EXISTS) {
+      v1::GetSessionStatsRequest stats_request;
+      stats_request.set_session_id(options_.session_id);
+      v1::SessionStats stats;
+      status = Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, stats_request, &stats); });
+      if (status.ok() && (stats.scans_integrated() > 0 || stats.decisions() > 0)) {
+        status = grpc::Status(grpc::StatusCode::ALREADY_EXISTS, "session '" + options_.session_id +
+                                                                    "' exists with another episode's map");
+      }
+    }
     if (!Check(status, "CreateSession")) return false;
     scans_sent_ = 0;
     v1::GetGroundTruthRequest truth_request;

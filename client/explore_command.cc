@@ -110,6 +110,9 @@ int RunExplore(int argc, const char* const* argv) {
   if (planner_address.empty()) options.planner_retry.reconnect_s = 0;   // its own planner does not come back
   std::string security_error;
   if (!security.Load(&security_error)) return flags.UsageError(security_error);
+  for (const std::string& address : {planner_address, sim_address}) {
+    if (!address.empty() && !security.SafeFor(address, &security_error)) return flags.UsageError(security_error);
+  }
   options.budget_sim_s = budget_sim_s;
   options.seed = static_cast<uint64_t>(seed);
   options.max_steps = static_cast<int>(max_steps);

@@ -23,6 +23,9 @@ int RunHealth(int argc, const char* const* argv) {
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   std::string security_error;
   if (!security.Load(&security_error)) return flags.UsageError(security_error);
+  for (const std::string& address : {planner, sim}) {
+    if (!address.empty() && !security.SafeFor(address, &security_error)) return flags.UsageError(security_error);
+  }
   if (timeout_s <= 0 || timeout_s > 600) {
     std::cerr << "save health: --timeout-s must be in (0, 600]\n";
     return 2;

@@ -181,6 +181,9 @@ int RunLoad(int argc, const char* const* argv) {
   if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
   std::string error;
   if (!security.Load(&error)) return flags.UsageError(error);
+  for (const std::string& address : {planner_address, sim_address}) {
+    if (!address.empty() && !security.SafeFor(address, &error)) return flags.UsageError(error);
+  }
 
   std::unique_ptr<ServerProcess> planner_process, sim_process;
   if (planner_address.empty()) {

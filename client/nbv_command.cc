@@ -89,7 +89,9 @@ int RunNbv(int argc, const char* const* argv) {
   if (!ParsePose(pose_text, request.mutable_robot_pose())) return flags.UsageError("--pose must be X,Y,YAW (got '" + pose_text + "')");
   if (!(timeout_s > 0 && timeout_s <= 600)) return flags.UsageError("--timeout-s must be in (0, 600]");
   std::string security_error;
-  if (!security.Load(&security_error)) return flags.UsageError(security_error);
+  if (!security.Load(&security_error) || !security.SafeFor(planner, &security_error)) {
+    return flags.UsageError(security_error);
+  }
   request.set_session_id(session);
   request.set_strategy(strategy);
   request.set_gain_metric(metric);

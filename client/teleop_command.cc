@@ -158,7 +158,8 @@ int RunTeleop(int argc, const char* const* argv) {
   flags.AddDouble("speedup", &speedup, "X", "sim seconds per wall second while driving (default 1: real time)");
   flags.AddString("script", &script_text, "KEYS",
                   "drive by a script instead of the keyboard, e.g. 'w:5,d:1.5,w:3,q' (key, then sim seconds)");
-  EpisodeSetup setup{"save teleop"};
+  EpisodeSetup setup;
+  setup.command = "save teleop";
   AddSecurityFlags(&flags, &setup.security);
   flags.SetEpilog("Example: save teleop --world prof_office --out runs/human/office1\n"
                   "Exit codes: 0 when the files were written, 1 when a server failed, 2 on a usage error.\n");
@@ -174,6 +175,9 @@ int RunTeleop(int argc, const char* const* argv) {
   if (script.empty() && !isatty(STDIN_FILENO)) return flags.UsageError("the keyboard needs a terminal on stdin (or give --script)");
   std::string security_error;
   if (!setup.security.Load(&security_error)) return flags.UsageError(security_error);
+  for (const std::string& address : {planner_address, sim_address}) {
+    if (!address.empty() && !setup.security.SafeFor(address, &security_error)) return flags.UsageError(security_error);
+  }
 
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;

@@ -15,6 +15,7 @@
 #include <grpcpp/support/server_interceptor.h>
 
 #include "common/log.h"
+#include "common/net_address.h"
 #include "common/parallel.h"
 
 namespace save::rpc {
@@ -128,14 +129,6 @@ void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   options->tls_client_ca_file = ReadString(file, server, "tls_client_ca", options->tls_client_ca_file);
   options->tokens_file = ReadString(file, server, "tokens", options->tokens_file);
   options->allow_insecure = ReadBool(file, server, "allow_insecure", options->allow_insecure);
-}
-
-bool IsLoopbackAddress(const std::string& listen) {
-  if (listen.rfind("unix:", 0) == 0) return true;
-  const size_t colon = listen.rfind(':');
-  std::string host = colon == std::string::npos ? listen : listen.substr(0, colon);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
 void ExitProcess(int code) {

@@ -55,9 +55,6 @@ struct ServerOptions {
    their value. Throws YamlError naming file, line and key. */
 void ReadServerOptions(const YamlFile& file, ServerOptions* options);
 
-/* True for addresses only this machine can reach: 127.0.0.0/8, localhost, [::1], unix:. */
-bool IsLoopbackAddress(const std::string& listen);
-
 /* Ends the process with `code` once the server has shut down, without running
    destructors: gRPC 1.51's library shutdown (run by ~grpc::Server) can wait ~10 s for an
    executor thread's poll timeout after a client streamed through it. The server has

@@ -7,11 +7,13 @@
 // the next batch once the last message of this one is on its way. A write the client does
 // not take within the idle limit ends the call with DEADLINE_EXCEEDED; a client that goes
 // away ends it with CANCELLED. Either way, and when the producer fails, `abandon` is called
-// once (before the status is sent) so the service can undo what the stream had begun (a
-// motion the simulator executes for it).
+// once, on the pool, so the service can undo what the stream had begun (a motion the
+// simulator executes for it).
 //
 // States: producing (a task on the pool) or writing (one write outstanding), never both,
-// until finished; the reactor deletes itself when gRPC is done with the call.
+// until finished. Only the writing phase can be ended from outside (the idle timer, a
+// failed write); once finished, no task is queued and no write started, so the reactor,
+// which deletes itself when gRPC is done with the call, is never touched by a task after.
 //
 //   return StreamWriter<v1::ExportMapChunk>::Start(pool, dog, context, idle,
 //       [=](auto* batch) { ...; batch->last = true; return grpc::Status::OK; });
@@ -57,8 +59,19 @@ class StreamWriter final : public grpc::ServerWriteReactor<Message> {
     return writer;
   }
 
+  /* A stream refused before anything was produced (a missing token): no pool task. */
+  static grpc::ServerWriteReactor<Message>* Refuse(const grpc::Status& status) {
+    class Refusal final : public grpc::ServerWriteReactor<Message> {
+     public:
+      explicit Refusal(const grpc::Status& s) { this->Finish(s); }
+      void OnDone() override { delete this; }
+    };
+    return new Refusal(status);
+  }
+
   void OnWriteDone(bool ok) override {
     dog_->Disarm(timer_);
+    if (finished()) return;   // the idle timer ended the call while this write was pending
     if (!ok) return End(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
     Next();
   }
@@ -84,6 +97,7 @@ class StreamWriter final : public grpc::ServerWriteReactor<Message> {
   void Next() {
     if (batch_.messages.empty()) {
       if (batch_.last) return End(grpc::Status::OK);
+      if (finished()) return;
       if (!pool_->Submit([this] { RunProducer(); })) End(pool_->BusyStatus());
       return;
     }
@@ -99,8 +113,14 @@ class StreamWriter final : public grpc::ServerWriteReactor<Message> {
     this->StartWrite(&current_);
   }
 
+  bool finished() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return finished_;
+  }
+
   /* Finishes the call once, whoever asks first; any status but a completed stream's
-     abandons it. */
+     abandons it. The abandon hook runs on the pool (it may wait for a lock a long call
+     holds, which the watchdog's thread must not), or here when the pool is full. */
   void End(const grpc::Status& status) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -108,7 +128,10 @@ class StreamWriter final : public grpc::ServerWriteReactor<Message> {
       finished_ = true;
     }
     const bool completed = status.ok() && batch_.last && batch_.messages.empty();
-    if (!completed && abandon_) abandon_(status);
+    if (!completed && abandon_) {
+      Abandon hook = abandon_;
+      if (!pool_->Submit([hook, status] { hook(status); })) hook(status);
+    }
     this->Finish(status);
   }
 

@@ -153,6 +153,7 @@ class Session {
 
   /* Logs every later change to `log` (not owned; null = none). */
   void set_log(SessionLog* log) { log_ = log; }
+  SessionLog* log() const { return log_; }
   SemanticMap& map_for_restore() { return map_; }
   SessionCounters& counters_for_restore() { return counters_; }
   ExplorationState& exploration_for_restore() { return exploration_; }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -131,22 +132,21 @@ uint16_t ChildOffset(int depth_of_child) { return static_cast<uint16_t>(1u << (k
 
 }  // namespace
 
-bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error) {
+namespace {
+
+using LeafVisitor = std::function<bool(const OctreeLeaf& leaf, std::string* error)>;
+
+/* Walks the nodes of a .bt or .ot file and hands each leaf to `visit` in the file's
+   (depth-first) order; `visit` may stop the walk with an error of its own. */
+bool WalkOctree(std::string_view bytes, Header* header_out, const LeafVisitor& visit, std::string* error) {
   Header header;
   if (!ParseHeader(bytes, &header, error)) return false;
-  ParsedOctree parsed;
-  parsed.resolution_m = header.resolution_m;
+  *header_out = header;
   size_t at = header.data_offset;
   const auto where = [&] { return " at byte " + std::to_string(at); };
   uint64_t nodes = 0;
   const auto add_leaf = [&](uint16_t x, uint16_t y, uint16_t z, int depth, float log_odds) {
-    parsed.voxels += std::ldexp(1.0, 3 * (kTreeDepth - depth));
-    if (parsed.voxels > max_voxels) {
-      *error = "the map expands to more than " + std::to_string(static_cast<int64_t>(max_voxels)) + " voxels";
-      return false;
-    }
-    parsed.leaves.push_back({{x, y, z}, static_cast<uint8_t>(depth), log_odds});
-    return true;
+    return visit(OctreeLeaf{{x, y, z}, static_cast<uint8_t>(depth), log_odds}, error);
   };
   // Reads one node's own bytes: .bt two bytes of child codes; .ot its float value and a
   // byte of child flags.
@@ -231,31 +231,100 @@ bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, s
     *error = "the header's 'size' says " + std::to_string(header.size) + " nodes, the data holds " + std::to_string(nodes);
     return false;
   }
+  return true;
+}
+
+/* What a map's leaves expand to, counted as they come, stopping at the limits: voxels,
+   and the 16^3 blocks of the voxel store they occupy. A leaf of 16 voxels per edge or more
+   fills whole blocks of its own; smaller ones share blocks with their neighbours, and a
+   block's leaves come one after another in the file's depth-first order (a block is a
+   subtree), so counting changes of block counts every block once. */
+class ExpansionCount {
+ public:
+  explicit ExpansionCount(const ImportLimits& limits) : limits_(limits) {}
+  bool Add(const OctreeLeaf& leaf, std::string* error) {
+    const int span_bits = kTreeDepth - leaf.depth;
+    voxels_ += std::ldexp(1.0, 3 * span_bits);
+    if (span_bits >= VoxelStore::kBlockBits) {
+      blocks_ += std::ldexp(1.0, 3 * (span_bits - VoxelStore::kBlockBits));
+    } else {
+      const uint64_t block = (uint64_t{leaf.key.x} >> 4 << 32) | (uint64_t{leaf.key.y} >> 4 << 16) | (leaf.key.z >> 4);
+      if (block != last_block_) ++blocks_;
+      last_block_ = block;
+    }
+    if (voxels_ > limits_.max_voxels) {
+      *error = "the map expands to more than " + std::to_string(static_cast<int64_t>(limits_.max_voxels)) + " voxels";
+      return false;
+    }
+    if (bytes() > static_cast<double>(limits_.max_bytes)) {
+      *error = "the map needs more than the " + std::to_string(limits_.max_bytes >> 20) + " MiB of voxel blocks " +
+               "it may have";
+      return false;
+    }
+    return true;
+  }
+  double voxels() const { return voxels_; }
+  double bytes() const { return blocks_ * VoxelStore::kBytesPerBlock; }
+
+ private:
+  const ImportLimits limits_;
+  double voxels_ = 0.0, blocks_ = 0.0;
+  uint64_t last_block_ = ~uint64_t{0};
+};
+
+}  // namespace
+
+bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error) {
+  ParsedOctree parsed;
+  ImportLimits limits;
+  limits.max_voxels = max_voxels;
+  ExpansionCount count(limits);
+  Header header;
+  const bool ok = WalkOctree(
+      bytes, &header,
+      [&](const OctreeLeaf& leaf, std::string* e) {
+        if (!count.Add(leaf, e)) return false;
+        parsed.leaves.push_back(leaf);
+        return true;
+      },
+      error);
+  if (!ok) return false;
+  parsed.resolution_m = header.resolution_m;
+  parsed.voxels = count.voxels();
   *out = std::move(parsed);
   return true;
 }
 
-bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, double max_voxels) {
-  ParsedOctree parsed;
-  if (!ParseOctree(bytes, max_voxels, &parsed, error)) return false;
-  if (std::abs(parsed.resolution_m - map->resolution()) > 1e-9) {
-    *error = "the map's resolution is " + std::to_string(parsed.resolution_m) + " m, the session's " +
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, const ImportLimits& limits) {
+  // Twice through the file: first counting what it expands to, so that nothing is built
+  // from a file that would exceed the limits, then building it. Neither pass keeps more
+  // than the tree's 16 open nodes.
+  ExpansionCount count(limits);
+  Header header;
+  if (!WalkOctree(bytes, &header, [&](const OctreeLeaf& leaf, std::string* e) { return count.Add(leaf, e); }, error)) {
+    return false;
+  }
+  if (std::abs(header.resolution_m - map->resolution()) > 1e-9) {
+    *error = "the map's resolution is " + std::to_string(header.resolution_m) + " m, the session's " +
              std::to_string(map->resolution()) + " m";
     return false;
   }
-  for (const OctreeLeaf& leaf : parsed.leaves) {
-    const int span = 1 << (kTreeDepth - leaf.depth);
-    for (int dz = 0; dz < span; ++dz) {
-      for (int dy = 0; dy < span; ++dy) {
-        for (int dx = 0; dx < span; ++dx) {
-          map->RestoreVoxel({static_cast<uint16_t>(leaf.key.x + dx), static_cast<uint16_t>(leaf.key.y + dy),
-                             static_cast<uint16_t>(leaf.key.z + dz)},
-                            leaf.log_odds);
+  return WalkOctree(
+      bytes, &header,
+      [&](const OctreeLeaf& leaf, std::string*) {
+        const int span = 1 << (kTreeDepth - leaf.depth);
+        for (int dz = 0; dz < span; ++dz) {
+          for (int dy = 0; dy < span; ++dy) {
+            for (int dx = 0; dx < span; ++dx) {
+              map->RestoreVoxel({static_cast<uint16_t>(leaf.key.x + dx), static_cast<uint16_t>(leaf.key.y + dy),
+                                 static_cast<uint16_t>(leaf.key.z + dz)},
+                                leaf.log_odds);
+            }
+          }
         }
-      }
-    }
-  }
-  return true;
+        return true;
+      },
+      error);
 }
 
 }  // namespace save::planner

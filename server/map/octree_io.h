@@ -47,17 +47,28 @@ struct ParsedOctree {
 /* Decodes a .bt or .ot file (told apart by its first line) without trusting it. OctoMap's
    own readers follow the node bits wherever they lead and can recurse without end on a
    few hostile bytes, so this is a reader of its own: it walks the nodes with an explicit
-   stack no deeper than the tree's 16 levels, checks that every byte it reads is there,
-   and so spends time and memory in proportion to the input (at most one leaf per 5 bytes
-   of .ot, four per 2 bytes of .bt), never to what the header claims. It refuses a file
-   whose leaves expand to more than `max_voxels` before building any. .bt leaves take
+   stack no deeper than the tree's 16 levels and checks that every byte it reads is there,
+   so its time follows the input (at most one leaf per 5 bytes of .ot, eight per 2 bytes of
+   .bt), never what the header claims; it keeps the leaves, and refuses a file whose leaves
+   expand to more than `max_voxels`. .bt leaves take
    OctoMap's default clamping log-odds (free -2.00003, occupied 3.51098), as
    octomap::OcTree's readBinary gives them. false with `error` saying what and where (a byte offset). */
 bool ParseOctree(std::string_view bytes, double max_voxels, ParsedOctree* out, std::string* error);
 
+/* What an import may build: voxels, and bytes of voxel blocks (the map's memory). */
+struct ImportLimits {
+  double max_voxels = kMaxImportVoxels;
+  size_t max_bytes = ~size_t{0};
+};
+
 /* Reads a .bt or .ot file into `map`, which must be empty and have the file's
-   resolution: ParseOctree with `max_voxels`, then every voxel of every leaf. false with
-   `error` set otherwise; `map` is then unchanged. */
-bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, double max_voxels = kMaxImportVoxels);
+   resolution. It walks the file twice and keeps no leaves: first counting the voxels
+   and the 16^3 voxel blocks the leaves expand to, refusing a file beyond `limits` before
+   anything is built — a few bytes of .bt can name a voxel in a block of 16 KiB of its
+   own, so the bytes are what bound the memory, not the voxels — then building it. Time
+   follows the input and the voxels it expands to (at most `limits.max_voxels`), memory
+   the blocks (at most `limits.max_bytes`). false with `error` set otherwise; `map` is
+   then unchanged. */
+bool ImportOctree(std::string_view bytes, SemanticMap* map, std::string* error, const ImportLimits& limits = {});
 
 }  // namespace save::planner

@@ -83,7 +83,8 @@ class VoxelStore {
     }
   }
   size_t num_blocks() const { return blocks_.size(); }
-  size_t memory_bytes() const { return blocks_.size() * (sizeof(Block) + 32); }
+  static constexpr size_t kBytesPerBlock = sizeof(Block) + 32;   // with the table's entry
+  size_t memory_bytes() const { return blocks_.size() * kBytesPerBlock; }
   void Clear() {
     blocks_.clear();
     last_block_ = nullptr;

@@ -21,8 +21,8 @@ void ReadPlannerConfig(const YamlFile& file, PlannerConfig* config) {
   if (!planner) return;
   RequireMap(file, planner, "planner");
   CheckKeys(file, planner,
-            {"max_sessions", "max_scan_points", "ontology", "max_session_memory_mib", "max_memory_mib", "data_dir",
-             "fsync", "snapshot_every"},
+            {"max_sessions", "max_scan_points", "ontology", "max_session_memory_mib", "max_memory_mib",
+             "max_buffered_scan_mib", "data_dir", "fsync", "snapshot_every"},
             "planner");
   PlannerLimits& l = config->limits;
   config->ontology = ReadString(file, planner, "ontology", config->ontology);
@@ -36,6 +36,10 @@ void ReadPlannerConfig(const YamlFile& file, PlannerConfig* config) {
   l.max_memory_bytes = static_cast<size_t>(ReadBounded(file, planner, "max_memory_mib",
                                                        static_cast<int64_t>(l.max_memory_bytes >> 20), 1, 1 << 22))
                        << 20;
+  l.max_buffered_scan_bytes =
+      static_cast<size_t>(ReadBounded(file, planner, "max_buffered_scan_mib",
+                                      static_cast<int64_t>(l.max_buffered_scan_bytes >> 20), 1, 1 << 20))
+      << 20;
   config->data_dir.path = ReadString(file, planner, "data_dir", config->data_dir.path);
   config->data_dir.sync = ReadBool(file, planner, "fsync", config->data_dir.sync);
   config->data_dir.snapshot_every = static_cast<uint32_t>(

@@ -1,6 +1,8 @@
 #include "server/service/planner_service.h"
 
+#include <atomic>
 #include <chrono>
+#include <functional>
 
 #include "common/log.h"
 #include "common/memory.h"
@@ -27,9 +29,11 @@ uint64_t RequestHash(const google::protobuf::Message& request) {
   return h;
 }
 
+/* The data dir's error goes to the log; the client learns that, not the server's paths. */
 grpc::Status NotDurable(const std::string& error) {
-  return grpc::Status(grpc::StatusCode::INTERNAL, "the data dir could not store the change (" + error +
-                                                      "); nothing changed");
+  SAVE_LOG(kError) << "data dir: " << error;
+  return grpc::Status(grpc::StatusCode::INTERNAL,
+                      "the planner could not store the change on disk (its log says why); nothing changed");
 }
 
 /* IntegrateScan: reads the chunks as they arrive (each read armed with the idle limit),
@@ -56,6 +60,14 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
       if (!calls_.pool->Submit([this] { IntegrateOnPool(); })) End(calls_.pool->BusyStatus());
       return;
     }
+    const size_t bytes = request_.chunk().xyz().size() + request_.chunk().instance_ids().size();
+    if (!service_->ReserveScanBytes(bytes)) {
+      return End(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                              "the planner buffers its limit of " +
+                                  std::to_string(service_->limits().max_buffered_scan_bytes >> 20) +
+                                  " MiB of scans still arriving (planner.max_buffered_scan_mib); retry later"));
+    }
+    reserved_ += bytes;
     grpc::Status status = assembler_.Add(request_);
     if (status.ok() && session_ == nullptr) {
       status = service_->FindSession(principal_, "session_id", assembler_.session_id(), &session_);
@@ -66,8 +78,12 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
 
   void OnDone() override {
     calls_.watchdog->Disarm(timer_);
+    service_->ReleaseScanBytes(reserved_);
     delete this;
   }
+  /* gRPC may report a cancel after the failed read it caused: the integration looks at
+     this too, last thing before it changes the map. */
+  void OnCancel() override { cancelled_ = true; }
 
  private:
   void ReadNext() {
@@ -82,14 +98,20 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
     StartRead(&request_);
   }
 
-  void IntegrateOnPool() {
+  /* The client's side is closed, or the call broke: a cancelled call (by gRPC's word or
+     by OnCancel) integrates nothing. */
+  grpc::Status Gone() const {
     grpc::Status status = rpc::ClientGone(context_);
-    if (!status.ok()) {
-      status = grpc::Status(status.error_code(), status.error_message() + "; nothing was integrated");
-    }
+    if (status.ok() && cancelled_) status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+    if (status.ok()) return status;
+    return grpc::Status(status.error_code(), status.error_message() + "; nothing was integrated");
+  }
+
+  void IntegrateOnPool() {
+    grpc::Status status = Gone();
     LabelledCloud cloud;
     if (status.ok()) status = assembler_.Finish(&cloud);
-    if (status.ok()) status = service_->Integrate(*session_, cloud, assembler_.scan_id(), response_);
+    if (status.ok()) status = service_->Integrate(*session_, cloud, assembler_.scan_id(), response_, [this] { return Gone(); });
     End(status);
   }
 
@@ -115,6 +137,8 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
   v1::IntegrateScanRequest request_;
   std::shared_ptr<Session> session_;
   rpc::Watchdog::Id timer_ = 0;
+  std::atomic<bool> cancelled_{false};
+  size_t reserved_ = 0;   // of the service's buffered scan bytes; touched by one callback at a time
   std::mutex mutex_;   // guards finished_
   bool finished_ = false;
 };
@@ -146,6 +170,12 @@ grpc::Status PlannerService::FindSession(const std::string& principal, const std
   return grpc::Status::OK;
 }
 
+bool PlannerService::ReserveScanBytes(size_t bytes) {
+  if (buffered_scan_bytes_.fetch_add(bytes) + bytes <= limits_.max_buffered_scan_bytes) return true;
+  buffered_scan_bytes_ -= bytes;
+  return false;
+}
+
 size_t PlannerService::MemoryLimitFor(const Session& session) const {
   const size_t others = sessions_.memory_bytes() - std::min(sessions_.memory_bytes(), session.memory_bytes());
   const size_t server_left = limits_.max_memory_bytes > others ? limits_.max_memory_bytes - others : 0;
@@ -164,22 +194,21 @@ grpc::Status PlannerService::Create(const std::string& principal, const v1::Crea
   SAVE_RETURN_IF_ERROR(ResolveSessionConfig(request, &config));
   // ResolveSessionConfig checked that resume has both parts, or neither.
   const bool resume = request.has_resume() && !request.resume().octree().empty();
-  std::lock_guard<std::mutex> creating(create_mutex_);
   const std::string id = request.session_id().empty() ? SessionStore::RandomId() : request.session_id();
-  if (sessions_.Find(id) != nullptr) {
-    return FieldError(grpc::StatusCode::ALREADY_EXISTS, "session_id", "'" + id + "' exists");
-  }
-  if (static_cast<int>(sessions_.size()) >= sessions_.max_sessions()) {
-    return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "session_id",
-                      "the server holds its maximum of " + std::to_string(sessions_.max_sessions()) +
-                          " sessions (planner.max_sessions); delete one first");
-  }
-  // Built completely before the session becomes visible: a bad file creates nothing.
+  // Built completely before the session becomes visible, and outside the creation lock (a
+  // large map takes a while): a bad file creates nothing and holds up no one.
   auto session = std::make_shared<Session>(id, principal, config);
   if (resume) {
+    ImportLimits limits;
+    const size_t used = sessions_.memory_bytes();
+    limits.max_bytes = std::min(limits_.max_session_memory_bytes,
+                                limits_.max_memory_bytes > used ? limits_.max_memory_bytes - used : size_t{0});
     std::string error;
-    if (!ImportOctree(request.resume().octree(), &session->map_for_restore(), &error)) {
-      return rpc::InvalidField("resume.octree", error);
+    if (!ImportOctree(request.resume().octree(), &session->map_for_restore(), &error, limits)) {
+      const bool budget = error.find("MiB of voxel blocks") != std::string::npos;
+      return FieldError(budget ? grpc::StatusCode::RESOURCE_EXHAUSTED : grpc::StatusCode::INVALID_ARGUMENT,
+                        "resume.octree",
+                        error + (budget ? " (planner.max_session_memory_mib, planner.max_memory_mib)" : ""));
     }
     v1::SemanticLayer layer;
     if (!layer.ParseFromString(request.resume().semantic_layer())) {
@@ -190,13 +219,15 @@ grpc::Status PlannerService::Create(const std::string& principal, const v1::Crea
     }
     session->counters_for_restore().scans_integrated = layer.scans_integrated();
     session->RestoreDone();
-    const size_t limit = MemoryLimitFor(*session);
-    if (session->memory_bytes() > limit) {
-      return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "resume.octree",
-                        "the map needs " + std::to_string(session->memory_bytes() >> 20) + " MiB, more than the " +
-                            std::to_string(limit >> 20) +
-                            " MiB the server allows it (planner.max_session_memory_mib, planner.max_memory_mib)");
-    }
+  }
+  std::lock_guard<std::mutex> creating(create_mutex_);
+  if (sessions_.Find(id) != nullptr) {
+    return FieldError(grpc::StatusCode::ALREADY_EXISTS, "session_id", "'" + id + "' exists");
+  }
+  if (static_cast<int>(sessions_.size()) >= sessions_.max_sessions()) {
+    return FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "session_id",
+                      "the server holds its maximum of " + std::to_string(sessions_.max_sessions()) +
+                          " sessions (planner.max_sessions); delete one first");
   }
   if (data_dir_ != nullptr) {
     std::string error;
@@ -215,6 +246,11 @@ grpc::ServerUnaryReactor* PlannerService::DeleteSession(grpc::CallbackServerCont
     std::shared_ptr<Session> session;
     SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));
     std::lock_guard<std::mutex> deleting(create_mutex_);
+    // A retry of this delete may have run while this one waited, and a new session (maybe
+    // another principal's) may hold the id by now: delete only the session this call found.
+    if (sessions_.Find(session->id()) != session) {
+      return FieldError(grpc::StatusCode::NOT_FOUND, "session_id", "no session '" + session->id() + "'");
+    }
     if (data_dir_ != nullptr) {
       std::string error;
       if (!data_dir_->RemoveSession(session.get(), &error)) return NotDurable(error);
@@ -244,8 +280,13 @@ grpc::ServerReadReactor<v1::IntegrateScanRequest>* PlannerService::IntegrateScan
 }
 
 grpc::Status PlannerService::Integrate(Session& session, const LabelledCloud& cloud, const std::string& scan_id,
-                                       v1::IntegrateScanResponse* response) {
+                                       v1::IntegrateScanResponse* response, const std::function<grpc::Status()>& gone) {
   std::lock_guard<std::mutex> lock(session.mutex());
+  // Looked at again once the session is ours: a cancel that arrived while this call waited
+  // for the session still stops it. One that arrives later can no longer; the client then
+  // sees CANCELLED for a scan the session has, and a retry with its scan_id is answered
+  // without integrating it twice.
+  SAVE_RETURN_IF_ERROR(gone());
   const auto start = std::chrono::steady_clock::now();
   const Session::ScanAnswer answer = session.IntegrateScan(cloud, scan_id, MemoryLimitFor(session));
   using Status = Session::ScanAnswer::Status;
@@ -405,10 +446,10 @@ grpc::ServerWriteReactor<v1::ExportMapChunk>* PlannerService::ExportMap(grpc::Ca
                                                                         const v1::ExportMapRequest* request) {
   using Writer = rpc::StreamWriter<v1::ExportMapChunk>;
   std::string principal;
-  grpc::Status status = calls_.Authenticate(*context, &principal);
+  const grpc::Status auth = calls_.Authenticate(*context, &principal);
+  if (!auth.ok()) return Writer::Refuse(auth);
   return Writer::Start(calls_.pool, calls_.watchdog, context, calls_.stream_idle,
-                       [this, request, principal, status](Writer::Batch* batch) {
-    SAVE_RETURN_IF_ERROR(status);
+                       [this, request, principal](Writer::Batch* batch) {
     SAVE_RETURN_IF_ERROR(rpc::CheckEnum("format", request->format(), v1::MapFormat_IsValid, true));
     std::shared_ptr<Session> session;
     SAVE_RETURN_IF_ERROR(FindSession(principal, "session_id", request->session_id(), &session));

@@ -9,6 +9,8 @@
 // stream cleanly; ExportMap writes under the same limit without holding the session.
 #pragma once
 
+#include <functional>
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -30,6 +32,7 @@ struct PlannerLimits {
   size_t max_query_keys = 4'194'304;           // keys per QueryVoxels call (24 MiB of request)
   size_t max_session_memory_bytes = size_t{1} << 30;   // one session's map
   size_t max_memory_bytes = size_t{8} << 30;           // all sessions' maps together
+  size_t max_buffered_scan_bytes = size_t{1} << 30;    // chunks of unfinished IntegrateScan streams
 };
 
 class PlannerService final : public v1::Planner::CallbackService {
@@ -66,10 +69,15 @@ class PlannerService final : public v1::Planner::CallbackService {
      another principal's, naming `field`. */
   grpc::Status FindSession(const std::string& principal, const std::string& field, const std::string& id,
                            std::shared_ptr<Session>* session) const;
-  /* IntegrateScan's work once its stream completed: the cloud into the session. */
+  /* IntegrateScan's work once its stream completed: the cloud into the session, unless
+     `gone` (the call's state, asked once the session is locked) says otherwise. */
   grpc::Status Integrate(Session& session, const LabelledCloud& cloud, const std::string& scan_id,
-                         v1::IntegrateScanResponse* response);
+                         v1::IntegrateScanResponse* response, const std::function<grpc::Status()>& gone);
   const PlannerLimits& limits() const { return limits_; }
+  /* Chunks of streams still arriving are buffered until their cloud is whole: false when
+     `bytes` more would exceed max_buffered_scan_bytes. Release what was reserved. */
+  bool ReserveScanBytes(size_t bytes);
+  void ReleaseScanBytes(size_t bytes) { buffered_scan_bytes_ -= bytes; }
   const rpc::CallContext& calls() const { return calls_; }
 
  private:
@@ -86,6 +94,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   const rpc::CallContext calls_;
   DataDir* const data_dir_;
   SessionStore sessions_;
+  std::atomic<size_t> buffered_scan_bytes_{0};
   std::mutex create_mutex_;   // serialises CreateSession and DeleteSession (ids, the data dir)
 };
 

@@ -69,18 +69,27 @@ class SessionJournal final : public SessionLog {
      journal, then deletes the generations before it. */
   bool StartGeneration(const Session& session, uint64_t generation, std::string* error) {
     const std::string payload = SnapshotOf(session).SerializeAsString();
-    if (!WriteFileAtomically(dir_ + "/" + SnapshotName(generation), FramedSnapshot(payload), options_.sync, error)) {
+    if (payload.size() > RecordFile::kMaxRecordBytes) {
+      *error = "a snapshot of " + std::to_string(payload.size() >> 20) + " MiB is more than a record holds";
       return false;
     }
+    // The new generation's empty journal first, then its snapshot, whose rename (synced,
+    // with the directory) commits the generation: a crash or a failure before that leaves
+    // the old generation whole and in use, and the half-made files are taken away.
+    const std::string journal_path = dir_ + "/" + JournalName(generation);
+    const std::string snapshot_path = dir_ + "/" + SnapshotName(generation);
     RecordFile journal;
-    if (!journal.Create(dir_ + "/" + JournalName(generation), kJournalMagic, options_.sync, error) ||
-        (options_.sync && !SyncDirectory(dir_, error))) {
+    if (!journal.Create(journal_path, kJournalMagic, options_.sync, error) ||
+        !WriteFileAtomically(snapshot_path, FramedSnapshot(payload), options_.sync, error)) {
+      std::error_code ec;
+      fs::remove(journal_path, ec);
+      fs::remove(snapshot_path, ec);
       return false;
     }
     file_ = std::move(journal);
     generation_ = generation;
     changes_ = 0;
-    DropGenerationsBefore(generation);
+    DropGenerationsOtherThan(generation);
     return true;
   }
 
@@ -112,15 +121,19 @@ class SessionJournal final : public SessionLog {
     }
   }
 
-  void DropGenerationsBefore(uint64_t generation) {
+  /* Removes the files of every other generation (older ones, and the leftovers of one
+     that was not committed) and temporary files. */
+  void DropGenerationsOtherThan(uint64_t generation) {
     std::error_code ec;
+    std::vector<fs::path> stale;
     for (const auto& entry : fs::directory_iterator(dir_, ec)) {
       const std::string name = entry.path().filename().string();
       const int64_t s = GenerationOf(name, "snapshot-"), j = GenerationOf(name, "journal-");
-      const bool older = (s >= 0 && static_cast<uint64_t>(s) < generation) || (j >= 0 && static_cast<uint64_t>(j) < generation);
+      const bool other = (s >= 0 && static_cast<uint64_t>(s) != generation) || (j >= 0 && static_cast<uint64_t>(j) != generation);
       const bool temporary = name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
-      if (older || temporary) fs::remove(entry.path(), ec);
+      if (other || temporary) stale.push_back(entry.path());
     }
+    for (const fs::path& p : stale) fs::remove(p, ec);
   }
 
   const std::string& dir() const { return dir_; }
@@ -172,15 +185,29 @@ bool DataDir::AddSession(Session* session, std::string* error) {
     return false;
   }
   fs::rename(tmp_dir, final_dir, ec);
-  if (ec || (options_.sync && !SyncDirectory(options_.path + "/sessions", error))) {
-    if (ec) *error = "cannot create '" + final_dir + "': " + ec.message();
+  if (ec) {
+    *error = "cannot create the session's directory: " + ec.message();
     std::string ignored;
     RemoveTree(tmp_dir, &ignored);
     return false;
   }
+  // From here a failure must take the directory away again: the create is answered as
+  // failed, so it must not come back at the next start.
+  const auto undo = [&] {
+    std::string ignored;
+    RemoveTree(final_dir, &ignored);
+    if (options_.sync) SyncDirectory(options_.path + "/sessions", &ignored);
+    return false;
+  };
+  if (options_.sync && !SyncDirectory(options_.path + "/sessions", error)) return undo();
   // The journal writes into the directory under its final name from now on.
   auto attached = std::make_unique<SessionJournal>(final_dir, options_);
-  if (!attached->Resume(0, fs::file_size(final_dir + "/" + JournalName(0), ec), 0, error)) return false;
+  const uint64_t journal_bytes = fs::file_size(final_dir + "/" + JournalName(0), ec);
+  if (ec) {
+    *error = "cannot read back the new journal: " + ec.message();
+    return undo();
+  }
+  if (!attached->Resume(0, journal_bytes, 0, error)) return undo();
   session->set_log(attached.get());
   std::lock_guard<std::mutex> lock(mutex_);
   journals_[session->id()] = std::move(attached);
@@ -188,31 +215,43 @@ bool DataDir::AddSession(Session* session, std::string* error) {
 }
 
 bool DataDir::RemoveSession(Session* session, std::string* error) {
+  // The rename is the delete: until it is durable the session keeps its journal, so a
+  // delete that fails leaves the session as it was, logging its changes.
+  const std::string dir = SessionPath(session->id());
+  const std::string gone = options_.path + "/sessions/" + kDeletingPrefix + session->id();
+  SessionLog* journal_of_session = nullptr;
   {
     std::lock_guard<std::mutex> session_lock(session->mutex());
+    std::error_code ec;
+    fs::remove_all(gone, ec);
+    fs::rename(dir, gone, ec);
+    if (ec) {
+      *error = "cannot remove the session's directory: " + ec.message();
+      return false;
+    }
+    if (options_.sync && !SyncDirectory(options_.path + "/sessions", error)) {
+      fs::rename(gone, dir, ec);   // not durable: take it back, the session stays
+      return false;
+    }
+    journal_of_session = session->log();
     session->set_log(nullptr);
   }
   std::unique_ptr<SessionJournal> journal;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = journals_.find(session->id());
-    if (it != journals_.end()) {
+    if (it != journals_.end() && it->second.get() == journal_of_session) {
       journal = std::move(it->second);
       journals_.erase(it);
     }
   }
-  const std::string dir = SessionPath(session->id());
-  const std::string gone = options_.path + "/sessions/" + kDeletingPrefix + session->id();
-  std::error_code ec;
-  fs::remove_all(gone, ec);
-  fs::rename(dir, gone, ec);
-  if (ec) {
-    *error = "cannot remove '" + dir + "': " + ec.message();
-    return false;
-  }
-  if (options_.sync && !SyncDirectory(options_.path + "/sessions", error)) return false;
   journal.reset();
-  return RemoveTree(gone, error);
+  std::string ignored;
+  if (!RemoveTree(gone, &ignored)) {
+    // The delete is durable already; the next start finishes the removal.
+    SAVE_LOG(kWarning) << "data dir: " << ignored << "; it is removed at the next start";
+  }
+  return true;
 }
 
 DataDir::RestoreReport DataDir::Restore(std::vector<std::shared_ptr<Session>>* sessions) {
@@ -315,7 +354,7 @@ bool DataDir::RestoreOne(const std::string& dir, std::shared_ptr<Session>* sessi
       *error = problem;
       return false;
     }
-    journal->DropGenerationsBefore(generation);
+    if (attached) journal->DropGenerationsOtherThan(generation);
     restored->set_log(journal.get());
     std::lock_guard<std::mutex> lock(mutex_);
     journals_[id] = std::move(journal);

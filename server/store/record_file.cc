@@ -16,7 +16,7 @@ namespace {
 
 constexpr size_t kMagicBytes = 8;
 constexpr size_t kHeaderBytes = 8;                  // length + CRC
-constexpr uint32_t kMaxRecordBytes = 1u << 30;      // far beyond any record the planner writes
+constexpr uint32_t kMaxRecordBytes = RecordFile::kMaxRecordBytes;
 
 std::array<uint32_t, 256> MakeCrcTable() {
   std::array<uint32_t, 256> table{};
@@ -213,8 +213,11 @@ bool RecordFile::Append(std::string_view payload, std::string* error) {
       (sync_ && ::fdatasync(fd_) != 0)) {
     *error = Errno("cannot write", path_);
     // Whatever part of the record reached the file is a torn tail: cut it, so the next
-    // record does not follow garbage.
-    if (::ftruncate(fd_, static_cast<off_t>(size_)) == 0) ::lseek(fd_, static_cast<off_t>(size_), SEEK_SET);
+    // record does not follow garbage. If even that fails, no record may follow: the file
+    // is closed and every later append fails.
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0 || ::lseek(fd_, static_cast<off_t>(size_), SEEK_SET) < 0) {
+      Close();
+    }
     return false;
   }
   size_ += kHeaderBytes + payload.size();

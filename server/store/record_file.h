@@ -58,6 +58,7 @@ class RecordReader {
 
 class RecordFile {
  public:
+  static constexpr uint32_t kMaxRecordBytes = 1u << 30;   // what a reader accepts
   RecordFile() = default;
   ~RecordFile();
   RecordFile(const RecordFile&) = delete;

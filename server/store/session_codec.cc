@@ -223,7 +223,11 @@ std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, std::str
   auto session = std::make_shared<Session>(snapshot.session_id(), snapshot.owner(), config);
   SemanticMap& map = session->map_for_restore();
   v1::SemanticLayer layer;
-  if (!ImportOctree(snapshot.octree(), &map, error)) {
+  // The planner's own snapshot, checksummed: a session may hold more voxels than a resume
+  // from a client is allowed to bring.
+  ImportLimits unlimited;
+  unlimited.max_voxels = std::numeric_limits<double>::infinity();
+  if (!ImportOctree(snapshot.octree(), &map, error, unlimited)) {
     *error = "its map: " + *error;
     return nullptr;
   }

@@ -215,8 +215,8 @@ grpc::ServerWriteReactor<v1::CaptureResponse>* SimulatorService::Capture(grpc::C
   using Writer = rpc::StreamWriter<v1::CaptureResponse>;
   std::string principal;
   const grpc::Status auth = calls_.Authenticate(*context, &principal);
-  return Writer::Start(calls_.pool, calls_.watchdog, context, calls_.stream_idle, [this, request, auth](Writer::Batch* batch) {
-    SAVE_RETURN_IF_ERROR(auth);
+  if (!auth.ok()) return Writer::Refuse(auth);
+  return Writer::Start(calls_.pool, calls_.watchdog, context, calls_.stream_idle, [this, request](Writer::Batch* batch) {
     std::lock_guard<std::mutex> lock(mutex_);
     SAVE_RETURN_IF_ERROR(RequireWorld());
     for (auto& message : CaptureMessages(sim_.Capture(!request->skip_laser()), sim_)) {
@@ -232,16 +232,16 @@ grpc::ServerWriteReactor<v1::ExecutePathProgress>* SimulatorService::ExecutePath
   using Writer = rpc::StreamWriter<v1::ExecutePathProgress>;
   std::string principal;
   const grpc::Status auth = calls_.Authenticate(*context, &principal);
+  if (!auth.ok()) return Writer::Refuse(auth);
   // The motion's id once started; 0 before. Shared by the producer and the abandon hook,
   // which never run at once (the writer calls abandon only when no batch is produced).
   auto motion = std::make_shared<uint64_t>(0);
   return Writer::Start(
       calls_.pool, calls_.watchdog, context, calls_.stream_idle,
-      [this, request, auth, motion](Writer::Batch* batch) {
+      [this, request, motion](Writer::Batch* batch) {
+        if (*motion == 0) SAVE_RETURN_IF_ERROR(CheckExecutePath(*request));
         std::lock_guard<std::mutex> lock(mutex_);
         if (*motion == 0) {
-          SAVE_RETURN_IF_ERROR(auth);
-          SAVE_RETURN_IF_ERROR(CheckExecutePath(*request));
           SAVE_RETURN_IF_ERROR(RequireWorld());
           std::vector<Pose2D> path;
           for (const v1::Pose2D& p : request->path()) path.push_back({p.x(), p.y(), p.yaw()});

@@ -13,7 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!ParseOctree(bytes, kMaxVoxels, &parsed, &error)) return 0;
   if (!(parsed.resolution_m >= 0.01 && parsed.resolution_m <= 1.0)) return 0;
   SemanticMap map(parsed.resolution_m, SensorModel{}, NavGridConfig{});
-  if (!ImportOctree(bytes, &map, &error, kMaxVoxels)) return 0;
+  ImportLimits limits;
+  limits.max_voxels = kMaxVoxels;
+  limits.max_bytes = size_t{256} << 20;
+  if (!ImportOctree(bytes, &map, &error, limits)) return 0;
   map.FinishRestore(0);
   ExportOctree(map, OctreeFormat::kBinary);
   return 0;

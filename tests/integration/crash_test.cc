@@ -187,7 +187,9 @@ TEST_F(CrashTest, EachAcknowledgedChangeIsSyncedUnlessTheConfigSaysOtherwise) {
       grpc::ClientContext c;
       ASSERT_TRUE(stub->NextBestView(&c, nbv, &decision).ok());
       // strace writes each call as it returns: the answer came after the sync.
-      if (sync) EXPECT_GE(SyncsOf(trace), after_create + i + 1) << "decision " << i;
+      if (sync) {
+        EXPECT_GE(SyncsOf(trace), after_create + i + 1) << "decision " << i;
+      }
     }
     const int total = SyncsOf(trace) - before;
     if (sync) {

@@ -439,7 +439,9 @@ TEST_F(HardeningTest, ASessionOverItsMemoryBudgetRefusesScansNamingTheLimit) {
     const v1::SessionStats before = Stats("robot");
     v1::IntegrateScanResponse r;
     status = client::IntegrateCapture(*stub_, "robot", TakeCapture(), &r);
-    if (!status.ok()) EXPECT_EQ(Stats("robot").map_checksum(), before.map_checksum());   // refused: nothing changed
+    if (!status.ok()) {
+      EXPECT_EQ(Stats("robot").map_checksum(), before.map_checksum());   // refused: nothing changed
+    }
   }
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
   EXPECT_NE(status.error_message().find("planner.max_session_memory_mib"), std::string::npos) << status.error_message();
@@ -465,6 +467,70 @@ TEST_F(HardeningTest, ShutdownEndsWhateverIsInFlight) {
   EXPECT_EQ(planner_->Stop(std::chrono::seconds(10)), 0);
   decision.join();
   for (auto& scan : silent) EXPECT_FALSE(scan->writer->Finish().ok());
+}
+
+// A reader that comes back after the idle limit: the write it had left pending completes
+// after the stream was ended, which must neither start another production on the ended
+// stream (a use after free, found in review) nor disturb the simulator.
+TEST_F(HardeningTest, AReaderBackAfterTheIdleLimitFindsItsStreamEndedAndTheServerWell) {
+  StartSim("server:\n  stream_idle_timeout_s: 1\n");
+  LoadWorld("unit_room");
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    v1::ExecutePathRequest request;
+    request.add_path()->set_x(attempt % 2 ? 1.5 : -1.5);
+    request.set_capture_rate_hz(20);
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    auto reader = sim_stub_->ExecutePath(&context, request);
+    v1::ExecutePathProgress progress;
+    ASSERT_TRUE(reader->Read(&progress));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+    while (reader->Read(&progress)) {}
+    const grpc::Status status = reader->Finish();
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
+  }
+  v1::ResetResponse reset;
+  EXPECT_TRUE(sim_stub_->Reset(Context(10).get(), v1::ResetRequest(), &reset).ok());
+  std::vector<v1::CaptureResponse> capture;
+  EXPECT_TRUE(client::TakeCapture(*sim_stub_, &capture, std::chrono::seconds(10)).ok());
+}
+
+TEST_F(HardeningTest, ScansStillArrivingAreBufferedUpToTheirLimit) {
+  StartPlanner("planner:\n  max_buffered_scan_mib: 1\n");
+  CreateSession("robot");
+  // Two streams each holding a chunk of 0.6 MB: the second is one too many.
+  const auto open = [&](grpc::ClientContext* context, v1::IntegrateScanResponse* response) {
+    auto writer = stub_->IntegrateScan(context, response);
+    v1::IntegrateScanRequest request;
+    request.set_session_id("robot");
+    v1::LabelledCloudChunk* chunk = request.mutable_chunk();
+    chunk->set_frame_id("big");
+    chunk->set_num_chunks(2);
+    chunk->mutable_sensor_pose()->mutable_position()->set_z(0.6);
+    const size_t points = 40000;   // 16 bytes each
+    chunk->set_xyz(std::string(12 * points, '\0'));
+    chunk->set_instance_ids(std::string(4 * points, '\0'));
+    writer->Write(request);
+    return writer;
+  };
+  grpc::ClientContext first_context, second_context;
+  v1::IntegrateScanResponse first_response, second_response;
+  auto first = open(&first_context, &first_response);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));   // the first chunk is buffered
+  auto second = open(&second_context, &second_response);
+  const grpc::Status refused = second->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
+  EXPECT_NE(refused.error_message().find("planner.max_buffered_scan_mib"), std::string::npos) << refused.error_message();
+  first_context.TryCancel();
+  first->Finish();
+  // With the first stream gone its bytes are free again.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  grpc::ClientContext third_context;
+  v1::IntegrateScanResponse third_response;
+  auto third = open(&third_context, &third_response);
+  third->WritesDone();
+  const grpc::Status incomplete = third->Finish();
+  EXPECT_EQ(incomplete.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << incomplete.error_message();   // 1 of 2 chunks
 }
 
 // A reader that stopped reading an ExecutePath stream froze the simulator for everyone.

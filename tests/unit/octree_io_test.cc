@@ -210,5 +210,26 @@ TEST(OctreeIoTest, ALeafThatStandsForTooManyVoxelsIsRefusedBeforeAnyIsBuilt) {
   EXPECT_TRUE(std::isnan(map.LogOdds({2, 0, 0})));
 }
 
+// Found in review: a few bytes per voxel can name voxels in blocks of 16 KiB each, so a
+// small file asked for gigabytes; the import now counts the blocks first.
+TEST(OctreeIoTest, AnImportIsRefusedWhenItsVoxelBlocksExceedTheMemoryAllowed) {
+  SemanticMap sparse(0.05, SensorModel{}, NavGridConfig{});
+  for (uint16_t i = 0; i < 100; ++i) sparse.RestoreVoxel({uint16_t(32768 + 16 * i), 32768, 32768}, 1.0f);   // a block each
+  ASSERT_EQ(sparse.store().num_blocks(), 100u);
+  const std::string bt = ExportOctree(sparse, OctreeFormat::kBinary);
+  EXPECT_LT(bt.size(), 1300u);   // about 12 bytes for each block of 16 KiB
+  ImportLimits limits;
+  limits.max_bytes = 99 * VoxelStore::kBytesPerBlock;
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  std::string error;
+  EXPECT_FALSE(ImportOctree(bt, &map, &error, limits));
+  EXPECT_NE(error.find("MiB of voxel blocks"), std::string::npos) << error;
+  EXPECT_EQ(map.store().num_blocks(), 0u);
+  limits.max_bytes = 100 * VoxelStore::kBytesPerBlock;   // exactly enough
+  ASSERT_TRUE(ImportOctree(bt, &map, &error, limits)) << error;
+  EXPECT_EQ(map.store().num_blocks(), 100u);
+  EXPECT_EQ(map.memory_bytes() >= 100 * VoxelStore::kBytesPerBlock, true);
+}
+
 }  // namespace
 }  // namespace save::planner

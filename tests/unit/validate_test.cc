@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/net_address.h"
+
 namespace save::rpc {
 namespace {
 
@@ -100,3 +102,22 @@ TEST(ValidateTest, RobotFootprintsAndRoundTrip) {
 
 }  // namespace
 }  // namespace save::rpc
+
+namespace save {
+namespace {
+
+TEST(NetAddressTest, OnlyLiteralLoopbackAddressesAndLocalhostAreLoopback) {
+  EXPECT_TRUE(IsLoopbackAddress("127.0.0.1:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("127.1.2.3:0"));
+  EXPECT_TRUE(IsLoopbackAddress("localhost:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("[::1]:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("unix:/tmp/planner.sock"));
+  EXPECT_FALSE(IsLoopbackAddress("0.0.0.0:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("[::]:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("10.0.0.7:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("planner.lab:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("127.example.com:50051"));   // a name, not an address: it may resolve anywhere
+}
+
+}  // namespace
+}  // namespace save
