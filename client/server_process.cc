@@ -146,7 +146,7 @@ bool ServerProcess::Start(std::chrono::milliseconds timeout, std::string* error)
 
 int ServerProcess::Kill() {
   if (pid_ <= 0) return -1;
-  ::kill(pid_, SIGKILL);
+  ::kill(-pid_, SIGKILL);   // its whole process group: a wrapper's children too (strace's tracee)
   int status = 0;
   ::waitpid(pid_, &status, 0);
   pid_ = -1;

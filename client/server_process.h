@@ -38,7 +38,8 @@ class ServerProcess {
   /* Sends SIGTERM, waits up to `timeout`, then SIGKILL. Returns the exit status as
      `save` reports it: the exit code, or 128 + signal when it was killed. */
   int Stop(std::chrono::milliseconds timeout = std::chrono::seconds(20));
-  /* SIGKILL at once (a crash, for the tests of what survives one); returns 128 + 9. */
+  /* SIGKILL to its process group at once (a crash, for the tests of what survives one);
+     returns 128 + 9. */
   int Kill();
   bool running() const { return pid_ > 0; }
   const std::string& log_path() const { return log_path_; }

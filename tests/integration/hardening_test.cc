@@ -50,7 +50,9 @@ class HardeningTest : public ::testing::Test {
     const std::string path = TempPath(name + "_planner.yaml");
     std::ofstream(path) << config;
     planner_log_ = TempPath(name + "_planner.log");
-    planner_ = std::make_unique<ServerProcess>(SAVE_PLANNER_BIN, std::vector<std::string>{"--config", path}, planner_log_);
+    std::vector<std::string> args;
+    if (!config.empty()) args = {"--config", path};
+    planner_ = std::make_unique<ServerProcess>(SAVE_PLANNER_BIN, args, planner_log_);
     std::string error;
     ASSERT_TRUE(planner_->Start(std::chrono::seconds(30), &error)) << error;
     planner_channel_ = client::MakeChannel(planner_->address());
@@ -192,8 +194,10 @@ TEST_F(HardeningTest, SilentStreamsHoldNoThreadAndEndAtTheIdleLimit) {
   EXPECT_EQ(Stats("robot").scans_integrated(), 0u);
 }
 
-// With the old defaults 16 sessions calling NextBestView back to back got 9-11 %
-// RESOURCE_EXHAUSTED.
+// With the old defaults (a thread per call, 16 of them) 16 sessions calling NextBestView
+// back to back got 9-11 % RESOURCE_EXHAUSTED. Here each session has two clients (a robot
+// and a monitor, say), all 32 calling at once: the calls wait for a worker, none is
+// refused.
 TEST_F(HardeningTest, SixteenSessionsDecidingAtOnceAreAllServedWithTheDefaults) {
   StartPlanner("");
   StartSim();
@@ -206,15 +210,13 @@ TEST_F(HardeningTest, SixteenSessionsDecidingAtOnceAreAllServedWithTheDefaults) 
   }
   std::atomic<int> ok{0}, exhausted{0}, other{0};
   std::vector<std::thread> robots;
-  for (int s = 0; s < 16; ++s) {
-    robots.emplace_back([&, s] {
+  for (int c = 0; c < 32; ++c) {
+    robots.emplace_back([&, c] {
       auto stub = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
-      for (int i = 0; i < 6; ++i) {
-        v1::NextBestViewRequest request;
-        request.set_session_id("robot" + std::to_string(s));
+      for (int i = 0; i < 4; ++i) {
+        v1::NextBestViewRequest request;   // the default parameters: 8 x 320 x 240 gain rays
+        request.set_session_id("robot" + std::to_string(c % 16));
         request.mutable_robot_pose();
-        request.mutable_parameters()->set_gain_rays_h(80);
-        request.mutable_parameters()->set_gain_rays_v(60);
         v1::NextBestViewResponse response;
         const grpc::Status status = stub->NextBestView(Context(120).get(), request, &response);
         (status.ok() ? ok : status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED ? exhausted : other)++;
@@ -224,7 +226,7 @@ TEST_F(HardeningTest, SixteenSessionsDecidingAtOnceAreAllServedWithTheDefaults) 
   for (auto& r : robots) r.join();
   EXPECT_EQ(exhausted.load(), 0);
   EXPECT_EQ(other.load(), 0);
-  EXPECT_EQ(ok.load(), 16 * 6);
+  EXPECT_EQ(ok.load(), 32 * 4);
 }
 
 // A server that cannot take another call says so: refused calls name the limit, readiness
@@ -285,6 +287,8 @@ TEST_F(HardeningTest, AScanCancelledBeforeItsStreamClosedIsNotIntegrated) {
       *request.mutable_chunk() = message.chunk();
       ASSERT_TRUE(writer->Write(request));
     }
+    // Let every chunk reach the server (Write only queues it), then cancel before closing.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     context.TryCancel();
     EXPECT_EQ(writer->Finish().error_code(), grpc::StatusCode::CANCELLED);
   }
