@@ -126,6 +126,9 @@ void RunRobot(const std::string& address, const ClientSecurity& security, const 
     request.set_session_id(session);
     *request.mutable_robot_pose() = captures[d % captures.size()].pose;
     request.set_request_id("decision-" + std::to_string(d));
+    // Objects stay targets after a view (up to 100 reached views each), so the decisions
+    // compute gains and paths as an exploring robot's do, rather than answer DONE.
+    request.mutable_parameters()->set_views_per_object(100);
     v1::NextBestViewResponse decision;
     if (!Timed(stats, "NextBestView", [&] { return planner->NextBestView(Deadline().get(), request, &decision); })
              .ok()) {
@@ -155,7 +158,8 @@ int RunLoad(int argc, const char* const* argv) {
   FlagParser flags("save load",
                    "Puts a planner under the load of a fleet on loopback: every session is a robot\n"
                    "that integrates captures and asks NextBestView after NextBestView (each goal\n"
-                   "reported reached, then a capture integrated), all sessions at once. Prints the\n"
+                   "reported reached, then a capture integrated; an object stays a target for up to\n"
+                   "100 views), all sessions at once. Prints the\n"
                    "failed calls by status code, p50/p99 latency per call, and the planner's resident\n"
                    "memory after each round (its sessions deleted). Without --planner/--sim it starts\n"
                    "both (default configuration) and stops them at the end.");
