@@ -1,5 +1,5 @@
-# The eight design-card packages, found as Debian bookworm ships them (see
-# ../shared/reference/engineering-notes.md section 0 for why each is found this way).
+# The eight design-card packages, found as Debian bookworm ships them (the comment on
+# each line says why it is found this way).
 # Nothing is vendored or downloaded. Every third-party library is reached through a
 # save::<name> interface target so that the work-arounds live here only.
 

@@ -1,6 +1,6 @@
 // The robot, camera and laser models shared by the planner and the simulator, as plain
-// values with the original system's defaults (../shared/reference/original-system.md
-// sections 1.2, 1.7 and 1.9). The gRPC layer fills them from save.v1 messages; the core
+// values with the original S-AvE system's defaults (docs/api.md lists them, field by field,
+// with their units). The gRPC layer fills them from save.v1 messages; the core
 // libraries only ever see these structs.
 #pragma once
 
