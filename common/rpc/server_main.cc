@@ -14,7 +14,7 @@ int RunServerMain(const ServerProgram& program, int argc, char** argv) {
   BlockShutdownSignals();
   ServerOptions options;
   options.listen = program.default_listen;
-  std::string config_path, listen, log_level = "info", tls_cert, tls_key, tls_client_ca, tokens;
+  std::string config_path, listen, health_listen, log_level = "info", tls_cert, tls_key, tls_client_ca, tokens;
   int64_t compute_threads = -1, workers = -1;
   bool allow_insecure = false;
 
@@ -23,6 +23,9 @@ int RunServerMain(const ServerProgram& program, int argc, char** argv) {
                   "address to serve on; port 0 picks a free one (default: " + program.default_listen + ")");
   flags.AddString("config", &config_path, "FILE.yaml", "configuration file (see docs/configuration.md); flags override it");
   if (program.add_flags) program.add_flags(flags);
+  flags.AddString("health-listen", &health_listen, "HOST:PORT",
+                  "also serve the health service alone on this plaintext address, for probes without TLS "
+                  "(default: the config's, else none)");
   flags.AddString("port-file", &options.port_file, "FILE", "write the bound port to FILE once serving");
   flags.AddString("log-level", &log_level, "LEVEL", "debug, info, warning or error");
   flags.AddInt("compute-threads", &compute_threads, "N",
@@ -60,6 +63,7 @@ int RunServerMain(const ServerProgram& program, int argc, char** argv) {
     return 1;
   }
   if (!listen.empty()) options.listen = listen;
+  if (flags.WasSet("health-listen")) options.health_listen = health_listen;
   if (flags.WasSet("compute-threads")) {
     if (compute_threads < 0 || compute_threads > 64) return flags.UsageError("--compute-threads must be in [0, 64]");
     options.compute_threads = static_cast<int>(compute_threads);

@@ -98,7 +98,7 @@ void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
   }
   CheckKeys(file, server,
             {"listen", "workers", "max_queued_calls", "stream_idle_timeout_s", "max_message_mib", "shutdown_grace_s",
-             "compute_threads", "tls_cert", "tls_key", "tls_client_ca", "tokens", "allow_insecure"},
+             "compute_threads", "tls_cert", "tls_key", "tls_client_ca", "tokens", "allow_insecure", "health_listen"},
             "server");
   const auto read_int = [&](const char* key, int64_t lo, int64_t hi, int* target) {
     const int64_t v = ReadInt(file, server, key, *target);
@@ -116,6 +116,7 @@ void ReadServerOptions(const YamlFile& file, ServerOptions* options) {
     }
   };
   options->listen = ReadString(file, server, "listen", options->listen);
+  options->health_listen = ReadString(file, server, "health_listen", options->health_listen);
   read_int("workers", 1, 256, &options->workers);
   read_int("max_queued_calls", 1, 100000, &options->max_queued_calls);
   int mib = options->max_message_bytes >> 20;
@@ -232,6 +233,9 @@ bool ServiceHost::Start(std::string* error) {
   SetComputeThreads(static_cast<unsigned>(options_.compute_threads));
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, credentials, &port_);
+  // gRPC binds with SO_REUSEPORT by default: a second server on a port in use would start
+  // and take half of its connections. A port in use is an error instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   // Clouds travel in 1 MiB chunks, but resumed maps and ground truth can be larger than
   // gRPC's 4 MiB default.
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
@@ -255,9 +259,28 @@ bool ServiceHost::Start(std::string* error) {
     server_.reset();
     return false;
   }
-  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
-  health->SetServingStatus("", true);
-  for (auto& [service, name] : services_) health->SetServingStatus(name, true);
+  if (!options_.health_listen.empty()) {
+    // The same health answers on a port of their own, in plaintext and with nothing else
+    // on it: Kubernetes' gRPC probes and container HEALTHCHECKs speak neither TLS nor
+    // tokens. One grpc::Server offers all its services on all its ports, hence a second.
+    grpc::ServerBuilder health_builder;
+    health_builder.AddListeningPort(options_.health_listen, grpc::InsecureServerCredentials(), &health_port_);
+    health_builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+    grpc::ResourceQuota health_quota(program_ + "-health-quota");
+    health_quota.SetMaxThreads(2 + 2);
+    health_builder.SetResourceQuota(health_quota);
+    health_server_ = health_builder.BuildAndStart();
+    if (!health_server_ || health_port_ == 0) {
+      *error = "cannot listen on '" + options_.health_listen + "' (--health-listen: address in use, or not host:port?)";
+      health_server_.reset();
+      server_->Shutdown(std::chrono::system_clock::now());
+      server_->Wait();
+      server_.reset();
+      return false;
+    }
+  }
+  SetHealth("", true);
+  for (auto& [service, name] : services_) SetHealth(name, true);
   ready_ = true;
   load_timer_ = watchdog_->Arm(std::chrono::steady_clock::now() + std::chrono::milliseconds(50), [this] { WatchLoad(); });
 
@@ -265,7 +288,10 @@ bool ServiceHost::Start(std::string* error) {
   SAVE_LOG(kInfo) << program_ << " serving on " << host << ":" << port_ << (tls ? " with TLS" : "")
                   << (options_.tls_client_ca_file.empty() ? "" : " (client certificates required)")
                   << (tokens_.enabled() ? ", " + std::to_string(tokens_.size()) + " token(s)" : "") << ", "
-                  << pool_->workers() << " workers";
+                  << pool_->workers() << " workers"
+                  << (health_server_ ? ", health also on " + options_.health_listen.substr(0, options_.health_listen.rfind(':')) +
+                                           ":" + std::to_string(health_port_)
+                                     : "");
   if (!options_.port_file.empty()) {
     // Write then rename, so a reader polling for the file never sees it half-written.
     const std::string tmp = options_.port_file + ".tmp";
@@ -275,6 +301,11 @@ bool ServiceHost::Start(std::string* error) {
   return true;
 }
 
+void ServiceHost::SetHealth(const std::string& name, bool serving) {
+  server_->GetHealthCheckService()->SetServingStatus(name, serving);
+  if (health_server_) health_server_->GetHealthCheckService()->SetServingStatus(name, serving);
+}
+
 void ServiceHost::WatchLoad() {
   // Runs on the watchdog's thread every 50 ms while serving: readiness follows whether
   // the call pool can take another call.
@@ -282,7 +313,7 @@ void ServiceHost::WatchLoad() {
   const bool ready = !pool_->saturated();
   if (ready != ready_.load()) {
     ready_ = ready;
-    for (auto& [service, name] : services_) server_->GetHealthCheckService()->SetServingStatus(name, ready);
+    for (auto& [service, name] : services_) SetHealth(name, ready);
     if (ready) {
       SAVE_LOG(kInfo) << program_ << " takes calls again: readiness SERVING";
     } else {
@@ -303,6 +334,7 @@ void ServiceHost::Shutdown() {
   SAVE_LOG(kInfo) << program_ << " shutting down: health NOT_SERVING, draining for at most "
                   << options_.shutdown_grace_s << " s";
   server_->GetHealthCheckService()->Shutdown();
+  if (health_server_) health_server_->GetHealthCheckService()->Shutdown();
   // gRPC's own drain also waits for idle client connections to close, which a client
   // that keeps its channel open never does; so wait for our in-flight calls instead and
   // then shut down at once, cancelling whatever is still running at the deadline.
@@ -314,6 +346,10 @@ void ServiceHost::Shutdown() {
   if (in_flight_->load() > 0) SAVE_LOG(kWarning) << program_ << " cancelling " << in_flight_->load() << " calls still running";
   server_->Shutdown(std::chrono::system_clock::now());
   server_->Wait();
+  if (health_server_) {
+    health_server_->Shutdown(std::chrono::system_clock::now());
+    health_server_->Wait();
+  }
   pool_->Stop();
   SAVE_LOG(kInfo) << program_ << " stopped";
 }

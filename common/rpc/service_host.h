@@ -44,6 +44,9 @@ struct ServerOptions {
   double shutdown_grace_s = 5.0;         // how long in-flight calls may finish at shutdown
   int compute_threads = 0;               // threads one call computes on; 0 = cores, at most 2
   std::string port_file;                 // if set, the bound port is written there once serving
+  // A second, plaintext port that serves only the health service (the same answers as
+  // on `listen`), for probes that cannot do TLS; empty = none.
+  std::string health_listen;
   // Security (docs/security.md). TLS with a certificate and its key; with a client CA,
   // clients must present a certificate it signed (mutual TLS).
   std::string tls_cert_file, tls_key_file, tls_client_ca_file;
@@ -82,6 +85,7 @@ class ServiceHost {
      (unless allow_insecure), or the address cannot be bound. */
   bool Start(std::string* error);
   int port() const { return port_; }
+  int health_port() const { return health_port_; }   // 0 without health_listen
   /* Health to NOT_SERVING, refuse new calls, wait for in-flight ones up to the grace
      period, then cancel them. Idempotent. */
   void Shutdown();
@@ -92,6 +96,7 @@ class ServiceHost {
 
  private:
   void WatchLoad();
+  void SetHealth(const std::string& name, bool serving);   // on both servers
 
   ServerOptions options_;
   std::string program_;
@@ -102,7 +107,9 @@ class ServiceHost {
   CallContext context_;
   std::vector<std::pair<grpc::Service*, std::string>> services_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<grpc::Server> health_server_;   // health_listen's, or null
   int port_ = 0;
+  int health_port_ = 0;
   bool shut_down_ = false;
   std::atomic<bool> ready_{false};          // readiness as last set by WatchLoad
   std::atomic<bool> shutting_down_{false};  // WatchLoad no longer touches readiness

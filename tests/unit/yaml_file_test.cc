@@ -22,7 +22,7 @@ TEST(YamlFileTest, ReadsTheServerSection) {
   const YamlFile file = ParseYamlText(
       "server:\n  listen: 0.0.0.0:7000\n  workers: 3\n  max_queued_calls: 9\n  shutdown_grace_s: 1.5\n"
       "  stream_idle_timeout_s: 2.5\n  tls_cert: c.pem\n  tls_key: k.pem\n  tls_client_ca: ca.pem\n"
-      "  tokens: t.yaml\n  allow_insecure: true\n",
+      "  tokens: t.yaml\n  allow_insecure: true\n  health_listen: 0.0.0.0:7001\n",
       "cfg.yaml");
   rpc::ServerOptions options;
   rpc::ReadServerOptions(file, &options);
@@ -35,6 +35,7 @@ TEST(YamlFileTest, ReadsTheServerSection) {
   EXPECT_EQ(options.tls_client_ca_file, "ca.pem");
   EXPECT_EQ(options.tokens_file, "t.yaml");
   EXPECT_TRUE(options.allow_insecure);
+  EXPECT_EQ(options.health_listen, "0.0.0.0:7001");
   EXPECT_EQ(options.shutdown_grace_s, 1.5);
   EXPECT_EQ(options.max_message_bytes, 64 << 20);  // untouched default
 }
@@ -45,7 +46,7 @@ TEST(YamlFileTest, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(ErrorOf("server:\n  lisen: a:1\n"),
             "cfg.yaml:2: unknown key 'lisen' in 'server' (known: listen, workers, max_queued_calls, "
             "stream_idle_timeout_s, max_message_mib, shutdown_grace_s, compute_threads, tls_cert, tls_key, "
-            "tls_client_ca, tokens, allow_insecure)");
+            "tls_client_ca, tokens, allow_insecure, health_listen)");
   EXPECT_EQ(ErrorOf("server:\n  shutdown_grace_s: .nan\n"),
             "cfg.yaml:2: 'shutdown_grace_s': expected a finite number, got '.nan'");
   EXPECT_EQ(ErrorOf("server:\n  workers: 0\n"), "cfg.yaml:2: 'workers': must be in [1, 256]");
