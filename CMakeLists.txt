@@ -34,6 +34,11 @@ if(SAVE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Where the binaries look for worlds/ and ontology/ by default: the source tree for a
+# build used in place, the install prefix's share/save for an installed one (the
+# container image sets it to /usr/share/save).
+set(SAVE_DATA_DIR "${PROJECT_SOURCE_DIR}" CACHE PATH "directory holding worlds/ and ontology/ for the binaries' defaults")
+
 include(cmake/dependencies.cmake)
 include(cmake/save_target.cmake)
 
@@ -49,3 +54,7 @@ add_subdirectory(tests)
 if(SAVE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# `cmake --install`: the three programs, and the worlds and ontology they default to.
+install(TARGETS save save-planner save-sim RUNTIME DESTINATION bin)
+install(DIRECTORY worlds ontology DESTINATION share/save)

@@ -178,6 +178,10 @@ int EpisodeComputeThreads(unsigned cores, int jobs) {
 }
 
 std::string StrategyLabel(const std::string& strategy) {
+  // A grid's series: the strategy's label and its parameters.
+  if (const size_t at = strategy.find('@'); at != std::string::npos) {
+    return StrategyLabel(strategy.substr(0, at)) + " " + strategy.substr(at + 1);
+  }
   if (strategy == "s-ave") return "S-AvE";
   if (strategy == "ave") return "AVE";
   if (strategy == "frontier") return "FE";
@@ -189,11 +193,14 @@ bool WriteResultsCsv(const std::vector<RunRecord>& runs, const std::string& path
   std::ofstream out(path);
   const char* const keys[] = {"ori", "ori_achievable", "oni", "objects_detected", "objects_total", "sim_time_s",
                               "wall_time_s", "views_reached", "views_failed", "path_length_m", "end_reason"};
-  out << "world,strategy,repeat";
+  out << "world,strategy,params,repeat";
   for (const char* k : keys) out << ',' << k;
   out << ",speed,dir\n";
   for (const RunRecord& r : runs) {
-    out << CsvField(r.world) << ',' << CsvField(r.strategy) << ',' << r.repeat;
+    // A grid's series "strategy@params" is split into its two columns.
+    const size_t at = r.strategy.find('@');
+    out << CsvField(r.world) << ',' << CsvField(r.strategy.substr(0, at)) << ','
+        << CsvField(at == std::string::npos ? "" : r.strategy.substr(at + 1)) << ',' << r.repeat;
     for (const char* k : keys) {
       const auto it = r.summary.find(k);
       out << ',' << (it == r.summary.end() || it->second == "null" ? "" : CsvField(it->second));

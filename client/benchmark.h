@@ -38,7 +38,8 @@ void LoadRun(RunRecord* run);
    "human" (written by `save teleop`), as records with repeat numbers per world. */
 std::vector<RunRecord> FindHumanRuns(const std::string& dir, std::string* error);
 
-/* The display name of a strategy in tables and figures: S-AvE, AVE, FE, Human. */
+/* The display name of a strategy in tables and figures: S-AvE, AVE, FE, Human; a grid's
+   series "s-ave@camera-width=320" is "S-AvE camera-width=320". */
 std::string StrategyLabel(const std::string& strategy);
 
 /* The compute threads each episode's servers get when `jobs` episodes share `cores`: their
@@ -47,8 +48,8 @@ std::string StrategyLabel(const std::string& strategy);
    1 thread each. */
 int EpisodeComputeThreads(unsigned cores, int jobs);
 
-/* One row per episode: world, strategy, repeat, the summary's numbers, the speed (sim
-   time / wall time) and the directory. */
+/* One row per episode: world, strategy, params (a grid point, "" without one), repeat,
+   the summary's numbers, the speed (sim time / wall time) and the directory. */
 bool WriteResultsCsv(const std::vector<RunRecord>& runs, const std::string& path, std::string* error);
 
 /* Per world a table with a row per strategy: runs, final ORI (mean, and min-max over

@@ -1,8 +1,13 @@
+#include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -16,6 +21,7 @@
 #include "client/commands.h"
 #include "client/oracle.h"
 #include "client/server_process.h"
+#include "client/sweep.h"
 #include "common/flags.h"
 
 namespace save::client {
@@ -41,37 +47,245 @@ std::string Clock(double seconds) {
 }
 
 struct Job {
+  const Episode* episode = nullptr;
   RunRecord run;
   pid_t pid = -1;
   int exit_code = -1;
   bool done = false;
 };
 
+// The record of `episode` of a matrix whose directory is `base`: what its tables call it
+// and where its files are. Its summary is not read yet.
+RunRecord RecordOf(const Episode& episode, const std::string& base) {
+  RunRecord run;
+  run.world = episode.world;
+  run.strategy = episode.Series();
+  run.repeat = episode.repeat;
+  run.dir = base + "/" + episode.RelativeDir();
+  return run;
+}
+
+// Reads the episode's summary and decides whether it counts: it must have run to its
+// end (exit code 0 when known, -1 when not, as for a cluster task's) and not ended in
+// ERROR or INTERRUPTED. Only episodes that count go into the tables and figures.
+void Judge(RunRecord* run, int exit_code) {
+  LoadRun(run);
+  const std::string end = run->ok ? run->summary["end_reason"] : "";
+  if (exit_code > 0 || !run->ok || end == "ERROR" || end == "INTERRUPTED") {
+    if (run->ok) run->error = (exit_code > 0 ? "save explore exited with " + std::to_string(exit_code) + ", " : "") +
+                              "end_reason " + end;
+    if (run->error.empty()) run->error = "save explore exited with " + std::to_string(exit_code);
+    run->ok = false;
+  }
+}
+
+std::string Outcome(const RunRecord& run) {
+  std::ostringstream line;
+  line << run.world << " " << StrategyLabel(run.strategy) << " r" << run.repeat << ": ";
+  if (run.ok) {
+    const double sim = run.Number("sim_time_s"), wall = run.Number("wall_time_s");
+    line << std::fixed << std::setprecision(3) << "ORI " << run.Number("ori") << ", ONI " << run.Number("oni")
+         << std::setprecision(0) << ", sim " << sim << " s in " << std::setprecision(1) << wall << " s ("
+         << (wall > 0 ? sim / wall : 0.0) << "x), " << run.summary.at("end_reason");
+  } else {
+    line << "FAILED (" << run.error << "; log " << run.dir << "/explore.log)";
+  }
+  return line.str();
+}
+
+// results.csv, summary.md and the figures of `runs` (and the Human runs under
+// `human_dir`), then the side-by-side table on stdout. The same for a local run and a
+// collected sweep. False when a file or a figure could not be written.
+bool Report(std::vector<RunRecord> runs, const Matrix& matrix, const std::string& human_dir, const std::string& base,
+            bool no_plots) {
+  std::vector<std::string> shown = matrix.series;
+  if (!human_dir.empty()) {
+    std::string error;
+    std::vector<RunRecord> human = FindHumanRuns(human_dir, &error);
+    if (!error.empty()) std::cerr << "save benchmark: --human: " << error << "\n";
+    std::cerr << "human runs from " << human_dir << ": " << human.size() << "\n";
+    if (!human.empty()) shown.push_back("human");
+    runs.insert(runs.end(), human.begin(), human.end());
+  }
+  const std::vector<std::string>& worlds = matrix.settings.worlds;
+  std::string error;
+  if (!WriteResultsCsv(runs, base + "/results.csv", &error) ||
+      !WriteSummaryMarkdown(runs, worlds, shown, base + "/summary.md", &error)) {
+    std::cerr << "save benchmark: " << error << "\n";
+    return false;
+  }
+  bool plots_ok = true;
+  std::vector<std::string> figures;
+  if (!no_plots && !DrawFigures(runs, worlds, shown, base, true, &figures, &error)) {
+    std::cerr << "save benchmark: " << error << "\n";
+    plots_ok = false;
+  }
+  std::cout << "results: " << base << "/results.csv\nsummary: " << base << "/summary.md\n";
+  if (!figures.empty()) std::cout << "figures:";
+  for (const std::string& f : figures) std::cout << "\n  " << f;
+  if (!figures.empty()) std::cout << "\n";
+  std::ifstream summary(base + "/summary.md");
+  std::string line;
+  bool in_final = false;
+  while (std::getline(summary, line)) {   // the side-by-side table, for the terminal
+    if (line == "## Final ORI") in_final = true;
+    if (in_final && line.rfind("Episodes left out", 0) == 0) break;
+    if (in_final) std::cout << line << "\n";
+  }
+  return plots_ok;
+}
+
+// The CPUs this process may run on: Slurm's allocation when it says, else the affinity
+// mask (a container's cpuset), else the machine's.
+unsigned AvailableCpus() {
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK"); slurm != nullptr && std::atoi(slurm) > 0) {
+    return static_cast<unsigned>(std::atoi(slurm));
+  }
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return static_cast<unsigned>(CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// `save benchmark --task DIR`: runs one episode of the sweep in DIR, the one --index (or
+// the scheduler's SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX) names, by becoming its
+// `save explore`: the scheduler's signals (a preemption's SIGTERM) reach it directly.
+int RunTask(const std::string& dir, int64_t index, bool index_set) {
+  Matrix matrix;
+  std::string error;
+  if (!ReadSweepFile(dir + "/sweep.tsv", &matrix, &error)) {
+    std::cerr << "save benchmark --task: " << error << "\n";
+    return 2;
+  }
+  if (!index_set) {
+    for (const char* name : {"SLURM_ARRAY_TASK_ID", "JOB_COMPLETION_INDEX"}) {
+      const char* value = std::getenv(name);
+      if (value == nullptr || *value == '\0') continue;
+      char* end = nullptr;
+      index = std::strtoll(value, &end, 10);
+      if (*end != '\0') {
+        std::cerr << "save benchmark --task: $" << name << " is not an index: '" << value << "'\n";
+        return 2;
+      }
+      index_set = true;
+      break;
+    }
+  }
+  if (!index_set) {
+    std::cerr << "save benchmark --task: no --index, and neither $SLURM_ARRAY_TASK_ID nor $JOB_COMPLETION_INDEX is set\n";
+    return 2;
+  }
+  if (index < 0 || index >= static_cast<int64_t>(matrix.episodes.size())) {
+    std::cerr << "save benchmark --task: index " << index << " is not in [0, " << matrix.episodes.size() << ")\n";
+    return 2;
+  }
+  const Episode& episode = matrix.episodes[static_cast<size_t>(index)];
+  const std::string base = std::filesystem::absolute(dir).lexically_normal().string();
+  const std::string run_dir = base + "/" + episode.RelativeDir();
+  // A rerun starts afresh: files of a failed or preempted attempt must not pass for its.
+  std::error_code ec;
+  std::filesystem::remove_all(run_dir, ec);
+  std::filesystem::create_directories(run_dir, ec);
+  if (ec) {
+    std::cerr << "save benchmark --task: cannot create " << run_dir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  std::vector<std::string> args = EpisodeArgs(matrix, episode, base, EpisodeComputeThreads(AvailableCpus(), 1));
+  args.insert(args.begin(), ExecutableDir() + "/save");
+  std::cout << "episode " << index << " of " << matrix.episodes.size() << ": " << episode.world << " "
+            << StrategyLabel(episode.Series()) << " r" << episode.repeat << " -> " << run_dir << " (log explore.log)"
+            << std::endl;
+  const std::string log = run_dir + "/explore.log";
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    std::cerr << "save benchmark --task: cannot write " << log << "\n";
+    return 1;
+  }
+  const int saved_stderr = ::dup(STDERR_FILENO);
+  ::dup2(fd, STDOUT_FILENO);
+  ::dup2(fd, STDERR_FILENO);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  const std::string message = "save benchmark --task: cannot run " + args[0] + ": " + std::strerror(errno) + "\n";
+  if (saved_stderr >= 0 && ::write(saved_stderr, message.data(), message.size()) < 0) return 1;
+  return 1;
+}
+
+// `save benchmark --collect DIR`: the tables and figures of a sweep's episodes, and what
+// is missing or failed, with the command that reruns each.
+int Collect(const std::string& dir, const std::string& human_dir, bool no_plots) {
+  Matrix matrix;
+  std::string error;
+  if (!ReadSweepFile(dir + "/sweep.tsv", &matrix, &error)) {
+    std::cerr << "save benchmark --collect: " << error << "\n";
+    return 2;
+  }
+  const std::string base = std::filesystem::absolute(dir).lexically_normal().string();
+  std::vector<RunRecord> runs;
+  std::vector<int> rerun;
+  for (const Episode& e : matrix.episodes) {
+    RunRecord run = RecordOf(e, base);
+    std::error_code ec;
+    if (!std::filesystem::exists(run.dir + "/summary.json", ec)) {
+      run.error = std::filesystem::exists(run.dir, ec) ? "no summary.json (still running, or killed)" : "not run";
+    } else {
+      Judge(&run, -1);
+    }
+    if (!run.ok) {
+      rerun.push_back(e.index);
+      std::cerr << "episode " << e.index << " " << Outcome(run) << "\n";
+    }
+    runs.push_back(std::move(run));
+  }
+  std::cout << "collected " << matrix.episodes.size() - rerun.size() << " of " << matrix.episodes.size() << " episodes from "
+            << base << "\n";
+  if (!rerun.empty()) {
+    std::string list;
+    for (const int i : rerun) list += (list.empty() ? "" : ",") + std::to_string(i);
+    std::cout << "missing or failed: " << rerun.size() << " (indices " << list << "); rerun each with\n"
+              << "  save benchmark --task " << base << " --index I\n";
+    if (std::filesystem::exists(base + "/sweep.sbatch")) {
+      std::cout << "  or, on Slurm: sbatch --array=" << list << " " << base << "/sweep.sbatch\n";
+    }
+  }
+  const bool written = Report(runs, matrix, human_dir, base, no_plots);
+  return written && rerun.empty() ? 0 : 1;
+}
+
 }  // namespace
 
 int RunBenchmark(int argc, const char* const* argv) {
   std::string worlds_flag = "all", strategies_flag = "s-ave,ave,frontier", out, human_dir, worlds_dir, oracle_cache;
-  int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0, views_per_object = 0;
+  std::string grid_flag, emit, task_dir, collect_dir, partition, time_limit, image = "save:latest", claim = "save-sweep";
+  int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0, views_per_object = 0, index = -1;
+  int64_t task_cpus = 1, task_mem_mib = 0, parallel = 0;
   double budget_sim_s = 0.0, depth_noise_m = 0.0;
   bool no_plots = false;
   FlagParser flags("save benchmark",
-                   "Runs the exploration matrix: every world x strategy x repeat as its own `save explore`\n"
-                   "process (each with its own servers), --jobs at a time, then writes DIR/results.csv\n"
-                   "(one row per episode), DIR/summary.md (per world: final ORI, ORI achievable, ONI,\n"
-                   "sim time, views per strategy) and, with gnuplot, DIR/ori_WORLD.png (ORI over sim\n"
-                   "time, one curve per strategy, as the paper's Fig. 2) and DIR/overview.png.\n"
-                   "Episodes go to DIR/runs/WORLD/STRATEGY/rN (docs/benchmark.md).");
+                   "Runs the exploration matrix: every world x strategy x grid point x repeat as its own\n"
+                   "`save explore` process (each with its own servers), --jobs at a time, then writes\n"
+                   "DIR/results.csv (one row per episode), DIR/summary.md (per world: final ORI, ORI\n"
+                   "achievable, ONI, sim time, views per strategy) and, with gnuplot, DIR/ori_WORLD.png\n"
+                   "(ORI over sim time, one curve per strategy, as the paper's Fig. 2) and DIR/overview.png.\n"
+                   "Episodes go to DIR/runs/WORLD/STRATEGY/rN (docs/benchmark.md). With --emit it runs\n"
+                   "nothing and writes the matrix as a Slurm job array or a Kubernetes Indexed Job instead,\n"
+                   "one task per episode; --collect merges their results (docs/deploy.md).");
   flags.AddString("worlds", &worlds_flag, "LIST",
                   "comma-separated world names, or 'all' for the paper's five (prof_office, phd_office, apartment_4, "
                   "rococolab, test_apartment_2)");
   flags.AddString("strategies", &strategies_flag, "LIST", "comma-separated: s-ave, ave, frontier (default all three)");
-  flags.AddString("out", &out, "DIR", "where the results go (required)");
+  flags.AddString("out", &out, "DIR", "where the results go (required, but with --task and --collect)");
   flags.AddInt("jobs", &jobs, "N",
                "episodes run at once (default 2); each one's servers compute on their share of the cores (1 or 2 threads)");
   flags.AddInt("repeats", &repeats, "K", "episodes per world and strategy, seeds 1..K (default 1)");
+  flags.AddString("grid", &grid_flag, "SPEC",
+                  "a parameter grid, every combination its own series: 'camera-width=320,640;views-per-object=1,2' "
+                  "(any of budget-sim-s, camera-width, depth-noise-m, max-steps, views-per-object)");
   flags.AddString("human", &human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
   flags.AddString("worlds-dir", &worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
-  flags.AddString("oracle-cache", &oracle_cache, "DIR", "visibility oracle cache (default: " + DefaultOracleCacheDir() + ")");
+  flags.AddString("oracle-cache", &oracle_cache, "DIR",
+                  "visibility oracle cache (default: " + DefaultOracleCacheDir() + "; with --emit always DIR/oracle)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "sim-time budget of each episode (default: none)");
   flags.AddInt("max-steps", &max_steps, "N", "decisions per episode at most (default 200)");
   flags.AddInt("camera-width", &camera_width, "PX", "camera width of every episode (default: the world's, 640)");
@@ -79,38 +293,93 @@ int RunBenchmark(int argc, const char* const* argv) {
   flags.AddInt("views-per-object", &views_per_object, "N",
                "views each episode reaches of an object before moving on, [1, 100] (default 1, as the paper)");
   flags.AddBool("no-plots", &no_plots, "skip the figures (no gnuplot needed)");
+  flags.AddString("emit", &emit, "KIND",
+                  "write the matrix for a cluster and run nothing: 'slurm' (DIR/sweep.sbatch, a job array) or "
+                  "'kubernetes' (DIR/sweep-job.yaml, an Indexed Job); the oracles are computed into DIR/oracle first");
+  flags.AddInt("task-cpus", &task_cpus, "N", "--emit: CPUs per task, [1, 64] (default 1)");
+  flags.AddInt("task-mem-mib", &task_mem_mib, "MIB",
+               "--emit: memory per task (default: Slurm's own default; Kubernetes 1024, which the largest world needs)");
+  flags.AddInt("parallel", &parallel, "N", "--emit: tasks at once at most (default: Slurm's choice; Kubernetes 2)");
+  flags.AddString("partition", &partition, "NAME", "--emit slurm: the partition (default: the cluster's)");
+  flags.AddString("time-limit", &time_limit, "TIME", "--emit slurm: each task's limit, e.g. 01:00:00 (default: the partition's)");
+  flags.AddString("image", &image, "IMAGE", "--emit kubernetes: the client image (default save:latest)");
+  flags.AddString("volume-claim", &claim, "NAME",
+                  "--emit kubernetes: the PersistentVolumeClaim holding DIR, mounted at /sweep (default save-sweep)");
+  flags.AddString("task", &task_dir, "DIR",
+                  "run one episode of the sweep in DIR (a cluster task's command): the one --index names, else "
+                  "$SLURM_ARRAY_TASK_ID, else $JOB_COMPLETION_INDEX");
+  flags.AddInt("index", &index, "I", "--task: the episode, from 0");
+  flags.AddString("collect", &collect_dir, "DIR",
+                  "merge the episodes of the sweep (or earlier run) in DIR into its results.csv, summary.md and "
+                  "figures, and list what is missing");
   flags.SetEpilog(
       "Example: save benchmark --worlds all --strategies s-ave,ave,frontier --out runs/bench --jobs 2\n"
+      "         save benchmark --worlds prof_office --grid camera-width=320,640 --emit slurm --out /shared/sweep\n"
       "Ctrl-C stops the running episodes (their files are written, end_reason INTERRUPTED) and\n"
       "writes the results of what ran; a second Ctrl-C kills them.\n"
       "Exit codes: 0 when every episode ran and the files were written, 1 when an episode or the\n"
-      "plotting failed (the rest is still written), 2 on a usage error.\n");
+      "plotting failed or (--collect) an episode is missing (the rest is still written), 2 on a\n"
+      "usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  if (out.empty()) return flags.UsageError("--out is required");
-  const std::vector<std::string> worlds = worlds_flag == "all" ? kPaperWorlds : SplitList(worlds_flag);
-  const std::vector<std::string> strategies = SplitList(strategies_flag);
-  if (worlds.empty()) return flags.UsageError("--worlds names no world");
-  if (strategies.empty()) return flags.UsageError("--strategies names no strategy");
-  for (const std::string& s : strategies) {
-    if (s != "s-ave" && s != "ave" && s != "frontier") return flags.UsageError("--strategies: unknown strategy '" + s + "'");
-  }
-  // A name twice would give two episodes one directory.
-  for (const auto* list : {&worlds, &strategies}) {
-    for (size_t i = 0; i < list->size(); ++i) {
-      if (std::find(list->begin(), list->begin() + i, (*list)[i]) != list->begin() + i) {
-        return flags.UsageError(std::string(list == &worlds ? "--worlds" : "--strategies") + " names '" + (*list)[i] + "' twice");
+  if (!task_dir.empty() || !collect_dir.empty()) {
+    if (!task_dir.empty() && !collect_dir.empty()) return flags.UsageError("--task and --collect exclude each other");
+    for (const char* matrix_flag : {"out", "worlds", "strategies", "repeats", "grid", "emit", "jobs", "worlds-dir",
+                                    "oracle-cache", "budget-sim-s", "max-steps", "camera-width", "depth-noise-m",
+                                    "views-per-object"}) {
+      if (flags.WasSet(matrix_flag)) {
+        return flags.UsageError("--" + std::string(matrix_flag) + " does not go with --" +
+                                (task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");
       }
     }
+    if (!task_dir.empty()) return RunTask(task_dir, index, flags.WasSet("index"));
+    return Collect(collect_dir, human_dir, no_plots);
+  }
+  if (flags.WasSet("index")) return flags.UsageError("--index goes with --task");
+  if (out.empty()) return flags.UsageError("--out is required");
+  if (!emit.empty() && emit != "slurm" && emit != "kubernetes") {
+    return flags.UsageError("--emit must be 'slurm' or 'kubernetes', got '" + emit + "'");
   }
   if (jobs < 1 || jobs > 64) return flags.UsageError("--jobs must be in [1, 64]");
   if (repeats < 1 || repeats > 100) return flags.UsageError("--repeats must be in [1, 100]");
-  if (max_steps < 1 || max_steps > 100000) return flags.UsageError("--max-steps must be in [1, 100000]");
-  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
-  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
-  if (!(depth_noise_m >= 0.0 && depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
-  if (views_per_object != 0 && (views_per_object < 1 || views_per_object > 100)) {
-    return flags.UsageError("--views-per-object must be in [1, 100]");
+  if (task_cpus < 1 || task_cpus > 64) return flags.UsageError("--task-cpus must be in [1, 64]");
+  if (task_mem_mib != 0 && (task_mem_mib < 64 || task_mem_mib > 1048576)) {
+    return flags.UsageError("--task-mem-mib must be in [64, 1048576]");
   }
+  if (parallel < 0 || parallel > 100000) return flags.UsageError("--parallel must be in [0, 100000]");
+
+  MatrixSettings settings;
+  settings.worlds = worlds_flag == "all" ? kPaperWorlds : SplitList(worlds_flag);
+  settings.strategies = SplitList(strategies_flag);
+  settings.repeats = static_cast<int>(repeats);
+  settings.worlds_dir = worlds_dir.empty() ? "" : std::filesystem::absolute(worlds_dir).lexically_normal().string();
+  for (const std::string& strategy : settings.strategies) {
+    if (strategy != "s-ave" && strategy != "ave" && strategy != "frontier") {
+      return flags.UsageError("--strategies: unknown strategy '" + strategy + "'");
+    }
+  }
+  std::string error;
+  if (!ParseGrid(grid_flag, &settings.grid, &error)) return flags.UsageError(error);
+  // The pass-through flags: max-steps always (its default is the benchmark's), the others
+  // when given. Each is checked as a grid value would be.
+  const auto pass = [&](const char* name, const std::string& value) { settings.common.emplace_back(name, value); };
+  const auto number = [](double v) {
+    std::ostringstream text;
+    text << std::setprecision(10) << v;
+    return text.str();
+  };
+  const bool steps_in_grid = std::any_of(settings.grid.begin(), settings.grid.end(),
+                                         [](const auto& axis) { return axis.first == "max-steps"; });
+  if (flags.WasSet("max-steps") || !steps_in_grid) pass("max-steps", std::to_string(max_steps));
+  if (flags.WasSet("budget-sim-s") && budget_sim_s > 0) pass("budget-sim-s", number(budget_sim_s));
+  if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(camera_width));
+  if (flags.WasSet("depth-noise-m") && depth_noise_m > 0) pass("depth-noise-m", number(depth_noise_m));
+  if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(views_per_object));
+  for (const auto& [name, value] : settings.common) {
+    if (!CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);
+  }
+  Matrix matrix;
+  if (!BuildMatrix(settings, &matrix, &error)) return flags.UsageError(error);
+
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) {
@@ -118,19 +387,27 @@ int RunBenchmark(int argc, const char* const* argv) {
     return 1;
   }
   const std::string base = std::filesystem::absolute(out).lexically_normal().string();
-  if (oracle_cache.empty()) oracle_cache = DefaultOracleCacheDir();
+  // A cluster's tasks read the oracles from the sweep directory, filled here once; a
+  // local run keeps its cache where it always has.
+  if (!emit.empty()) {
+    matrix.settings.oracle_cache = "oracle";
+  } else {
+    matrix.settings.oracle_cache =
+        std::filesystem::absolute(oracle_cache.empty() ? DefaultOracleCacheDir() : oracle_cache).lexically_normal().string();
+  }
+  const std::string cache_dir =
+      emit.empty() ? matrix.settings.oracle_cache : base + "/" + matrix.settings.oracle_cache;
   const bool live = isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   // The oracle of each world first, here: the episodes then find it cached.
-  for (const std::string& world : worlds) {
+  for (const std::string& world : matrix.settings.worlds) {
     OracleRequest request;
     request.world = world;
     request.worlds_dir = worlds_dir;
-    request.cache_dir = oracle_cache;
+    request.cache_dir = cache_dir;
     OracleAnswer answer;
-    std::string error;
     const auto progress = [&](uint64_t done, uint64_t total) {
       if (live) std::cerr << "\rvisibility oracle of " << world << ": pose " << done << " / " << total << std::flush;
     };
@@ -146,23 +423,62 @@ int RunBenchmark(int argc, const char* const* argv) {
                 << answer.seconds << " s (cached in " << answer.cache_path << ")\n";
     }
   }
-
-  std::vector<Job> matrix;
-  for (const std::string& world : worlds) {
-    for (const std::string& strategy : strategies) {
-      for (int k = 1; k <= repeats; ++k) {
-        Job job;
-        job.run.world = world;
-        job.run.strategy = strategy;
-        job.run.repeat = k;
-        job.run.dir = base + "/runs/" + world + "/" + strategy + "/r" + std::to_string(k);
-        matrix.push_back(std::move(job));
-      }
+  // Every run leaves its matrix behind, so any of its episodes can be rerun alone
+  // (`--task DIR --index I`) and the whole collected again.
+  if (!WriteSweepFile(matrix, base + "/sweep.tsv", &error)) {
+    std::cerr << "save benchmark: " << error << "\n";
+    return 1;
+  }
+  if (!emit.empty()) {
+    const std::string path = base + (emit == "slurm" ? "/sweep.sbatch" : "/sweep-job.yaml");
+    std::string text;
+    if (emit == "slurm") {
+      SlurmOptions slurm;
+      slurm.save_binary = ExecutableDir() + "/save";
+      slurm.base_dir = base;
+      slurm.cpus_per_task = static_cast<int>(task_cpus);
+      slurm.max_parallel = static_cast<int>(parallel);
+      slurm.partition = partition;
+      slurm.time_limit = time_limit;
+      slurm.mem_mib = static_cast<int>(task_mem_mib);
+      text = SlurmArrayScript(matrix, slurm);
+      std::filesystem::create_directories(base + "/logs", ec);
+    } else {
+      KubernetesOptions k8s;
+      k8s.image = image;
+      k8s.claim = claim;
+      k8s.cpus_per_task = static_cast<int>(task_cpus);
+      if (task_mem_mib > 0) k8s.mem_mib = static_cast<int>(task_mem_mib);
+      if (parallel > 0) k8s.parallelism = static_cast<int>(parallel);
+      text = KubernetesIndexedJob(matrix, k8s);
     }
+    std::ofstream file(path, std::ios::trunc);
+    file << text;
+    if (!file.flush()) {
+      std::cerr << "save benchmark: cannot write " << path << "\n";
+      return 1;
+    }
+    file.close();
+    if (emit == "slurm") std::filesystem::permissions(path, std::filesystem::perms::owner_exec, std::filesystem::perm_options::add, ec);
+    std::cout << "sweep of " << matrix.episodes.size() << " episodes: " << base << "/sweep.tsv\n"
+              << (emit == "slurm" ? "job array: " : "indexed job: ") << path << "\n"
+              << (emit == "slurm" ? "submit:     sbatch " + path
+                                  : "submit:     kubectl apply -f " + path + "  (with " + base +
+                                        " on the volume claim '" + claim + "')")
+              << "\nthen:       save benchmark --collect " << base << "\n";
+    return 0;
+  }
+
+  std::vector<Job> queue;
+  for (const Episode& e : matrix.episodes) {
+    Job job;
+    job.episode = &e;
+    job.run = RecordOf(e, base);
+    queue.push_back(std::move(job));
   }
   // Each episode's servers compute on its share of the cores among those run at once.
   const int compute_threads = EpisodeComputeThreads(
-      std::thread::hardware_concurrency(), static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs), matrix.size())));
+      std::thread::hardware_concurrency(), static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs), queue.size())));
   CatchStopSignals();
 
   const std::string save_binary = ExecutableDir() + "/save";
@@ -170,7 +486,7 @@ int RunBenchmark(int argc, const char* const* argv) {
   bool stopping = false;
   const auto describe_running = [&] {
     std::string names;
-    for (const Job& j : matrix) {
+    for (const Job& j : queue) {
       if (j.pid > 0 && !j.done) names += (names.empty() ? "" : ", ") + j.run.world + "/" + j.run.strategy;
     }
     return names;
@@ -178,42 +494,34 @@ int RunBenchmark(int argc, const char* const* argv) {
   const auto draw = [&] {
     if (!live) return;
     constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * finished / matrix.size());
+    const int filled = static_cast<int>(kWidth * finished / queue.size());
     std::cerr << "\r\033[K[" << std::string(filled, '#') << std::string(kWidth - filled, '-') << "] " << finished << "/"
-              << matrix.size() << "  " << Clock(elapsed()) << "  " << describe_running() << std::flush;
+              << queue.size() << "  " << Clock(elapsed()) << "  " << describe_running() << std::flush;
   };
   std::chrono::steady_clock::time_point stop_sent;
   bool killed = false;
-  while (finished < matrix.size()) {
+  while (finished < queue.size()) {
     if (!stopping && TakeStopRequest()) {
       stopping = true;
       stop_sent = std::chrono::steady_clock::now();
-      for (Job& j : matrix) {
+      for (Job& j : queue) {
         if (j.pid > 0 && !j.done) ::kill(j.pid, SIGTERM);   // each writes its files, INTERRUPTED
       }
       std::cerr << (live ? "\n" : "") << "stopping the running episodes (Ctrl-C again to kill them)\n";
     }
     if (stopping && !killed && (TakeStopRequest() || std::chrono::steady_clock::now() - stop_sent > std::chrono::seconds(60))) {
       killed = true;   // a second Ctrl-C, or a child that does not stop
-      for (Job& j : matrix) {
+      for (Job& j : queue) {
         if (j.pid > 0 && !j.done) ::kill(-j.pid, SIGKILL);   // its servers follow: their death signal is SIGKILL
       }
     }
-    while (!stopping && running < static_cast<size_t>(jobs) && next < matrix.size()) {
-      Job& job = matrix[next++];
+    while (!stopping && running < static_cast<size_t>(jobs) && next < queue.size()) {
+      Job& job = queue[next++];
       // A fresh directory: files of an earlier benchmark must not pass for this episode's.
       std::filesystem::remove_all(job.run.dir, ec);
       std::filesystem::create_directories(job.run.dir, ec);
-      std::vector<std::string> args = {save_binary, "explore", "--world", job.run.world, "--strategy", job.run.strategy, "--out",
-                                       job.run.dir, "--seed", std::to_string(job.run.repeat), "--max-steps",
-                                       std::to_string(max_steps), "--oracle-cache", oracle_cache};
-      if (!worlds_dir.empty()) args.insert(args.end(), {"--worlds", worlds_dir});
-      if (budget_sim_s > 0) args.insert(args.end(), {"--budget-sim-s", std::to_string(budget_sim_s)});
-      if (camera_width > 0) args.insert(args.end(), {"--camera-width", std::to_string(camera_width)});
-      if (depth_noise_m > 0) args.insert(args.end(), {"--depth-noise-m", std::to_string(depth_noise_m)});
-      if (views_per_object > 0) args.insert(args.end(), {"--views-per-object", std::to_string(views_per_object)});
-      args.insert(args.end(), {"--compute-threads", std::to_string(compute_threads)});
-      std::string error;
+      std::vector<std::string> args = EpisodeArgs(matrix, *job.episode, base, compute_threads);
+      args.insert(args.begin(), save_binary);
       job.pid = SpawnProcess(args, job.run.dir + "/explore.log", "", &error);
       if (job.pid < 0) {
         job.done = true;
@@ -232,78 +540,28 @@ int RunBenchmark(int argc, const char* const* argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       continue;
     }
-    for (Job& j : matrix) {
+    for (Job& j : queue) {
       if (j.pid != pid || j.done) continue;
       j.done = true;
       j.exit_code = DecodeExitStatus(status);
       --running;
       ++finished;
-      LoadRun(&j.run);
-      // Only episodes that ran to their end count in the tables and figures.
-      const std::string end = j.run.ok ? j.run.summary["end_reason"] : "";
-      if (j.exit_code != 0 || !j.run.ok || end == "ERROR" || end == "INTERRUPTED") {
-        ++failed;
-        if (j.run.ok) j.run.error = "save explore exited with " + std::to_string(j.exit_code) + ", end_reason " + end;
-        if (j.run.error.empty()) j.run.error = "save explore exited with " + std::to_string(j.exit_code);
-        j.run.ok = false;
-      }
-      std::ostringstream line;
-      line << "[" << finished << "/" << matrix.size() << "] " << j.run.world << " " << StrategyLabel(j.run.strategy) << " r"
-           << j.run.repeat << ": ";
-      if (j.run.ok) {
-        const double sim = j.run.Number("sim_time_s"), wall = j.run.Number("wall_time_s");
-        line << std::fixed << std::setprecision(3) << "ORI " << j.run.Number("ori") << ", ONI " << j.run.Number("oni")
-             << std::setprecision(0) << ", sim " << sim << " s in " << std::setprecision(1) << wall << " s ("
-             << (wall > 0 ? sim / wall : 0.0) << "x), " << j.run.summary["end_reason"];
-      } else {
-        line << "FAILED (" << j.run.error << "; log " << j.run.dir << "/explore.log)";
-      }
+      Judge(&j.run, j.exit_code);
+      if (!j.run.ok) ++failed;
       if (live) std::cerr << "\r\033[K";
-      std::cerr << line.str() << "\n";
+      std::cerr << "[" << finished << "/" << queue.size() << "] " << Outcome(j.run) << "\n";
     }
   }
   if (live) std::cerr << "\r\033[K";
 
   std::vector<RunRecord> runs;
-  for (const Job& j : matrix) {
+  for (const Job& j : queue) {
     if (j.pid > 0 || !j.run.error.empty()) runs.push_back(j.run);
   }
-  std::vector<std::string> shown = strategies;
-  if (!human_dir.empty()) {
-    std::string error;
-    std::vector<RunRecord> human = FindHumanRuns(human_dir, &error);
-    if (!error.empty()) std::cerr << "save benchmark: --human: " << error << "\n";
-    std::cerr << "human runs from " << human_dir << ": " << human.size() << "\n";
-    if (!human.empty()) shown.push_back("human");
-    runs.insert(runs.end(), human.begin(), human.end());
-  }
-  std::string error;
-  if (!WriteResultsCsv(runs, base + "/results.csv", &error) ||
-      !WriteSummaryMarkdown(runs, worlds, shown, base + "/summary.md", &error)) {
-    std::cerr << "save benchmark: " << error << "\n";
-    return 1;
-  }
-  bool plots_ok = true;
-  std::vector<std::string> figures;
-  if (!no_plots && !DrawFigures(runs, worlds, shown, base, true, &figures, &error)) {
-    std::cerr << "save benchmark: " << error << "\n";
-    plots_ok = false;
-  }
-  std::cout << "ran " << finished << " of " << matrix.size() << " episodes in " << Clock(elapsed()) << (failed ? ", " : "")
-            << (failed ? std::to_string(failed) + " failed" : "") << (stopping ? " (stopped on request)" : "") << "\n"
-            << "results: " << base << "/results.csv\nsummary: " << base << "/summary.md\n";
-  if (!figures.empty()) std::cout << "figures:";
-  for (const std::string& f : figures) std::cout << "\n  " << f;
-  if (!figures.empty()) std::cout << "\n";
-  std::ifstream summary(base + "/summary.md");
-  std::string line;
-  bool in_final = false;
-  while (std::getline(summary, line)) {   // the side-by-side table, for the terminal
-    if (line == "## Final ORI") in_final = true;
-    if (in_final && line.rfind("Episodes left out", 0) == 0) break;
-    if (in_final) std::cout << line << "\n";
-  }
-  return failed == 0 && plots_ok && !stopping ? 0 : 1;
+  std::cout << "ran " << finished << " of " << queue.size() << " episodes in " << Clock(elapsed()) << (failed ? ", " : "")
+            << (failed ? std::to_string(failed) + " failed" : "") << (stopping ? " (stopped on request)" : "") << "\n";
+  const bool written = Report(runs, matrix, human_dir, base, no_plots);
+  return failed == 0 && written && !stopping ? 0 : 1;
 }
 
 }  // namespace save::client

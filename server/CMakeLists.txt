@@ -24,6 +24,6 @@ target_link_libraries(save_planner_service PUBLIC save_planner_store save_planne
 save_warnings(save_planner_service)
 
 add_executable(save-planner main.cc)
-target_compile_definitions(save-planner PRIVATE SAVE_DEFAULT_ONTOLOGY="${PROJECT_SOURCE_DIR}/ontology/typical_sizes.yaml")
+target_compile_definitions(save-planner PRIVATE SAVE_DEFAULT_ONTOLOGY="${SAVE_DATA_DIR}/ontology/typical_sizes.yaml")
 target_link_libraries(save-planner PRIVATE save_planner_service)
 save_warnings(save-planner)

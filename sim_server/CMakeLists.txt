@@ -13,6 +13,6 @@ target_link_libraries(save_sim_service PUBLIC save_sim_core save_rpc)
 save_warnings(save_sim_service)
 
 add_executable(save-sim main.cc)
-target_compile_definitions(save-sim PRIVATE SAVE_DEFAULT_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+target_compile_definitions(save-sim PRIVATE SAVE_DEFAULT_WORLDS_DIR="${SAVE_DATA_DIR}/worlds")
 target_link_libraries(save-sim PRIVATE save_sim_service)
 save_warnings(save-sim)

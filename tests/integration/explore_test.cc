@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -270,13 +271,15 @@ TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures)
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    if (line.rfind("unit_room,human,1,", 0) == 0) {
+    if (line.rfind("unit_room,human,,1,", 0) == 0) {
       EXPECT_NE(line.find("QUIT"), std::string::npos) << line;
       continue;
     }
-    EXPECT_TRUE(line.rfind("unit_room,s-ave,1,", 0) == 0 || line.rfind("unit_room,frontier,1,", 0) == 0) << line;
+    EXPECT_TRUE(line.rfind("unit_room,s-ave,,1,", 0) == 0 || line.rfind("unit_room,frontier,,1,", 0) == 0) << line;
     EXPECT_NE(line.find("MAX_STEPS"), std::string::npos) << line;
-    EXPECT_EQ(line.find(",,"), std::string::npos) << line;   // every value there, ori_achievable included
+    // Every value there, ori_achievable included; only params is empty (no grid).
+    const std::vector<std::string> fields = client::CsvSplit(line);
+    for (size_t i = 0; i < fields.size(); ++i) EXPECT_TRUE(i == 2 || !fields[i].empty()) << i << ": " << line;
   }
   EXPECT_EQ(rows, 3);
   const std::string summary = ReadAll(dir / "summary.md");
@@ -294,6 +297,128 @@ TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures)
   // Each episode is a full explore directory.
   EXPECT_TRUE(std::filesystem::exists(dir / "runs/unit_room/frontier/r1/timeline.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "runs/unit_room/s-ave/r1/map.ot"));
+  std::filesystem::remove_all(dir);
+}
+
+/* The columns of results.csv that must agree between two runs of one matrix: all but the
+   wall time, the speed and the directory. Rows keyed by world, strategy, params, repeat. */
+std::map<std::string, std::vector<std::string>> ComparableResults(const std::filesystem::path& csv_path) {
+  std::istringstream csv(ReadAll(csv_path));
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = client::CsvSplit(line);
+  std::map<std::string, std::vector<std::string>> rows;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = client::CsvSplit(line);
+    EXPECT_EQ(f.size(), header.size()) << line;
+    std::vector<std::string> kept;
+    for (size_t i = 4; i < f.size() && i < header.size(); ++i) {
+      if (header[i] != "wall_time_s" && header[i] != "speed" && header[i] != "dir") kept.push_back(header[i] + "=" + f[i]);
+    }
+    rows[f[0] + "," + f[1] + "," + f[2] + "," + f[3]] = kept;
+  }
+  return rows;
+}
+
+TEST(BenchmarkCliTest, ASlurmSweepRunTaskByTaskCollectsToTheLocalRunsResults) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("sweep_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::vector<std::string> matrix = {"--worlds", "unit_room", "--strategies", "s-ave", "--grid", "max-steps=1,2",
+                                           "--worlds-dir", SAVE_WORLDS_DIR};
+  const auto with = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "benchmark");
+    args.insert(args.end(), matrix.begin(), matrix.end());
+    return args;
+  };
+  std::string out;
+  // The same matrix run here, with the project's oracle cache.
+  std::vector<std::string> local = with({"--out", (dir / "local").string(), "--jobs", "2", "--no-plots"});
+  local.insert(local.end(), {"--oracle-cache", TestOracleCache()});
+  ASSERT_EQ(RunSave(local, &out), 0) << out;
+  EXPECT_NE(out.find("ran 2 of 2 episodes"), std::string::npos) << out;
+
+  // Emitted: the sweep file, the job array, and the oracle computed into the sweep's own cache.
+  const std::filesystem::path sweep = dir / "sweep";
+  ASSERT_EQ(RunSave(with({"--out", sweep.string(), "--emit", "slurm", "--parallel", "2", "--time-limit", "00:10:00"}), &out), 0)
+      << out;
+  EXPECT_NE(out.find("sweep of 2 episodes"), std::string::npos) << out;
+  const std::string script = ReadAll(sweep / "sweep.sbatch");
+  EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u) << script;
+  EXPECT_NE(script.find("#SBATCH --array=0-1%2\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --time=00:10:00\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("benchmark --task '" + sweep.string() + "'\n"), std::string::npos) << script;
+  EXPECT_TRUE(std::filesystem::is_directory(sweep / "logs"));
+  int oracle_files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(sweep / "oracle")) oracle_files += entry.is_regular_file();
+  EXPECT_EQ(oracle_files, 1);   // unit_room's, once for both tasks
+  EXPECT_FALSE(std::filesystem::exists(sweep / "runs"));   // nothing ran
+
+  // Task 1 alone: collect names task 0 as missing, with the command that reruns it.
+  ASSERT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--index", "1"}, &out), 0) << out;
+  EXPECT_NE(out.find("episode 1 of 2: unit_room S-AvE max-steps=2 r1"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--collect", sweep.string(), "--no-plots"}, &out), 1) << out;
+  EXPECT_NE(out.find("collected 1 of 2 episodes"), std::string::npos) << out;
+  EXPECT_NE(out.find("episode 0 unit_room S-AvE max-steps=1 r1: FAILED (not run"), std::string::npos) << out;
+  EXPECT_NE(out.find("missing or failed: 1 (indices 0)"), std::string::npos) << out;
+  EXPECT_NE(out.find("sbatch --array=0 " + sweep.string() + "/sweep.sbatch"), std::string::npos) << out;
+
+  // Task 0 too: the collected results are the local run's, episode by episode.
+  ASSERT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--index", "0"}, &out), 0) << out;
+  ASSERT_EQ(RunSave({"benchmark", "--collect", sweep.string(), "--no-plots"}, &out), 0) << out;
+  EXPECT_NE(out.find("collected 2 of 2 episodes"), std::string::npos) << out;
+  const auto local_rows = ComparableResults(dir / "local" / "results.csv");
+  const auto sweep_rows = ComparableResults(sweep / "results.csv");
+  ASSERT_EQ(local_rows.size(), 2u);
+  EXPECT_EQ(local_rows.count("unit_room,s-ave,max-steps=1,1"), 1u);
+  EXPECT_EQ(local_rows, sweep_rows);
+  const std::string summary = ReadAll(sweep / "summary.md");
+  EXPECT_NE(summary.find("| S-AvE max-steps=1 | 1 |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| S-AvE max-steps=2 | 1 |"), std::string::npos) << summary;
+
+  // A local run's directory can be collected again, and a task of it rerun alone.
+  EXPECT_EQ(RunSave({"benchmark", "--collect", (dir / "local").string(), "--no-plots"}, &out), 0) << out;
+
+  // Bad uses: an index out of range, none at all, matrix flags beside --task, an edited sweep file.
+  EXPECT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--index", "2"}, &out), 2);
+  EXPECT_NE(out.find("index 2 is not in [0, 2)"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--task", sweep.string()}, &out), 2);
+  EXPECT_NE(out.find("$SLURM_ARRAY_TASK_ID"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--worlds", "prof_office"}, &out), 2);
+  EXPECT_NE(out.find("--worlds does not go with --task"), std::string::npos) << out;
+  std::string text = ReadAll(sweep / "sweep.tsv");
+  text.replace(text.find("max-steps=2\t1"), 13, "max-steps=3\t1");
+  std::ofstream(sweep / "sweep.tsv", std::ios::trunc) << text;
+  EXPECT_EQ(RunSave({"benchmark", "--collect", sweep.string()}, &out), 2);
+  EXPECT_NE(out.find("sweep.tsv:"), std::string::npos) << out;
+  EXPECT_NE(out.find("does not match the settings"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BenchmarkCliTest, EmitsAKubernetesIndexedJobOfTheMatrix) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("k8s_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--strategies", "s-ave,ave,frontier", "--repeats", "2",
+                     "--worlds-dir", SAVE_WORLDS_DIR, "--out", dir.string(), "--emit", "kubernetes", "--image",
+                     "registry.lab/save:1.0", "--task-cpus", "2", "--task-mem-mib", "1536"},
+                    &out),
+            0)
+      << out;
+  const std::string job = ReadAll(dir / "sweep-job.yaml");
+  for (const char* want : {"kind: Job\n", "  completionMode: Indexed\n", "  completions: 6\n", "  parallelism: 2\n",
+                           "image: \"registry.lab/save:1.0\"", "args: [\"benchmark\", \"--task\", \"/sweep\"]",
+                           "cpu: \"2\"", "memory: 1536Mi", "readOnlyRootFilesystem: true", "claimName: save-sweep"}) {
+    EXPECT_NE(job.find(want), std::string::npos) << want << "\n" << job;
+  }
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--emit", "lsf"}, &out), 2);
+  EXPECT_NE(out.find("--emit must be 'slurm' or 'kubernetes'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--grid", "camera-width=10"}, &out), 2);
+  EXPECT_NE(out.find("--camera-width must be an integer in [64, 1920], got '10'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--grid", "camera-width=320",
+                     "--camera-width", "640"},
+                    &out),
+            2);
+  EXPECT_NE(out.find("--camera-width is given both as a flag and in --grid"), std::string::npos) << out;
   std::filesystem::remove_all(dir);
 }
 

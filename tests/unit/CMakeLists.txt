@@ -20,6 +20,7 @@ target_compile_definitions(frontiers_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOU
 save_test(frontier_goals_test SOURCES frontier_goals_test.cc LIBS save_planner_core LABELS unit)
 save_test(metrics_test SOURCES metrics_test.cc LIBS save_metrics LABELS unit)
 save_test(benchmark_report_test SOURCES benchmark_report_test.cc LIBS save_client LABELS unit)
+save_test(sweep_test SOURCES sweep_test.cc LIBS save_client LABELS unit)
 save_test(octree_io_test SOURCES octree_io_test.cc LIBS save_planner_core save_sim_core save::octomap LABELS unit)
 target_compile_definitions(octree_io_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 save_test(data_dir_test SOURCES data_dir_test.cc LIBS save_planner_store save_sim_core LABELS unit)

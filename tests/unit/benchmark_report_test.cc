@@ -76,10 +76,10 @@ TEST_F(BenchmarkReportTest, ResultsAndSummaryAverageRepeatsAndNameTheBest) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line,
-            "world,strategy,repeat,ori,ori_achievable,oni,objects_detected,objects_total,sim_time_s,wall_time_s,"
+            "world,strategy,params,repeat,ori,ori_achievable,oni,objects_detected,objects_total,sim_time_s,wall_time_s,"
             "views_reached,views_failed,path_length_m,end_reason,speed,dir");
   std::getline(csv, line);
-  EXPECT_EQ(line.rfind("w1,s-ave,1,0.5,,1,,,100,5,4,,,DONE_REASON_X,20.0,", 0), 0u) << line;
+  EXPECT_EQ(line.rfind("w1,s-ave,,1,0.5,,1,,,100,5,4,,,DONE_REASON_X,20.0,", 0), 0u) << line;
   int rows = 1;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);
