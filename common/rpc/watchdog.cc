@@ -53,8 +53,11 @@ void Watchdog::Loop() {
       continue;
     }
     const auto first = order_.begin();
-    if (first->first > Clock::now()) {
-      changed_.wait_until(lock, first->first);
+    // A copy: wait_until reads its deadline again after waking, and a Disarm while it
+    // waits may have erased the entry the reference pointed into.
+    const Clock::time_point due = first->first;
+    if (due > Clock::now()) {
+      changed_.wait_until(lock, due);
       continue;
     }
     const Id id = first->second;
