@@ -15,6 +15,7 @@
 #include "client/csv.h"
 #include "client/metrics.h"
 #include "client/relay.h"
+#include "common/rpc/status_name.h"
 #include "common/packed_keys.h"
 
 namespace save::client {
@@ -130,7 +131,7 @@ class Episode {
 
   bool Check(const grpc::Status& s, const std::string& what) {
     if (s.ok()) return true;
-    error_ = what + ": " + s.error_message() + " (code " + std::to_string(s.error_code()) + ")";
+    error_ = what + ": " + s.error_message() + " (" + rpc::StatusCodeName(s.error_code()) + ")";
     result_.end_reason = "ERROR";
     result_.end_detail = error_;
     return false;

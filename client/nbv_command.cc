@@ -7,6 +7,7 @@
 #include "client/channel.h"
 #include "client/commands.h"
 #include "common/flags.h"
+#include "common/rpc/status_name.h"
 #include "save/v1/planner.grpc.pb.h"
 
 namespace save::client {
@@ -101,7 +102,8 @@ int RunNbv(int argc, const char* const* argv) {
   v1::NextBestViewResponse response;
   const grpc::Status status = stub->NextBestView(&context, request, &response);
   if (!status.ok()) {
-    std::cerr << "save nbv: NextBestView failed with code " << status.error_code() << ": " << status.error_message() << "\n";
+    std::cerr << "save nbv: NextBestView failed: " << rpc::StatusCodeName(status.error_code()) << ": " << status.error_message()
+              << "\n";
     return 1;
   }
   Print(response, std::cout);

@@ -1,4 +1,5 @@
 #include "common/rpc/service_host.h"
+#include "common/rpc/status_name.h"
 
 #include <pthread.h>
 #include <signal.h>
@@ -21,29 +22,6 @@
 namespace save::rpc {
 namespace {
 
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::OK: return "OK";
-    case grpc::CANCELLED: return "CANCELLED";
-    case grpc::UNKNOWN: return "UNKNOWN";
-    case grpc::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case grpc::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
-    case grpc::NOT_FOUND: return "NOT_FOUND";
-    case grpc::ALREADY_EXISTS: return "ALREADY_EXISTS";
-    case grpc::PERMISSION_DENIED: return "PERMISSION_DENIED";
-    case grpc::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
-    case grpc::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
-    case grpc::ABORTED: return "ABORTED";
-    case grpc::OUT_OF_RANGE: return "OUT_OF_RANGE";
-    case grpc::UNIMPLEMENTED: return "UNIMPLEMENTED";
-    case grpc::INTERNAL: return "INTERNAL";
-    case grpc::UNAVAILABLE: return "UNAVAILABLE";
-    case grpc::DATA_LOSS: return "DATA_LOSS";
-    case grpc::UNAUTHENTICATED: return "UNAUTHENTICATED";
-    default: return "?";
-  }
-}
-
 /* Writes "METHOD STATUS DURATIONms" when a call sends its status, and counts the call
    as in flight for as long as it exists (gRPC destroys it when the call is over). */
 class RequestLogInterceptor final : public grpc::experimental::Interceptor {
@@ -60,7 +38,7 @@ class RequestLogInterceptor final : public grpc::experimental::Interceptor {
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
       auto line = LogLine(status.ok() || status.error_code() == grpc::NOT_FOUND ? LogLevel::kInfo : LogLevel::kWarning);
-      line << "rpc " << method_ << " " << CodeName(status.error_code()) << " " << ms << "ms";
+      line << "rpc " << method_ << " " << StatusCodeName(status.error_code()) << " " << ms << "ms";
       if (!status.ok()) line << " \"" << status.error_message() << "\"";
     }
     methods->Proceed();
