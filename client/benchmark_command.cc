@@ -285,7 +285,8 @@ int RunBenchmark(int argc, const char* const* argv) {
   flags.AddString("human", &human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
   flags.AddString("worlds-dir", &worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
   flags.AddString("oracle-cache", &oracle_cache, "DIR",
-                  "visibility oracle cache (default: " + DefaultOracleCacheDir() + "; with --emit always DIR/oracle)");
+                  "visibility oracle cache (default: " + DefaultOracleCacheDir() + "; --emit copies the oracles from it "
+                  "into DIR/oracle, for the tasks)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "sim-time budget of each episode (default: none)");
   flags.AddInt("max-steps", &max_steps, "N", "decisions per episode at most (default 200)");
   flags.AddInt("camera-width", &camera_width, "PX", "camera width of every episode (default: the world's, 640)");
@@ -298,7 +299,7 @@ int RunBenchmark(int argc, const char* const* argv) {
                   "'kubernetes' (DIR/sweep-job.yaml, an Indexed Job); the oracles are computed into DIR/oracle first");
   flags.AddInt("task-cpus", &task_cpus, "N", "--emit: CPUs per task, [1, 64] (default 1)");
   flags.AddInt("task-mem-mib", &task_mem_mib, "MIB",
-               "--emit: memory per task (default: Slurm's own default; Kubernetes 1024, which the largest world needs)");
+               "--emit: memory per task (default: Slurm's own; Kubernetes 512: an apartment_4 episode peaks at 276)");
   flags.AddInt("parallel", &parallel, "N", "--emit: tasks at once at most (default: Slurm's choice; Kubernetes 2)");
   flags.AddString("partition", &partition, "NAME", "--emit slurm: the partition (default: the cluster's)");
   flags.AddString("time-limit", &time_limit, "TIME", "--emit slurm: each task's limit, e.g. 01:00:00 (default: the partition's)");
@@ -395,8 +396,11 @@ int RunBenchmark(int argc, const char* const* argv) {
     matrix.settings.oracle_cache =
         std::filesystem::absolute(oracle_cache.empty() ? DefaultOracleCacheDir() : oracle_cache).lexically_normal().string();
   }
+  // The oracles come from the usual cache (computed there when missing); a sweep gets a
+  // copy of each in its own directory, where its tasks read it.
   const std::string cache_dir =
-      emit.empty() ? matrix.settings.oracle_cache : base + "/" + matrix.settings.oracle_cache;
+      std::filesystem::absolute(oracle_cache.empty() ? DefaultOracleCacheDir() : oracle_cache).lexically_normal().string();
+  const std::string sweep_cache = base + "/oracle";
   const bool live = isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -421,6 +425,21 @@ int RunBenchmark(int argc, const char* const* argv) {
     if (!answer.from_cache) {
       std::cerr << (live ? "\n" : "") << "visibility oracle of " << world << ": " << std::fixed << std::setprecision(1)
                 << answer.seconds << " s (cached in " << answer.cache_path << ")\n";
+    }
+    if (!emit.empty()) {
+      // A copy for the sweep's tasks; where the cache could not keep it, computed there.
+      std::filesystem::create_directories(sweep_cache, ec);
+      const std::string copy = sweep_cache + "/" + std::filesystem::path(answer.cache_path).filename().string();
+      if (answer.cache_warning.empty() && !ec &&
+          std::filesystem::copy_file(answer.cache_path, copy, std::filesystem::copy_options::overwrite_existing, ec)) {
+        continue;
+      }
+      request.cache_dir = sweep_cache;
+      if (!LoadOrComputeOracle(request, progress, &answer, &error) || !answer.cache_warning.empty()) {
+        std::cerr << (live ? "\n" : "") << "save benchmark: cannot keep the oracle of " << world << " in " << sweep_cache
+                  << ": " << (error.empty() ? answer.cache_warning : error) << "\n";
+        return 1;
+      }
     }
   }
   // Every run leaves its matrix behind, so any of its episodes can be rerun alone

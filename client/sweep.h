@@ -102,7 +102,7 @@ struct KubernetesOptions {
   std::string mount = "/sweep";      // where the pods see it
   int parallelism = 2;
   int cpus_per_task = 1;
-  int mem_mib = 1024;
+  int mem_mib = 512;                 // an apartment_4 episode peaked at 276 MiB (its three processes)
 };
 /* An Indexed Job: one completion index per episode, each `save benchmark --task MOUNT`. */
 std::string KubernetesIndexedJob(const Matrix& matrix, const KubernetesOptions& options);

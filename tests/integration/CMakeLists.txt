@@ -33,7 +33,8 @@ add_dependencies(hardening_test save-planner save-sim)
 
 save_test(security_test SOURCES security_test.cc LIBS save_client LABELS integration)
 target_compile_definitions(security_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
-  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+  SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+  SAVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(security_test save-planner save-sim save)
 
 save_test(crash_test SOURCES crash_test.cc LIBS save_client LABELS integration)

@@ -74,7 +74,7 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--views-per-object", "101"}, &out), 2);
   EXPECT_NE(out.find("--views-per-object must be in [1, 100]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", "/tmp/x", "--views-per-object", "-1"}, &out), 2);
-  EXPECT_NE(out.find("--views-per-object must be in [1, 100]"), std::string::npos) << out;
+  EXPECT_NE(out.find("--views-per-object must be an integer in [1, 100]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);
   EXPECT_NE(out.find("timeline.csv"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"oracle"}, &out), 2);
@@ -337,9 +337,12 @@ TEST(BenchmarkCliTest, ASlurmSweepRunTaskByTaskCollectsToTheLocalRunsResults) {
   ASSERT_EQ(RunSave(local, &out), 0) << out;
   EXPECT_NE(out.find("ran 2 of 2 episodes"), std::string::npos) << out;
 
-  // Emitted: the sweep file, the job array, and the oracle computed into the sweep's own cache.
+  // Emitted: the sweep file, the job array, and the oracle copied into the sweep's own cache.
   const std::filesystem::path sweep = dir / "sweep";
-  ASSERT_EQ(RunSave(with({"--out", sweep.string(), "--emit", "slurm", "--parallel", "2", "--time-limit", "00:10:00"}), &out), 0)
+  ASSERT_EQ(RunSave(with({"--out", sweep.string(), "--emit", "slurm", "--parallel", "2", "--time-limit", "00:10:00",
+                          "--oracle-cache", TestOracleCache()}),
+                    &out),
+            0)
       << out;
   EXPECT_NE(out.find("sweep of 2 episodes"), std::string::npos) << out;
   const std::string script = ReadAll(sweep / "sweep.sbatch");
@@ -399,7 +402,8 @@ TEST(BenchmarkCliTest, EmitsAKubernetesIndexedJobOfTheMatrix) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--strategies", "s-ave,ave,frontier", "--repeats", "2",
-                     "--worlds-dir", SAVE_WORLDS_DIR, "--out", dir.string(), "--emit", "kubernetes", "--image",
+                     "--worlds-dir", SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache(), "--out", dir.string(),
+                     "--emit", "kubernetes", "--image",
                      "registry.lab/save:1.0", "--task-cpus", "2", "--task-mem-mib", "1536"},
                     &out),
             0)
@@ -559,7 +563,7 @@ TEST_F(NbvCliTest, PrintsADecisionOfARunningPlannerAndFailsClearly) {
   EXPECT_NE(out.find("timings  candidates"), std::string::npos) << out;
   // The planner's own errors come through with their code; usage errors exit 2.
   EXPECT_EQ(RunSave({"nbv", "--planner", planner_->address(), "--session", "nobody", "--pose", "0,0,0"}, &out), 1);
-  EXPECT_NE(out.find("code 5"), std::string::npos) << out;   // NOT_FOUND
+  EXPECT_NE(out.find("NOT_FOUND: field 'session_id'"), std::string::npos) << out;   // NOT_FOUND
   EXPECT_NE(out.find("session_id"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"nbv", "--session", "robot", "--pose", "0,0"}, &out), 2);
   EXPECT_NE(out.find("--pose must be X,Y,YAW"), std::string::npos) << out;

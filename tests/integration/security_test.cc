@@ -1,6 +1,9 @@
 // TLS, mutual TLS and bearer tokens on real servers, with a CA made by openssl at run
 // time: who may call what, whose sessions are whose, and the refusal to serve other hosts
 // without protection.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -118,7 +121,7 @@ TEST_F(SecurityTest, TlsAndATokenAreNeededForEveryCallButHealth) {
                              &out),
             1)
       << out;
-  EXPECT_NE(out.find("code 16"), std::string::npos) << out;
+  EXPECT_NE(out.find("UNAUTHENTICATED"), std::string::npos) << out;
 }
 
 TEST_F(SecurityTest, ASessionBelongsToThePrincipalThatCreatedIt) {
@@ -228,6 +231,101 @@ TEST_F(SecurityTest, OtherHostsAreServedOnlyWithTlsAndTokensOrOnPurpose) {
     EXPECT_TRUE(planner.Start(std::chrono::seconds(30), &error)) << error;
     EXPECT_EQ(planner.Stop(), 0);
   }
+}
+
+/* A free loopback port, for a flag that needs one before the server starts. */
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof addr;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) != 0) {
+    ADD_FAILURE() << "no free port";
+  }
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/* The Kubernetes base's config files run as they are, their secret paths pointed at this
+   test's CA and tokens: TLS and tokens on the API port, the health service alone and in
+   plaintext on the health port, as the pods' gRPC probes need it. */
+TEST_F(SecurityTest, TheDeployedConfigsServeTlsAndTokensWithHealthInPlaintextBeside) {
+  for (const bool planner : {true, false}) {
+    std::string config = ReadText(std::string(SAVE_SOURCE_DIR) + "/deploy/k8s/base/config/" +
+                                  (planner ? "planner.yaml" : "sim.yaml"));
+    ASSERT_FALSE(config.empty());
+    const auto point = [&](const std::string& from, const std::string& to) {
+      const size_t at = config.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      config.replace(at, from.size(), to);
+    };
+    point("/etc/save/tls/tls.crt", pki_->server_cert);
+    point("/etc/save/tls/tls.key", pki_->server_key);
+    point("/etc/save/tokens/tokens.yaml", pki_->tokens);
+    if (planner) point("/var/lib/save/sessions", TempPath("deployed_data"));
+    const std::string path = TempPath(planner ? "planner.yaml" : "sim.yaml");
+    std::ofstream(path) << config;
+    const int health_port = FreePort();
+    const std::string health = "127.0.0.1:" + std::to_string(health_port);
+    std::vector<std::string> args = {"--config", path, "--health-listen", health};
+    if (!planner) args.insert(args.end(), {"--worlds", SAVE_WORLDS_DIR});
+    ServerProcess server(planner ? SAVE_PLANNER_BIN : SAVE_SIM_BIN, args, TempPath("deployed.log"));
+    std::string error;
+    ASSERT_TRUE(server.Start(std::chrono::seconds(30), &error)) << error;
+    const std::string service = planner ? "save.v1.Planner" : "save.v1.Simulator";
+    // The health port answers in plaintext, liveness and readiness, and offers nothing else.
+    const auto plain = grpc::CreateChannel(health, grpc::InsecureChannelCredentials());
+    EXPECT_EQ(client::CheckHealth(*plain, "", std::chrono::seconds(5)).status, "SERVING");
+    EXPECT_EQ(client::CheckHealth(*plain, service, std::chrono::seconds(5)).status, "SERVING");
+    v1::GetSessionStatsRequest stats;
+    stats.set_session_id("robot");
+    v1::SessionStats answer;
+    v1::ListWorldsResponse worlds;
+    const grpc::Status other = planner ? v1::Planner::NewStub(plain)->GetSessionStats(Context().get(), stats, &answer)
+                                       : v1::Simulator::NewStub(plain)->ListWorlds(Context().get(), {}, &worlds);
+    EXPECT_EQ(other.error_code(), grpc::StatusCode::UNIMPLEMENTED) << other.error_message();
+    // `save health` against it, as the containers' HEALTHCHECK asks.
+    std::string out;
+    EXPECT_EQ(testing::RunSave({"health", "--planner", planner ? health : "", "--sim", planner ? "" : health}, &out), 0)
+        << out;
+    // The API port wants TLS and a token.
+    EXPECT_EQ(client::CheckHealth(*client::MakeChannel(server.address(), As("alice")), service, std::chrono::seconds(5)).status,
+              "SERVING");
+    if (planner) {
+      EXPECT_EQ(v1::Planner::NewStub(client::MakeChannel(server.address(), As("")))
+                    ->GetSessionStats(Context().get(), stats, &answer)
+                    .error_code(),
+                grpc::StatusCode::UNAUTHENTICATED);
+      v1::CreateSessionRequest create;
+      create.set_session_id("robot");
+      v1::CreateSessionResponse created;
+      EXPECT_TRUE(v1::Planner::NewStub(client::MakeChannel(server.address(), As("alice")))
+                      ->CreateSession(Context().get(), create, &created)
+                      .ok());
+    }
+    EXPECT_EQ(server.Stop(), 0);
+  }
+  // A health address in use stops the start, naming the flag.
+  ServerProcess busy(SAVE_PLANNER_BIN, {}, TempPath("busy_planner.log"));
+  std::string error;
+  ASSERT_TRUE(busy.Start(std::chrono::seconds(30), &error)) << error;
+  std::string out;
+  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", "127.0.0.1:0", "--health-listen", busy.address()}, &out), 1) << out;
+  EXPECT_NE(out.find("--health-listen"), std::string::npos) << out;
+  // So does an API address in use: gRPC's default SO_REUSEPORT would have let a second
+  // server share the port and take some of its clients.
+  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", busy.address()}, &out), 1) << out;
+  EXPECT_NE(out.find("cannot listen on '" + busy.address() + "'"), std::string::npos) << out;
+  EXPECT_EQ(busy.Stop(), 0);
 }
 
 TEST_F(SecurityTest, TheSimulatorTakesTokensToo) {

@@ -191,7 +191,7 @@ TEST(SweepTest, TheJobFilesRunOneEpisodePerTask) {
   k8s.parallelism = 4;
   const std::string job = KubernetesIndexedJob(m, k8s);
   for (const char* want : {"\n  completionMode: Indexed\n", "\n  completions: 8\n", "\n  parallelism: 4\n",
-                           "\n  maxFailedIndexes: 8\n", "\n      restartPolicy: Never\n", "memory: 1024Mi",
+                           "\n  maxFailedIndexes: 8\n", "\n      restartPolicy: Never\n", "memory: 512Mi",
                            "mountPath: \"/sweep\""}) {
     EXPECT_NE(job.find(want), std::string::npos) << want << "\n" << job;
   }
