@@ -184,9 +184,9 @@ int RunTask(const std::string& dir, int64_t index, bool index_set) {
   // A rerun starts afresh: files of a failed or preempted attempt must not pass for its.
   std::error_code ec;
   std::filesystem::remove_all(run_dir, ec);
-  std::filesystem::create_directories(run_dir, ec);
+  if (!ec) std::filesystem::create_directories(run_dir, ec);
   if (ec) {
-    std::cerr << "save benchmark --task: cannot create " << run_dir << ": " << ec.message() << "\n";
+    std::cerr << "save benchmark --task: cannot empty and create " << run_dir << ": " << ec.message() << "\n";
     return 1;
   }
   std::vector<std::string> args = EpisodeArgs(matrix, episode, base, EpisodeComputeThreads(AvailableCpus(), 1));
@@ -200,7 +200,7 @@ int RunTask(const std::string& dir, int64_t index, bool index_set) {
     std::cerr << "save benchmark --task: cannot write " << log << "\n";
     return 1;
   }
-  const int saved_stderr = ::dup(STDERR_FILENO);
+  const int saved_stderr = ::fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 3);   // not inherited by the episode
   ::dup2(fd, STDOUT_FILENO);
   ::dup2(fd, STDERR_FILENO);
   std::vector<char*> argv;
@@ -332,6 +332,7 @@ int RunBenchmark(int argc, const char* const* argv) {
                                 (task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");
       }
     }
+    if (!collect_dir.empty() && flags.WasSet("index")) return flags.UsageError("--index goes with --task, not --collect");
     if (!task_dir.empty()) return RunTask(task_dir, index, flags.WasSet("index"));
     return Collect(collect_dir, human_dir, no_plots);
   }
@@ -339,6 +340,19 @@ int RunBenchmark(int argc, const char* const* argv) {
   if (out.empty()) return flags.UsageError("--out is required");
   if (!emit.empty() && emit != "slurm" && emit != "kubernetes") {
     return flags.UsageError("--emit must be 'slurm' or 'kubernetes', got '" + emit + "'");
+  }
+  // The job files' flags only with the job file they go into.
+  for (const auto& [flag, kind] : std::vector<std::pair<const char*, const char*>>{
+           {"task-cpus", ""}, {"task-mem-mib", ""}, {"parallel", ""}, {"partition", "slurm"}, {"time-limit", "slurm"},
+           {"image", "kubernetes"}, {"volume-claim", "kubernetes"}}) {
+    if (!flags.WasSet(flag)) continue;
+    if (emit.empty() || (*kind != '\0' && emit != kind)) {
+      return flags.UsageError("--" + std::string(flag) + " goes with --emit " + (*kind ? kind : "slurm or kubernetes"));
+    }
+  }
+  // A pod sees the image's worlds, not this machine's directories.
+  if (emit == "kubernetes" && !worlds_dir.empty()) {
+    return flags.UsageError("--worlds-dir does not go with --emit kubernetes: the pods use the image's worlds");
   }
   if (jobs < 1 || jobs > 64) return flags.UsageError("--jobs must be in [1, 64]");
   if (repeats < 1 || repeats > 100) return flags.UsageError("--repeats must be in [1, 100]");
@@ -371,9 +385,9 @@ int RunBenchmark(int argc, const char* const* argv) {
   const bool steps_in_grid = std::any_of(settings.grid.begin(), settings.grid.end(),
                                          [](const auto& axis) { return axis.first == "max-steps"; });
   if (flags.WasSet("max-steps") || !steps_in_grid) pass("max-steps", std::to_string(max_steps));
-  if (flags.WasSet("budget-sim-s") && budget_sim_s > 0) pass("budget-sim-s", number(budget_sim_s));
+  if (flags.WasSet("budget-sim-s")) pass("budget-sim-s", number(budget_sim_s));
   if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(camera_width));
-  if (flags.WasSet("depth-noise-m") && depth_noise_m > 0) pass("depth-noise-m", number(depth_noise_m));
+  if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", number(depth_noise_m));
   if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(views_per_object));
   for (const auto& [name, value] : settings.common) {
     if (!CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);
@@ -388,6 +402,24 @@ int RunBenchmark(int argc, const char* const* argv) {
     return 1;
   }
   const std::string base = std::filesystem::absolute(out).lexically_normal().string();
+  // A sweep's collect reads whatever lies under runs/: an earlier run's episodes there
+  // would pass for this sweep's.
+  if (!emit.empty() && std::filesystem::exists(base + "/runs", ec)) {
+    std::cerr << "save benchmark: " << base << "/runs exists (an earlier run's episodes): emit into a new directory, "
+              << "or remove it first\n";
+    return 1;
+  }
+  SlurmOptions slurm;
+  if (emit == "slurm") {
+    slurm.save_binary = ExecutableDir() + "/save";
+    slurm.base_dir = base;
+    slurm.cpus_per_task = static_cast<int>(task_cpus);
+    slurm.max_parallel = static_cast<int>(parallel);
+    slurm.partition = partition;
+    slurm.time_limit = time_limit;
+    slurm.mem_mib = static_cast<int>(task_mem_mib);
+    if (!CheckSlurmOptions(slurm, matrix.episodes.size(), &error)) return flags.UsageError(error);
+  }
   // A cluster's tasks read the oracles from the sweep directory, filled here once; a
   // local run keeps its cache where it always has.
   if (!emit.empty()) {
@@ -452,14 +484,6 @@ int RunBenchmark(int argc, const char* const* argv) {
     const std::string path = base + (emit == "slurm" ? "/sweep.sbatch" : "/sweep-job.yaml");
     std::string text;
     if (emit == "slurm") {
-      SlurmOptions slurm;
-      slurm.save_binary = ExecutableDir() + "/save";
-      slurm.base_dir = base;
-      slurm.cpus_per_task = static_cast<int>(task_cpus);
-      slurm.max_parallel = static_cast<int>(parallel);
-      slurm.partition = partition;
-      slurm.time_limit = time_limit;
-      slurm.mem_mib = static_cast<int>(task_mem_mib);
       text = SlurmArrayScript(matrix, slurm);
       std::filesystem::create_directories(base + "/logs", ec);
     } else {

@@ -1,8 +1,10 @@
 #include "client/sweep.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -78,11 +80,13 @@ bool CheckEpisodeFlag(const std::string& name, const std::string& value, std::st
     *error = "'" + name + "' is not a flag an episode takes (" + known + ")";
     return false;
   }
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  const bool number = !value.empty() && end != nullptr && *end == '\0';
+  // Integers as `save explore` parses them (decimal digits only), so that nothing passes
+  // here that the episode's own flag parser refuses later.
   const FlagRange& r = it->second;
-  if (!number || (r.integer && v != static_cast<double>(static_cast<int64_t>(v))) || !(v >= r.lo && v <= r.hi)) {
+  char* end = nullptr;
+  const double v = r.integer ? static_cast<double>(std::strtoll(value.c_str(), &end, 10)) : std::strtod(value.c_str(), &end);
+  const bool number = !value.empty() && end != nullptr && *end == '\0' && !std::isspace(static_cast<unsigned char>(value[0]));
+  if (!number || !(v >= r.lo && v <= r.hi)) {
     std::ostringstream range;
     range << "[" << r.lo << ", " << r.hi << "]";
     *error = "--" + name + " must be " + (r.integer ? "an integer" : "a number") + " in " + range.str() + ", got '" + value + "'";
@@ -331,6 +335,35 @@ bool ReadSweepFile(const std::string& path, Matrix* matrix, std::string* error) 
       number = episode_lines[i];
       return fail("episode " + std::to_string(i) + " does not match the settings (expected " + Join(want, ' ') + ")");
     }
+  }
+  return true;
+}
+
+bool CheckSlurmOptions(const SlurmOptions& options, size_t episodes, std::string* error) {
+  // #SBATCH lines are split on whitespace, take quotes and '#' specially, and expand '%'
+  // in file names: the directory must need none of that.
+  if (options.base_dir.find_first_of(" \t\n\r'\"#%\\") != std::string::npos) {
+    *error = "a Slurm job array cannot name the directory '" + options.base_dir +
+             "' in its #SBATCH lines (spaces, quotes, '#', '%' or '\\'): choose another --out";
+    return false;
+  }
+  const auto plain = [](const std::string& word) {
+    return std::all_of(word.begin(), word.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_.:,-", c); });
+  };
+  if (!plain(options.partition)) {
+    *error = "--partition '" + options.partition + "' is not a partition name (letters, digits, _ . : , -)";
+    return false;
+  }
+  if (!plain(options.time_limit)) {
+    *error = "--time-limit '" + options.time_limit + "' is not a Slurm time (e.g. 01:00:00 or 2-00:00:00)";
+    return false;
+  }
+  // Slurm's default MaxArraySize is 1001: indices 0..1000.
+  if (episodes > 1001) {
+    *error = "the matrix has " + std::to_string(episodes) +
+             " episodes; Slurm's default job arrays stop at index 1000 (MaxArraySize): split the matrix (fewer worlds, "
+             "strategies or repeats per sweep)";
+    return false;
   }
   return true;
 }

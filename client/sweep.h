@@ -92,6 +92,10 @@ struct SlurmOptions {
   std::string time_limit;     // e.g. "00:30:00"; empty: the partition's
   int mem_mib = 0;            // per task; 0 = the cluster's default
 };
+/* Whether `options` can be written into #SBATCH lines for a matrix of `episodes`: a
+   directory without whitespace, quotes, '#', '%' or '\', a plain partition and time,
+   at most 1001 tasks (Slurm's default MaxArraySize). */
+bool CheckSlurmOptions(const SlurmOptions& options, size_t episodes, std::string* error);
 /* An sbatch script: one array task per episode, each `save benchmark --task DIR`. */
 std::string SlurmArrayScript(const Matrix& matrix, const SlurmOptions& options);
 

@@ -374,12 +374,30 @@ TEST(BenchmarkCliTest, ASlurmSweepRunTaskByTaskCollectsToTheLocalRunsResults) {
   ASSERT_EQ(local_rows.size(), 2u);
   EXPECT_EQ(local_rows.count("unit_room,s-ave,max-steps=1,1"), 1u);
   EXPECT_EQ(local_rows, sweep_rows);
+  // Each episode ran its own grid point: it stopped after its own number of decisions.
+  for (const int steps : {1, 2}) {
+    const auto& row = sweep_rows.at("unit_room,s-ave,max-steps=" + std::to_string(steps) + ",1");
+    int views = 0;
+    std::string end;
+    for (const std::string& kv : row) {
+      if (kv.rfind("views_reached=", 0) == 0 || kv.rfind("views_failed=", 0) == 0) views += std::stoi(kv.substr(kv.find('=') + 1));
+      if (kv.rfind("end_reason=", 0) == 0) end = kv;
+    }
+    EXPECT_EQ(views, steps);
+    EXPECT_NE(end.find("MAX_STEPS"), std::string::npos) << end;
+  }
   const std::string summary = ReadAll(sweep / "summary.md");
   EXPECT_NE(summary.find("| S-AvE max-steps=1 | 1 |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| S-AvE max-steps=2 | 1 |"), std::string::npos) << summary;
 
   // A local run's directory can be collected again, and a task of it rerun alone.
   EXPECT_EQ(RunSave({"benchmark", "--collect", (dir / "local").string(), "--no-plots"}, &out), 0) << out;
+  ASSERT_EQ(RunSave({"benchmark", "--task", (dir / "local").string(), "--index", "0"}, &out), 0) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--collect", (dir / "local").string(), "--no-plots"}, &out), 0) << out;
+  EXPECT_EQ(ComparableResults(dir / "local" / "results.csv"), local_rows);
+  // A sweep is emitted into a directory of its own: earlier episodes there would pass for its.
+  EXPECT_EQ(RunSave(with({"--out", (dir / "local").string(), "--emit", "slurm", "--oracle-cache", TestOracleCache()}), &out), 1);
+  EXPECT_NE(out.find("runs exists"), std::string::npos) << out;
 
   // Bad uses: an index out of range, none at all, matrix flags beside --task, an edited sweep file.
   EXPECT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--index", "2"}, &out), 2);
@@ -402,8 +420,7 @@ TEST(BenchmarkCliTest, EmitsAKubernetesIndexedJobOfTheMatrix) {
   std::filesystem::remove_all(dir);
   std::string out;
   ASSERT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--strategies", "s-ave,ave,frontier", "--repeats", "2",
-                     "--worlds-dir", SAVE_WORLDS_DIR, "--oracle-cache", TestOracleCache(), "--out", dir.string(),
-                     "--emit", "kubernetes", "--image",
+                     "--oracle-cache", TestOracleCache(), "--out", dir.string(), "--emit", "kubernetes", "--image",
                      "registry.lab/save:1.0", "--task-cpus", "2", "--task-mem-mib", "1536"},
                     &out),
             0)
@@ -423,6 +440,19 @@ TEST(BenchmarkCliTest, EmitsAKubernetesIndexedJobOfTheMatrix) {
                     &out),
             2);
   EXPECT_NE(out.find("--camera-width is given both as a flag and in --grid"), std::string::npos) << out;
+  // The pods cannot see this machine's directories, and job flags go with their job file.
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--emit", "kubernetes", "--worlds-dir",
+                     SAVE_WORLDS_DIR},
+                    &out),
+            2);
+  EXPECT_NE(out.find("--worlds-dir does not go with --emit kubernetes"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--image", "x"}, &out), 2);
+  EXPECT_NE(out.find("--image goes with --emit kubernetes"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--emit", "slurm", "--volume-claim", "x"},
+                    &out),
+            2);
+  EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", dir.string(), "--depth-noise-m", "-1"}, &out), 2);
+  EXPECT_NE(out.find("--depth-noise-m must be a number in [0, 0.5]"), std::string::npos) << out;
   std::filesystem::remove_all(dir);
 }
 

@@ -314,18 +314,26 @@ TEST_F(SecurityTest, TheDeployedConfigsServeTlsAndTokensWithHealthInPlaintextBes
     }
     EXPECT_EQ(server.Stop(), 0);
   }
-  // A health address in use stops the start, naming the flag.
-  ServerProcess busy(SAVE_PLANNER_BIN, {}, TempPath("busy_planner.log"));
-  std::string error;
-  ASSERT_TRUE(busy.Start(std::chrono::seconds(30), &error)) << error;
+  // An address in use stops the start, naming it: even when its owner let others share
+  // it with SO_REUSEPORT, as another gRPC server does by default (a second planner would
+  // otherwise take some of the first one's clients).
+  const int busy = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int on = 1;
+  ASSERT_EQ(::setsockopt(busy, SOL_SOCKET, SO_REUSEPORT, &on, sizeof on), 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof addr;
+  ASSERT_EQ(::bind(busy, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::getsockname(busy, reinterpret_cast<sockaddr*>(&addr), &length), 0);
+  ASSERT_EQ(::listen(busy, 4), 0);
+  const std::string taken = "127.0.0.1:" + std::to_string(ntohs(addr.sin_port));
   std::string out;
-  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", "127.0.0.1:0", "--health-listen", busy.address()}, &out), 1) << out;
+  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", "127.0.0.1:0", "--health-listen", taken}, &out), 1) << out;
   EXPECT_NE(out.find("--health-listen"), std::string::npos) << out;
-  // So does an API address in use: gRPC's default SO_REUSEPORT would have let a second
-  // server share the port and take some of its clients.
-  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", busy.address()}, &out), 1) << out;
-  EXPECT_NE(out.find("cannot listen on '" + busy.address() + "'"), std::string::npos) << out;
-  EXPECT_EQ(busy.Stop(), 0);
+  EXPECT_EQ(StartupOf(SAVE_PLANNER_BIN, {"--listen", taken}, &out), 1) << out;
+  EXPECT_NE(out.find("cannot listen on '" + taken + "'"), std::string::npos) << out;
+  ::close(busy);
 }
 
 TEST_F(SecurityTest, TheSimulatorTakesTokensToo) {

@@ -67,6 +67,10 @@ TEST(SweepTest, BadGridsAndMatricesAreRefusedNamingWhat) {
   EXPECT_NE(error.find("--camera-width must be an integer in [64, 1920], got '63'"), std::string::npos) << error;
   EXPECT_TRUE(ParseGrid("camera-width=64,1920", &grid, &error)) << error;   // the bounds themselves
   EXPECT_FALSE(ParseGrid("views-per-object=1.5", &grid, &error));
+  // Integers as the episode's own parser reads them: no exponents, no hex.
+  EXPECT_FALSE(ParseGrid("views-per-object=1e1", &grid, &error));
+  EXPECT_FALSE(ParseGrid("camera-width=0x100", &grid, &error));
+  EXPECT_FALSE(ParseGrid("camera-width=320.0", &grid, &error));
   EXPECT_FALSE(ParseGrid("depth-noise-m=0.6", &grid, &error));
   EXPECT_TRUE(ParseGrid("depth-noise-m=0.005,0.5", &grid, &error)) << error;
   EXPECT_FALSE(ParseGrid("max-steps=1,1", &grid, &error));
@@ -172,8 +176,8 @@ TEST(SweepTest, TheJobFilesRunOneEpisodePerTask) {
   std::string error;
   ASSERT_TRUE(BuildMatrix(TwoWorldsAGridAndTwoRepeats(), &m, &error)) << error;
   SlurmOptions slurm;
-  slurm.save_binary = "/opt/save/bin/save";
-  slurm.base_dir = "/shared/it's here";
+  slurm.save_binary = "/opt/it's/save";
+  slurm.base_dir = "/shared/sweep";
   slurm.cpus_per_task = 2;
   slurm.max_parallel = 3;
   slurm.mem_mib = 900;
@@ -183,9 +187,24 @@ TEST(SweepTest, TheJobFilesRunOneEpisodePerTask) {
   EXPECT_NE(script.find("\n#SBATCH --cpus-per-task=2\n"), std::string::npos) << script;
   EXPECT_NE(script.find("\n#SBATCH --mem=900M\n"), std::string::npos) << script;
   EXPECT_EQ(script.find("--partition"), std::string::npos) << script;   // not given: the cluster's default
-  // The directory's quote survives the shell.
-  EXPECT_NE(script.find("\nexec '/opt/save/bin/save' benchmark --task '/shared/it'\\''s here'\n"), std::string::npos)
-      << script;
+  EXPECT_NE(script.find("\n#SBATCH --output=/shared/sweep/logs/task-%a.out\n"), std::string::npos) << script;
+  // The binary's quote survives the shell.
+  EXPECT_NE(script.find("\nexec '/opt/it'\\''s/save' benchmark --task '/shared/sweep'\n"), std::string::npos) << script;
+  EXPECT_TRUE(CheckSlurmOptions(slurm, 8, &error)) << error;
+  // What an #SBATCH line cannot carry is refused, naming it.
+  for (const char* dir : {"/shared/it's here", "/shared/a b", "/shared/100%", "/shared/#1"}) {
+    SlurmOptions bad = slurm;
+    bad.base_dir = dir;
+    EXPECT_FALSE(CheckSlurmOptions(bad, 8, &error)) << dir;
+    EXPECT_NE(error.find("choose another --out"), std::string::npos) << error;
+  }
+  SlurmOptions bad = slurm;
+  bad.time_limit = "1:00 --wrap=x";
+  EXPECT_FALSE(CheckSlurmOptions(bad, 8, &error));
+  EXPECT_NE(error.find("--time-limit"), std::string::npos) << error;
+  EXPECT_TRUE(CheckSlurmOptions(slurm, 1001, &error));
+  EXPECT_FALSE(CheckSlurmOptions(slurm, 1002, &error));
+  EXPECT_NE(error.find("MaxArraySize"), std::string::npos) << error;
 
   KubernetesOptions k8s;
   k8s.parallelism = 4;

@@ -9,6 +9,9 @@ metadata:
     app.kubernetes.io/name: save-planner
 spec:
   clusterIP: None
+  # A replica's name resolves while it is not ready too (restoring its sessions, or its
+  # call queue full): its robots must keep reaching it, and the probes still say how it is.
+  publishNotReadyAddresses: true
   selector:
     app.kubernetes.io/name: save-planner
   ports:
@@ -43,7 +46,7 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
-        fsGroup: 10001
+        fsGroup: 10001             # the volume and the Secrets' files (mode 0440) belong to this group
         seccompProfile:
           type: RuntimeDefault
       containers:

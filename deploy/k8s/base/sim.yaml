@@ -39,6 +39,7 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        fsGroup: 10001             # the Secrets' files (mode 0440) belong to this group
         seccompProfile:
           type: RuntimeDefault
       containers:
