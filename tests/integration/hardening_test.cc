@@ -467,8 +467,16 @@ TEST_F(HardeningTest, ShutdownEndsWhateverIsInFlight) {
     stub_->NextBestView(Context(120).get(), HeavyDecision("robot"), &response);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  // Stop() sends SIGTERM and kills after 10 s: 0 means the planner exited by itself.
-  EXPECT_EQ(planner_->Stop(std::chrono::seconds(10)), 0);
+  // Stop() sends SIGTERM and kills after 10 s: 0 means the planner drained and exited by
+  // itself, 1 that it gave up at grace + 1 s and exited all the same; a kill would be 137.
+  const int code = planner_->Stop(std::chrono::seconds(10));
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer a decision runs ~10 times slower and may not notice its
+  // cancellation within the 1 s grace: the hard limit is what must hold.
+  EXPECT_TRUE(code == 0 || code == 1) << code;
+#else
+  EXPECT_EQ(code, 0);
+#endif
   decision.join();
   for (auto& scan : silent) EXPECT_FALSE(scan->writer->Finish().ok());
 }
