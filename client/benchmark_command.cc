@@ -377,17 +377,12 @@ int RunBenchmark(int argc, const char* const* argv) {
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.
   const auto pass = [&](const char* name, const std::string& value) { settings.common.emplace_back(name, value); };
-  const auto number = [](double v) {
-    std::ostringstream text;
-    text << std::setprecision(10) << v;
-    return text.str();
-  };
   const bool steps_in_grid = std::any_of(settings.grid.begin(), settings.grid.end(),
                                          [](const auto& axis) { return axis.first == "max-steps"; });
   if (flags.WasSet("max-steps") || !steps_in_grid) pass("max-steps", std::to_string(max_steps));
-  if (flags.WasSet("budget-sim-s")) pass("budget-sim-s", number(budget_sim_s));
+  if (flags.WasSet("budget-sim-s")) pass("budget-sim-s", FlagText(budget_sim_s));
   if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(camera_width));
-  if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", number(depth_noise_m));
+  if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", FlagText(depth_noise_m));
   if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(views_per_object));
   for (const auto& [name, value] : settings.common) {
     if (!CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);

@@ -14,6 +14,7 @@
 #include "client/episode.h"
 #include "client/episode_setup.h"
 #include "client/oracle.h"
+#include "client/sweep.h"
 #include "common/flags.h"
 
 namespace save::client {
@@ -87,17 +88,21 @@ int RunExplore(int argc, const char* const* argv) {
   if (options.strategy != "s-ave" && options.strategy != "ave" && options.strategy != "frontier") {
     return flags.UsageError("--strategy must be s-ave, ave or frontier (got '" + options.strategy + "')");
   }
-  if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");
+  // The flags a benchmark passes to its episodes are checked against the table its grid
+  // is checked against (client/sweep.h), so the two can never disagree on a range.
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"budget-sim-s", FlagText(budget_sim_s)},
+           {"max-steps", std::to_string(max_steps)},
+           {"depth-noise-m", FlagText(options.depth_noise_m)},
+           {"camera-width", std::to_string(camera_width)},
+           {"views-per-object", std::to_string(views_per_object)}}) {
+    std::string error;
+    if (flags.WasSet(name) && !CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);
+  }
+  options.camera_width_px = static_cast<uint32_t>(camera_width);
   if (seed < 0) return flags.UsageError("--seed must be >= 0");
-  if (max_steps < 1 || max_steps > 100000) return flags.UsageError("--max-steps must be in [1, 100000]");
   if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
   if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return flags.UsageError("--capture-rate-hz must be in [0.1, 30]");
-  if (!(options.depth_noise_m >= 0.0 && options.depth_noise_m <= 0.5)) return flags.UsageError("--depth-noise-m must be in [0, 0.5]");
-  if (camera_width != 0 && (camera_width < 64 || camera_width > 1920)) return flags.UsageError("--camera-width must be in [64, 1920]");
-  options.camera_width_px = static_cast<uint32_t>(camera_width);
-  if (views_per_object != 0 && (views_per_object < 1 || views_per_object > 100)) {
-    return flags.UsageError("--views-per-object must be in [1, 100]");
-  }
   options.views_per_object = static_cast<uint32_t>(views_per_object);
   if (compute_threads < 0 || compute_threads > 64) return flags.UsageError("--compute-threads must be in [0, 64]");
   if (compute_threads > 0 && !planner_address.empty()) {

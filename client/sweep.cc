@@ -1,6 +1,7 @@
 #include "client/sweep.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -69,6 +70,11 @@ bool DuplicateIn(const std::vector<std::string>& items, std::string* which) {
 }
 
 }  // namespace
+
+std::string FlagText(double v) {
+  char buffer[32];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
+}
 
 std::string Episode::RelativeDir() const { return "runs/" + world + "/" + Series() + "/r" + std::to_string(repeat); }
 

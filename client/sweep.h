@@ -57,6 +57,10 @@ struct Matrix {
   std::vector<std::string> series; // strategies x grid points, in that order
 };
 
+/* A number as a flag's value: the shortest text that reads back as `v` ("0.005", not
+   "0.0050000000000000001"), so the episode gets exactly what the user gave. */
+std::string FlagText(double v);
+
 /* The flags a grid may span and an episode may be given, and the check of one value:
    false with `error` naming the flag and its range. */
 bool CheckEpisodeFlag(const std::string& name, const std::string& value, std::string* error);

@@ -72,7 +72,9 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--compute-threads", "65"}, &out), 2);
   EXPECT_NE(out.find("--compute-threads must be in [0, 64]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--views-per-object", "101"}, &out), 2);
-  EXPECT_NE(out.find("--views-per-object must be in [1, 100]"), std::string::npos) << out;
+  EXPECT_NE(out.find("--views-per-object must be an integer in [1, 100], got '101'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", "unit_room", "--out", "/tmp/x", "--depth-noise-m", "0.6"}, &out), 2);
+  EXPECT_NE(out.find("--depth-noise-m must be a number in [0, 0.5], got '0.6'"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--worlds", "unit_room", "--out", "/tmp/x", "--views-per-object", "-1"}, &out), 2);
   EXPECT_NE(out.find("--views-per-object must be an integer in [1, 100]"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"explore", "--help"}, &out), 0);

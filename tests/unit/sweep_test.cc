@@ -94,6 +94,16 @@ TEST(SweepTest, BadGridsAndMatricesAreRefusedNamingWhat) {
   EXPECT_FALSE(BuildMatrix(s, &m, &error));
 }
 
+TEST(SweepTest, NumbersReachTheEpisodeAsTheUserWroteThem) {
+  EXPECT_EQ(FlagText(0.005), "0.005");
+  EXPECT_EQ(FlagText(0.6), "0.6");
+  EXPECT_EQ(FlagText(300), "300");
+  EXPECT_EQ(FlagText(1e7), "1e+07");
+  std::string error;
+  EXPECT_TRUE(CheckEpisodeFlag("depth-noise-m", FlagText(0.5), &error)) << error;
+  EXPECT_TRUE(CheckEpisodeFlag("budget-sim-s", FlagText(1e7), &error)) << error;
+}
+
 TEST(SweepTest, EpisodeArgsAreTheExploreCommandOfTheEpisode) {
   Matrix m;
   std::string error;
