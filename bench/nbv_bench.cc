@@ -75,7 +75,7 @@ std::vector<GainQuery> Queries(const Scene& scene) {
     }
   }
   const StrategyContext context{&scene.ontology, camera, {0.0, 0.0}, AveParams{}, 2.5};
-  const ViewCircle circle = FindViewStrategy("s-ave")->ViewsOf({target->box_min, target->box_max, target->Centroid(), target->class_name}, context);
+  const ViewCircle circle = FindStrategy("s-ave")->ViewsOf({target->box_min, target->box_max, target->Centroid(), target->class_name}, context);
   std::vector<GainQuery> queries;
   for (const CandidateView& v : CandidatesOnCircle(circle, 8, camera, {camera.pitch_rad})) {
     GainQuery q;
@@ -93,6 +93,7 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   const SemanticMap& map = scene.session->map();
   const std::vector<GainQuery> queries = Queries(scene);
   std::vector<double> ours(queries.size()), theirs(queries.size());
+  const GainMetricInfo& metric = *FindGainMetric("unobserved-voxel");
   BenchResult result;
   result.ours_ms = bench::MedianMs(options.repeats, [&] {
     // As the planner: one occlusion grid per decision, then the candidates on two threads.
@@ -100,25 +101,26 @@ BenchResult RunInfoGain(const BenchOptions& options) {
     ParallelFor(queries.size(), [&](size_t i) {
       GainQuery q = queries[i];
       q.occluders = &occluders;
-      ours[i] = ComputeGain(map, q, GainMetric::kUnobservedVoxel);
+      ours[i] = ComputeGain(map, q, metric);
     });
   });
   const std::unique_ptr<octomap::OcTree> tree = BuildOcTree(map);
   octomap::KeyRay ray;
   result.baseline_ms = bench::MedianMs(std::min(options.repeats, 3), [&] {
     for (size_t i = 0; i < queries.size(); ++i) {
-      GainScorer scorer(map, queries[i], GainMetric::kUnobservedVoxel);
-      const octomap::point3d origin(float(scorer.origin().x()), float(scorer.origin().y()), float(scorer.origin().z()));
-      for (const Eigen::Vector3d& d : scorer.directions()) {
-        const Eigen::Vector3f end = scorer.RayEnd(d);
+      const std::unique_ptr<RayScorer> scorer = metric.make(map, queries[i]);
+      const GainRays& rays = scorer->rays();
+      const octomap::point3d origin(float(rays.origin.x()), float(rays.origin.y()), float(rays.origin.z()));
+      for (const Eigen::Vector3d& d : rays.directions) {
+        const Eigen::Vector3f end = rays.RayEnd(d);
         tree->computeRayKeys(origin, octomap::point3d(end.x(), end.y(), end.z()), ray);
         for (const octomap::OcTreeKey& k : ray) {
           const octomap::OcTreeNode* node = tree->search(k);
-          if (!scorer.Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
+          if (!scorer->Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
         }
-        scorer.EndRay();
+        scorer->EndRay();
       }
-      theirs[i] = scorer.Result();
+      theirs[i] = scorer->Result();
     }
   });
   result.agree = ours == theirs;
@@ -135,7 +137,7 @@ BenchResult RunNextBestView(const BenchOptions& options) {
   const Scene& scene = BenchScene();
   NbvRequest request;
   request.robot = {0, 0, 0};
-  request.strategy = FindViewStrategy("s-ave");
+  request.strategy = FindStrategy("s-ave");
   NbvDecision decision;
   BenchResult result;
   result.ours_ms = bench::MedianMs(options.repeats, [&] {

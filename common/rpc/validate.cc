@@ -8,11 +8,7 @@
 namespace save::rpc {
 namespace {
 
-std::string Number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+std::string Number(double value) { return NumberText(value); }
 
 /* A "0 = default" model field: 0 keeps `*out`, anything else must lie in [lo, hi]. */
 grpc::Status Optional(const std::string& field, double value, double lo, double hi, double* out) {
@@ -42,17 +38,21 @@ grpc::Status InvalidField(const std::string& field, const std::string& problem) 
   return FieldError(grpc::StatusCode::INVALID_ARGUMENT, field, problem);
 }
 
+grpc::Status ToStatus(const ::save::FieldError& error) {
+  const grpc::StatusCode code = error.kind == ::save::FieldError::Kind::kTooMuchWork
+                                    ? grpc::StatusCode::RESOURCE_EXHAUSTED
+                                    : grpc::StatusCode::INVALID_ARGUMENT;
+  return FieldError(code, error.field, error.problem);
+}
+
 grpc::Status CheckFinite(const std::string& field, double value) {
-  if (std::isfinite(value)) return grpc::Status::OK;
-  return InvalidField(field, "must be finite (got " + Number(value) + ")");
+  ::save::FieldError error;
+  return CheckFiniteValue(field, value, &error) ? grpc::Status::OK : ToStatus(error);
 }
 
 grpc::Status CheckInRange(const std::string& field, double value, double lo, double hi) {
-  SAVE_RETURN_IF_ERROR(CheckFinite(field, value));
-  if (value < lo || value > hi) {
-    return InvalidField(field, "must be in [" + Number(lo) + ", " + Number(hi) + "] (got " + Number(value) + ")");
-  }
-  return grpc::Status::OK;
+  ::save::FieldError error;
+  return CheckRange(field, value, lo, hi, &error) ? grpc::Status::OK : ToStatus(error);
 }
 
 grpc::Status CheckVec3(const std::string& field, const v1::Vec3& v) {

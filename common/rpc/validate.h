@@ -15,6 +15,7 @@
 
 #include <grpcpp/support/status.h>
 
+#include "common/field_error.h"
 #include "common/robot_models.h"
 #include "save/v1/common.pb.h"
 
@@ -34,6 +35,9 @@ std::string Quote(std::string_view value);
 /* A status naming `field`: "field 'F': PROBLEM". */
 grpc::Status FieldError(grpc::StatusCode code, const std::string& field, const std::string& problem);
 grpc::Status InvalidField(const std::string& field, const std::string& problem);
+/* The core's refusal (common/field_error.h) as a status: INVALID_ARGUMENT, or
+   RESOURCE_EXHAUSTED for kTooMuchWork. */
+grpc::Status ToStatus(const ::save::FieldError& error);
 
 grpc::Status CheckFinite(const std::string& field, double value);
 /* Finite and in [lo, hi]. */

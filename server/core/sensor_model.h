@@ -2,6 +2,8 @@
 // thresholds that classify a voxel as free, unknown or occupied.
 #pragma once
 
+#include "common/field_error.h"
+
 namespace save::planner {
 
 struct SensorModel {
@@ -12,6 +14,31 @@ struct SensorModel {
   double occupied_threshold = 0.5;   // p >= this: occupied
   double free_threshold = 0.5;       // p <= this (and below occupied): free; else unknown
   double max_range_m = 5.0;          // rays integrated up to this
+
+  /* Probabilities strictly inside their halves, free_threshold <= occupied_threshold,
+     clamping enclosing [prob_miss, prob_hit], max_range_m in [0.1, 100]. Fields are
+     named as CreateSessionRequest's "sensor_model." ones. */
+  bool IsValid(FieldError* error) const {
+    const std::string f = "sensor_model.";
+    if (!CheckOpenRange(f + "prob_hit", prob_hit, 0.5, 1.0, error) ||
+        !CheckOpenRange(f + "prob_miss", prob_miss, 0.0, 0.5, error) ||
+        !CheckOpenRange(f + "clamp_min", clamp_min, 0.0, 0.5, error) ||
+        !CheckOpenRange(f + "clamp_max", clamp_max, 0.5, 1.0, error) ||
+        !CheckOpenRange(f + "occupied_threshold", occupied_threshold, 0.0, 1.0, error) ||
+        !CheckOpenRange(f + "free_threshold", free_threshold, 0.0, 1.0, error) ||
+        !CheckRange(f + "max_range_m", max_range_m, 0.1, 100.0, error)) {
+      return false;
+    }
+    if (free_threshold > occupied_threshold) {
+      *error = {f + "free_threshold", "must not exceed occupied_threshold"};
+      return false;
+    }
+    if (clamp_min > prob_miss || clamp_max < prob_hit) {
+      *error = {f + "clamp_min", "clamping must enclose [prob_miss, prob_hit]"};
+      return false;
+    }
+    return true;
+  }
 };
 
 }  // namespace save::planner

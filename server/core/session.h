@@ -40,6 +40,11 @@ struct SessionConfig {
   SensorModel sensor_model;
   RobotModel robot;
   CameraModel camera;
+
+  /* resolution_m in [0.01, 1], a valid sensor model, and rays of at most 2,000 voxels
+     (longer ones make one cloud cost minutes, and its marks gigabytes). The robot and
+     camera models are checked where they are resolved (common/rpc/validate.h). */
+  bool IsValid(FieldError* error) const;
 };
 
 /* Counters reported by GetSessionStats. */

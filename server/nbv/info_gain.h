@@ -14,7 +14,8 @@
 // 2e-6. "Unknown" is the map's unknown state (never observed, or between the
 // free and occupied thresholds).
 //
-// Metrics (names as NextBestViewRequest.gain_metric takes them):
+// Metrics (names as NextBestViewRequest.gain_metric takes them; each is a scorer in its
+// own file in server/nbv/gains/, see gain_walk.h):
 //   unobserved-voxel   sum of P_v over unknown voxels in the box (the paper's; with p = 0.5
 //                      a ray adds 0.5 + 0.25 + ... like the original's 0.5^k)
 //   occlusion-aware    sum of P_v H(p) over all voxels in the box
@@ -33,28 +34,17 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "common/named_registry.h"
 #include "common/robot_models.h"
 #include "server/map/semantic_map.h"
 
 namespace save::planner {
-
-enum class GainMetric {
-  kUnobservedVoxel,
-  kOcclusionAware,
-  kAverageEntropy,
-  kRearSideVoxel,
-  kRearSideEntropy,
-  kProximityCount,
-  kAreaFactor
-};
-
-/* Empty = unobserved-voxel. false for an unknown name. */
-bool ParseGainMetric(const std::string& name, GainMetric* metric);
 
 struct GainQuery {
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  // the candidate camera, C: x forward, y left, z up
@@ -70,66 +60,77 @@ struct GainQuery {
   const class OcclusionGrid* occluders = nullptr;
 };
 
-/* The gain, skipping rays that cannot reach the box and stopping each ray past it. */
-double ComputeGain(const SemanticMap& map, const GainQuery& query, GainMetric metric);
+/* A query's rays and target box, what every walk needs. */
+struct GainRays {
+  GainRays(const SemanticMap& map, const GainQuery& query);
+  std::vector<Eigen::Vector3d> directions;   // in W, row by row (unit vectors)
+  Eigen::Vector3d origin;
+  double range;
+  VoxelKey box_lo, box_hi;                   // the box as voxel keys (inclusive)
+  Eigen::Vector3d box_min_W, box_max_W;      // and in W (the union of those voxels)
+  /* Where a ray's walk ends: the camera's range along it. */
+  Eigen::Vector3f RayEnd(const Eigen::Vector3d& direction) const { return (origin + range * direction).cast<float>(); }
+};
+
+/* One in-box voxel of a ray, as a metric scores it. */
+struct InBoxVoxel {
+  VoxelKey key;
+  VoxelState state;
+  double visibility;        // P_v: the product of (1 - p) over the in-box voxels before it
+  double p, h;              // its occupancy probability and entropy (h only if the metric needs it)
+  bool first_in_box;        // the ray's first voxel in the box
+  bool previous_unknown;    // the in-box voxel before it was unknown
+  bool seen_known_in_box;   // a known voxel came before it in the box
+};
+
+/* How a ray ended, for EndRay. */
+struct RayOutcome {
+  bool hit_box = false;          // it met a voxel of the box
+  bool ended_occupied = false;   // on an occupied in-box voxel
+};
 
 /* Scores the voxels of a query's rays, whatever walks them: ComputeGain, or a reference
    that walks every ray to the camera's range (tests, and the benchmark's OctoMap
    baseline). Feed each ray's voxels in order with Visit() until it returns false, then
-   EndRay(); Result() after the last ray. */
-class GainScorer {
+   EndRay(); Result() after the last ray. Made by a metric's GainMetricInfo::make. */
+class RayScorer {
  public:
-  GainScorer(const SemanticMap& map, const GainQuery& query, GainMetric metric);
-  /* The query's ray directions in W, row by row (unit vectors). */
-  const std::vector<Eigen::Vector3d>& directions() const { return directions_; }
-  /* Where each ray's walk ends: the camera's range along it. */
-  Eigen::Vector3f RayEnd(const Eigen::Vector3d& direction) const;
-  const Eigen::Vector3d& origin() const { return origin_; }
-  /* The box as voxel keys (inclusive) and in W (the union of those voxels). */
-  VoxelKey box_lo() const { return lo_; }
-  VoxelKey box_hi() const { return hi_; }
-  const Eigen::Vector3d& box_min_W() const { return box_min_; }
-  const Eigen::Vector3d& box_max_W() const { return box_max_; }
+  virtual ~RayScorer() = default;
+  /* One voxel of the current ray with its log-odds (NaN = unknown); false = the ray ends
+     here (an occupied voxel, or nothing further can score). */
+  virtual bool Visit(const VoxelKey& key, float log_odds) = 0;
+  virtual void EndRay() = 0;
+  virtual double Result() const = 0;
+  const GainRays& rays() const { return *rays_; }
 
-  /* One voxel of the current ray with its log-odds (NaN = unknown); false = the ray
-     ends here (an occupied voxel). */
-  bool Visit(const VoxelKey& key, float log_odds) {
-    const bool in_box = key.x >= lo_.x && key.x <= hi_.x && key.y >= lo_.y && key.y <= hi_.y && key.z >= lo_.z &&
-                        key.z <= hi_.z;
-    // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
-    if (!in_box) return !(log_odds >= occupied_log_odds_);
-    return VisitInBox(key, log_odds);
-  }
-  void EndRay();
-  double Result() const;
+ protected:
+  explicit RayScorer(const GainRays* rays) : rays_(rays) {}
 
  private:
-  bool VisitInBox(const VoxelKey& key, float log_odds);
-  /* p and H(p) of a log-odds, remembered for the last known value met: a map's known
-     voxels take few distinct values (sums of the hit and miss steps, clamped), so runs of
-     them cost no exp() or log(). */
-  void Known(float log_odds, double* p, double* h);
-
-  const SemanticMap& map_;
-  GainMetric metric_;
-  bool needs_entropy_;
-  float memo_log_odds_ = std::numeric_limits<float>::quiet_NaN();
-  double memo_p_ = 0.5, memo_h_ = 0.0;
-  float occupied_log_odds_;
-  std::vector<Eigen::Vector3d> directions_;
-  Eigen::Vector3d origin_;
-  double range_;
-  VoxelKey lo_, hi_;
-  Eigen::Vector3d box_min_, box_max_;
-  // The current ray.
-  double visibility_ = 1.0, run_ = 0.0, ray_score_ = 0.0, ray_entropy_ = 0.0;
-  int ray_entropy_count_ = 0, area_class_ = 0;
-  bool previous_unknown_ = false, first_in_box_ = true, seen_known_in_box_ = false, hit_box_ = false,
-       ended_occupied_ = false;
-  // All rays.
-  double total_ = 0.0, entropy_sum_ = 0.0;
-  int entropy_count_ = 0, rays_in_box_ = 0, occupied_rays_ = 0, plane_rays_ = 0;
+  const GainRays* rays_;
 };
+
+/* A gain metric: a small scorer in its own file (server/nbv/gains/), registered by name. */
+struct GainMetricInfo {
+  std::string name;          // as NextBestViewRequest.gain_metric takes it
+  std::string description;   // one line
+  /* The gain of a query: the fast walk (skipping rays that cannot reach the box and
+     stopping each ray past it) with this metric's scorer chosen once, not per voxel. */
+  double (*compute)(const SemanticMap& map, const GainQuery& query) = nullptr;
+  /* The metric's scorer, for walks made elsewhere. */
+  std::unique_ptr<RayScorer> (*make)(const SemanticMap& map, const GainQuery& query) = nullptr;
+};
+
+/* The planner's gain metrics (gains/builtin.cc adds the built-in ones; the first,
+   unobserved-voxel, is the default). Register more before serving. */
+NamedRegistry<GainMetricInfo>& GainMetrics();
+/* The metric of that name ("" = the default), or null. */
+const GainMetricInfo* FindGainMetric(const std::string& name);
+
+/* metric.compute(map, query). */
+inline double ComputeGain(const SemanticMap& map, const GainQuery& query, const GainMetricInfo& metric) {
+  return metric.compute(map, query);
+}
 
 /* Vasquez-Gomez's area factor f_alpha(x). */
 double AreaFactor(double x, double alpha);

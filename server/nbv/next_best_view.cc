@@ -15,22 +15,6 @@
 namespace save::planner {
 namespace {
 
-class SaveStrategy final : public ViewStrategy {
- public:
-  const char* name() const override { return "s-ave"; }
-  ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& c) const override {
-    return SaveCircle(object, c.ontology->Find(object.class_name), c.camera, c.camera_xy, c.ave, c.dmax_m);
-  }
-};
-
-class AveStrategy final : public ViewStrategy {
- public:
-  const char* name() const override { return "ave"; }
-  ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& c) const override {
-    return AveCircle(object, c.ave);
-  }
-};
-
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -64,12 +48,20 @@ std::string UnreachableReason(const std::vector<ScoredCandidate>& scored) {
 
 }  // namespace
 
-const ViewStrategy* FindViewStrategy(const std::string& name) {
-  static const SaveStrategy save;
-  static const AveStrategy ave;
-  if (name.empty() || name == save.name()) return &save;
-  if (name == ave.name()) return &ave;
-  return nullptr;
+bool NbvRequest::IsValid(FieldError* error) const {
+  if (strategy == nullptr) {
+    *error = {"strategy", "is required"};
+    return false;
+  }
+  if (metric == nullptr) {
+    *error = {"gain_metric", "is required"};
+    return false;
+  }
+  if (!strategy->ViewsObjects() && target_id != 0) {
+    *error = {"target_instance_id", "this strategy plans no views of objects; leave it 0"};
+    return false;
+  }
+  return parameters.IsValid(error) && IsValidFrontier(frontier, error) && budget.IsValid(error);
 }
 
 NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters,
@@ -126,7 +118,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
     const ObjectRecord* target = nullptr;
     double best_distance = std::numeric_limits<double>::infinity();
     for (const auto& [id, o] : map.objects()) {
-      if (request.frontier_only) break;
+      if (!request.strategy->ViewsObjects()) break;
       if (request.target_id != 0) {   // the caller chose: that object, processed or not, once
         if (id == request.target_id && decision.candidates.empty() && !tried_requested) target = &o;
         continue;
@@ -160,7 +152,8 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
       if (!f.found) {
         if (f.clusters == 0) {
           return finish(DoneReason::kAllObjectsProcessed,
-                        request.frontier_only ? "no frontier is left" : "every known object is processed and no frontier is left");
+                        request.strategy->ViewsObjects() ? "every known object is processed and no frontier is left"
+                                                          : "no frontier is left");
         }
         return finish(DoneReason::kNoReachableFrontier, f.detail);
       }
@@ -221,7 +214,7 @@ NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& conf
         q.box_max = circle.box_max + inflate;
         q.stop = out_of_time;
         q.occluders = occluders.get();
-        c.gain = ComputeGain(map, q, request.metric);
+        c.gain = ComputeGain(map, q, *request.metric);
       }
     });
     // Ranked: the scored candidates by gain, then the unreachable ones.

@@ -13,7 +13,8 @@
 // ("unreachable"); one that had views_per_object reached views is processed ("visited").
 // When no object is left, the episode is done.
 //
-// Strategies plug in through ViewStrategy, by name.
+// Strategies plug in through the registry (strategy.h), by name; the decision's tunables
+// and their rules are in nbv_parameters.h.
 #pragma once
 
 #include <chrono>
@@ -27,52 +28,12 @@
 #include "server/core/session.h"
 #include "server/explore/frontier_goals.h"
 #include "server/nbv/info_gain.h"
+#include "server/nbv/nbv_parameters.h"
+#include "server/nbv/strategy.h"
 #include "server/nbv/view_geometry.h"
 #include "server/reach/reachability.h"
 
 namespace save::planner {
-
-/* The inputs a strategy may use to place its views. */
-struct StrategyContext {
-  const Ontology* ontology = nullptr;
-  CameraModel camera;
-  Eigen::Vector2d camera_xy = Eigen::Vector2d::Zero();
-  AveParams ave;
-  double dmax_m = 2.5;
-};
-
-class ViewStrategy {
- public:
-  virtual ~ViewStrategy() = default;
-  virtual const char* name() const = 0;
-  /* The circle of candidate views around `object`. */
-  virtual ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& context) const = 0;
-};
-
-/* "s-ave" or "ave"; null for other names. */
-const ViewStrategy* FindViewStrategy(const std::string& name);
-
-/* Tuning of one decision, defaults filled in. */
-struct NbvParameters {
-  int num_candidates = 8;
-  bool sphere = false;
-  int sphere_rings = 3;
-  double sphere_max_pitch_rad = 0.5;
-  AveParams ave;
-  double dmax_m = 2.5;
-  int gain_rays_h = 320;
-  int gain_rays_v = 240;
-  double gain_threshold = 1000.0;
-  int views_per_object = 1;
-  bool unknown_is_obstacle = false;
-  double box_inflation_m = 0.1;
-};
-
-struct Budget {
-  double max_sim_time_s = 0.0;   // 0 = none
-  uint32_t max_views = 0;
-  double max_path_length_m = 0.0;
-};
 
 enum class DoneReason { kNone, kAllObjectsProcessed, kNoReachableFrontier, kBudgetExhausted };
 
@@ -101,15 +62,19 @@ struct NbvDecision {
 
 struct NbvRequest {
   Pose2D robot;
-  const ViewStrategy* strategy = nullptr;
-  GainMetric metric = GainMetric::kUnobservedVoxel;
+  const Strategy* strategy = nullptr;   // from StrategyRegistry; required
+  std::string strategy_name;            // its registered name, for the answer
+  const GainMetricInfo* metric = FindGainMetric("");   // required; the default unobserved-voxel
   NbvParameters parameters;
   Budget budget;
   uint32_t target_id = 0;   // 0 = the nearest unprocessed object
-  bool frontier_only = false;   // the FE baseline: frontier goals only
   FrontierParams frontier;
   std::chrono::steady_clock::time_point deadline;
   std::function<bool()> cancelled;
+
+  /* A strategy and a gain metric given, every tunable in its range (nbv_parameters.h), and no target
+     object for a strategy that plans no views of objects. */
+  bool IsValid(FieldError* error) const;
 };
 
 /* Decides; updates `state` (processed objects, the new decision). */

@@ -3,6 +3,9 @@
 #include "common/rpc/proto_convert.h"
 #include "common/rpc/validate.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace save::planner {
 
 namespace {
@@ -23,62 +26,63 @@ v1::Reachability ToProto(Reach r) {
 
 }  // namespace
 
+namespace {
+
+/* A request's count, saturated into an int (the core's range check refuses what is too big). */
+int Count(uint32_t value) { return static_cast<int>(std::min<uint32_t>(value, std::numeric_limits<int>::max())); }
+
+/* A request's "0 = the default" field. */
+template <class T, class V>
+void Set(V value, T* out) {
+  if (value != 0) *out = static_cast<T>(value);
+}
+
+}  // namespace
+
 grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvRequest* out) {
   NbvRequest r;
   r.robot = {request.robot_pose().x(), request.robot_pose().y(), request.robot_pose().yaw()};
-  r.frontier_only = request.strategy() == "frontier";
-  r.strategy = FindViewStrategy(r.frontier_only ? "s-ave" : request.strategy());
-  if (r.strategy == nullptr) return rpc::InvalidField("strategy", "unknown name " + rpc::Quote(request.strategy()));
-  if (r.frontier_only && request.target_instance_id() != 0) {
-    return rpc::InvalidField("target_instance_id", "the frontier strategy does not plan views of objects; leave it 0");
+  const StrategyEntry* strategy = StrategyRegistry::Global().Find(request.strategy());
+  if (strategy == nullptr) {
+    return rpc::InvalidField("strategy", "unknown name " + rpc::Quote(request.strategy()) + " (known: " +
+                                             StrategyRegistry::Global().Names() + ")");
   }
-  if (!ParseGainMetric(request.gain_metric(), &r.metric)) {
-    return rpc::InvalidField("gain_metric", "unknown name " + rpc::Quote(request.gain_metric()));
+  r.strategy = strategy->strategy.get();
+  r.strategy_name = strategy->info.name;
+  r.metric = FindGainMetric(request.gain_metric());
+  if (r.metric == nullptr) {
+    return rpc::InvalidField("gain_metric", "unknown name " + rpc::Quote(request.gain_metric()) + " (known: " +
+                                                GainMetrics().Names() + ")");
   }
   const v1::NextBestViewParameters& in = request.parameters();
   NbvParameters& p = r.parameters;
-  if (in.num_candidates() != 0) {
-    if (in.num_candidates() < 3) {
-      return rpc::InvalidField("parameters.num_candidates",
-                               "needs at least 3 views around an object (got " + std::to_string(in.num_candidates()) + ")");
-    }
-    p.num_candidates = static_cast<int>(in.num_candidates());
-  }
+  Set(Count(in.num_candidates()), &p.num_candidates);
   p.sphere = in.layout() == v1::CANDIDATE_LAYOUT_SPHERE;
-  if (in.sphere_rings() != 0) p.sphere_rings = static_cast<int>(in.sphere_rings());
-  if (in.sphere_max_pitch_rad() != 0) p.sphere_max_pitch_rad = in.sphere_max_pitch_rad();
-  if (in.offset_m() != 0) p.ave.offset_m = in.offset_m();
-  if (in.clearance_m() != 0) p.ave.clearance_m = in.clearance_m();
-  if (in.dmax_m() != 0) p.dmax_m = in.dmax_m();
-  if (in.gain_rays_h() != 0) p.gain_rays_h = static_cast<int>(in.gain_rays_h());
-  if (in.gain_rays_v() != 0) p.gain_rays_v = static_cast<int>(in.gain_rays_v());
-  if (in.gain_threshold() != 0) p.gain_threshold = in.gain_threshold();
-  if (in.views_per_object() != 0) p.views_per_object = static_cast<int>(in.views_per_object());
+  Set(Count(in.sphere_rings()), &p.sphere_rings);
+  Set(in.sphere_max_pitch_rad(), &p.sphere_max_pitch_rad);
+  Set(in.offset_m(), &p.ave.offset_m);
+  Set(in.clearance_m(), &p.ave.clearance_m);
+  Set(in.dmax_m(), &p.dmax_m);
+  Set(Count(in.gain_rays_h()), &p.gain_rays_h);
+  Set(Count(in.gain_rays_v()), &p.gain_rays_v);
+  Set(in.gain_threshold(), &p.gain_threshold);
+  Set(Count(in.views_per_object()), &p.views_per_object);
   p.unknown_is_obstacle = in.unknown_is_obstacle();
-  if (in.box_inflation_m() != 0) p.box_inflation_m = in.box_inflation_m();
-  // The gain work of one object: candidates x rings x rays. 50 M rays (about 25 s on this
-  // hardware) is far beyond any useful setting and bounds what one call can demand.
-  const double rays = double(p.num_candidates) * (p.sphere ? p.sphere_rings : 1) * p.gain_rays_h * p.gain_rays_v;
-  if (rays > 5e7) {
-    return rpc::FieldError(grpc::StatusCode::RESOURCE_EXHAUSTED, "parameters",
-                           "num_candidates x sphere_rings x gain_rays_h x gain_rays_v = " + std::to_string(int64_t(rays)) +
-                               " rays per object exceed the limit of 50,000,000");
-  }
-  if (request.planning_time_limit_s() != 0 && request.planning_time_limit_s() < 0.01) {
-    return rpc::InvalidField("planning_time_limit_s", "must be at least 0.01 s (or 0 for the default of 5 s)");
-  }
+  Set(in.box_inflation_m(), &p.box_inflation_m);
   const v1::FrontierParameters& f = request.frontier();
   FrontierParams& fp = r.frontier;
-  if (f.min_cluster_cells() != 0) fp.min_cluster_cells = f.min_cluster_cells();
-  if (f.min_distance_m() != 0) fp.min_distance_m = f.min_distance_m();
-  if (f.weight_distance() != 0) fp.weight_distance = f.weight_distance();
-  if (f.weight_heading() != 0) fp.weight_heading = f.weight_heading();
-  if (f.weight_clearance() != 0) fp.weight_clearance = f.weight_clearance();
-  if (f.look_around_turns() != 0) fp.look_around_turns = static_cast<int>(f.look_around_turns());
-  if (f.look_around_turn_rad() != 0) fp.look_around_turn_rad = f.look_around_turn_rad();
-  if (f.max_reached() != 0) fp.max_reached = static_cast<int>(f.max_reached());
+  Set(f.min_cluster_cells(), &fp.min_cluster_cells);
+  Set(f.min_distance_m(), &fp.min_distance_m);
+  Set(f.weight_distance(), &fp.weight_distance);
+  Set(f.weight_heading(), &fp.weight_heading);
+  Set(f.weight_clearance(), &fp.weight_clearance);
+  Set(Count(f.look_around_turns()), &fp.look_around_turns);
+  Set(f.look_around_turn_rad(), &fp.look_around_turn_rad);
+  Set(Count(f.max_reached()), &fp.max_reached);
   r.budget = {request.budget().max_sim_time_s(), request.budget().max_views(), request.budget().max_path_length_m()};
   r.target_id = request.target_instance_id();
+  FieldError error;
+  if (!r.IsValid(&error)) return rpc::ToStatus(error);
   *out = std::move(r);
   return grpc::Status::OK;
 }

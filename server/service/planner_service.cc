@@ -376,7 +376,7 @@ grpc::Status PlannerService::Decide(const std::string& principal, grpc::Callback
                         decision.done_detail +
                             "; nothing changed: raise planning_time_limit_s or the call's deadline, or lower gain_rays_*");
   }
-  ToProto(decision, session->config().camera, request.strategy().empty() ? "s-ave" : request.strategy(), response);
+  ToProto(decision, session->config().camera, nbv.strategy_name, response);
   commit.request_id = request.request_id();
   commit.request_hash = hash;
   if (!commit.request_id.empty()) commit.answer = response->SerializeAsString();

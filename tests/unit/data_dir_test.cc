@@ -130,7 +130,7 @@ class Episode {
   static NbvDecision Decide(Session* session, const Ontology& ontology, const Pose2D& pose, ExplorationState* state) {
     NbvRequest request;
     request.robot = pose;
-    request.strategy = FindViewStrategy("s-ave");
+    request.strategy = FindStrategy("s-ave");
     request.parameters.gain_rays_h = 80;
     request.parameters.gain_rays_v = 60;
     request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);

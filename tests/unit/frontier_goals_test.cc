@@ -171,7 +171,7 @@ TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
   const Ontology ontology;
   NbvRequest request;
   request.robot = robot_;
-  request.strategy = FindViewStrategy("s-ave");
+  request.strategy = FindStrategy("s-ave");
   request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   request.cancelled = [] { return false; };
   ExplorationState state;
@@ -182,7 +182,7 @@ TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
   EXPECT_FALSE(d.done) << d.done_detail;
   EXPECT_TRUE(d.frontier_goal);
   EXPECT_EQ(d.target_id, 0u);
-  request.frontier_only = true;
+  request.strategy = FindStrategy("frontier");
   d = DecideNextBestView(map_, config, counters, ontology, &state, request);
   EXPECT_TRUE(d.frontier_goal);
 
@@ -196,7 +196,7 @@ TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
   // Clusters of at least 200 cells only: the 156-cell border is none, nothing is left.
   request.frontier = {};
   request.frontier.min_cluster_cells = 200;
-  request.frontier_only = false;
+  request.strategy = FindStrategy("s-ave");
   d = DecideNextBestView(map_, config, counters, ontology, &state, request);
   EXPECT_TRUE(d.done);
   EXPECT_EQ(d.done_reason, DoneReason::kAllObjectsProcessed);

@@ -151,7 +151,7 @@ class GainMetricTest : public ::testing::Test {
     query_.box_min = {0.2, 0.0, 0.0};
     query_.box_max = {0.59, 0.09, 0.09};
   }
-  double Gain(GainMetric m) const { return ComputeGain(map_, query_, m); }
+  double Gain(const std::string& metric) const { return ComputeGain(map_, query_, *FindGainMetric(metric)); }
   SemanticMap map_;
   GainQuery query_;
 };
@@ -161,15 +161,15 @@ TEST_F(GainMetricTest, EachMetricByHand) {
   const double pf = 0.11920292, hf = 0.36533;   // H(0.1192) = H(0.8808) = 0.36533 nats
   const double v3 = 1 - pf, v4 = 0.5 * v3, v5 = 0.5 * v4;   // visibilities of the voxels after the free one
   // Unknown voxels by their visibility: 0.8808 + 0.4404.
-  EXPECT_NEAR(Gain(GainMetric::kUnobservedVoxel), v3 + v4, 1e-6);
-  EXPECT_NEAR(Gain(GainMetric::kOcclusionAware), hf + v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
-  EXPECT_NEAR(Gain(GainMetric::kRearSideVoxel), 1.0, 1e-12);
-  EXPECT_NEAR(Gain(GainMetric::kRearSideEntropy), v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
-  EXPECT_NEAR(Gain(GainMetric::kAverageEntropy), (hf + 2 * ln2 + hf) / 4, 1e-5);
+  EXPECT_NEAR(Gain("unobserved-voxel"), v3 + v4, 1e-6);
+  EXPECT_NEAR(Gain("occlusion-aware"), hf + v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
+  EXPECT_NEAR(Gain("rear-side-voxel"), 1.0, 1e-12);
+  EXPECT_NEAR(Gain("rear-side-entropy"), v3 * ln2 + v4 * ln2 + v5 * hf, 1e-5);
+  EXPECT_NEAR(Gain("average-entropy"), (hf + 2 * ln2 + hf) / 4, 1e-5);
   // Only the unknown voxel next to the occupied one counts, by its visibility.
-  EXPECT_NEAR(Gain(GainMetric::kProximityCount), v4, 1e-6);
+  EXPECT_NEAR(Gain("proximity-count"), v4, 1e-6);
   // Its one ray meets a free voxel first: neither an occupied nor an occlusion-plane ray.
-  EXPECT_NEAR(Gain(GainMetric::kAreaFactor), 0.0, 1e-12);
+  EXPECT_NEAR(Gain("area-factor"), 0.0, 1e-12);
 }
 
 TEST(AreaFactorTest, PeaksAtAlphaAndVanishesAtTheEnds) {
@@ -202,25 +202,27 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   q.rays_v = 48;
   q.box_min = {1.8, -0.6, 0.0};
   q.box_max = {2.6, 0.6, 1.2};
-  for (const GainMetric m : {GainMetric::kUnobservedVoxel, GainMetric::kOcclusionAware, GainMetric::kAverageEntropy,
-                             GainMetric::kRearSideVoxel, GainMetric::kRearSideEntropy, GainMetric::kProximityCount,
-                             GainMetric::kAreaFactor}) {
-    GainScorer reference(map, q, m);
-    const Eigen::Vector3f origin = reference.origin().cast<float>();
-    for (const Eigen::Vector3d& d : reference.directions()) {
-      const Eigen::Vector3f end = reference.RayEnd(d);
+  // Every registered metric, through the interface a walk made elsewhere uses.
+  ASSERT_EQ(GainMetrics().Names(), "unobserved-voxel, average-entropy, occlusion-aware, rear-side-voxel, "
+                                   "rear-side-entropy, proximity-count, area-factor");
+  for (const GainMetricInfo* m : GainMetrics().All()) {
+    const std::unique_ptr<RayScorer> reference = m->make(map, q);
+    const GainRays& rays = reference->rays();
+    const Eigen::Vector3f origin = rays.origin.cast<float>();
+    for (const Eigen::Vector3d& d : rays.directions) {
+      const Eigen::Vector3f end = rays.RayEnd(d);
       ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
-                    [&](const VoxelKey& k) { return reference.Visit(k, map.LogOdds(k)); });
-      reference.EndRay();
+                    [&](const VoxelKey& k) { return reference->Visit(k, map.LogOdds(k)); });
+      reference->EndRay();
     }
-    EXPECT_EQ(ComputeGain(map, q, m), reference.Result()) << static_cast<int>(m);
+    EXPECT_EQ(ComputeGain(map, q, *m), reference->Result()) << m->name;
     // Skipping the clear stretches before the box changes nothing either.
     const OcclusionGrid occluders(map);
     GainQuery skipping = q;
     skipping.occluders = &occluders;
-    EXPECT_EQ(ComputeGain(map, skipping, m), reference.Result()) << static_cast<int>(m);
+    EXPECT_EQ(ComputeGain(map, skipping, *m), reference->Result()) << m->name;
   }
-  EXPECT_GT(ComputeGain(map, q, GainMetric::kUnobservedVoxel), 100.0);
+  EXPECT_GT(ComputeGain(map, q, *FindGainMetric("unobserved-voxel")), 100.0);
 }
 
 /* A crate seen from 2 m, and no floor at all: every AVE candidate around it stands on
@@ -244,7 +246,7 @@ TEST(NextBestViewTest, AnObjectWithoutReachableViewsSaysHowItsCandidatesFailed) 
   const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
   ExplorationState state;
   NbvRequest request;
-  request.strategy = FindViewStrategy("ave");
+  request.strategy = FindStrategy("ave");
   request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   const NbvDecision decision = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &state, request);
   ASSERT_TRUE(state.objects.count(1));

@@ -1,5 +1,7 @@
 #include "server/service/planner_requests.h"
 
+#include "server/service/nbv_messages.h"
+
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -48,18 +50,52 @@ TEST(PlannerRequestsTest, NextBestViewChecks) {
   EXPECT_EQ(CheckNextBestView(r).error_message(), "field 'robot_pose': is required");
   r.mutable_robot_pose()->set_x(1.0);
   EXPECT_TRUE(CheckNextBestView(r).ok());
-  r.set_strategy("greedy");
-  EXPECT_EQ(CheckNextBestView(r).error_message(),
-            "field 'strategy': unknown name 'greedy' (known: s-ave, ave, frontier)");
-  r.set_strategy("ave");
-  r.set_gain_metric("volume");
-  EXPECT_NE(CheckNextBestView(r).error_message().find("gain_metric"), std::string::npos);
-  r.clear_gain_metric();
   r.mutable_parameters()->set_layout(static_cast<v1::CandidateLayout>(9));
   EXPECT_EQ(CheckNextBestView(r).error_message(), "field 'parameters.layout': unknown enum value 9");
   r.mutable_parameters()->set_layout(v1::CANDIDATE_LAYOUT_SPHERE);
+  r.set_planning_time_limit_s(0.001);
+  EXPECT_NE(CheckNextBestView(r).error_message().find("planning_time_limit_s"), std::string::npos);
+}
+
+TEST(PlannerRequestsTest, NextBestViewNamesAndTunablesMeetTheCoreRules) {
+  v1::NextBestViewRequest r;
+  r.mutable_robot_pose()->set_x(1.0);
+  NbvRequest nbv;
+  ASSERT_TRUE(ResolveNbvRequest(r, &nbv).ok());
+  EXPECT_EQ(nbv.strategy_name, "s-ave");   // the empty name is the registry's first
+  EXPECT_EQ(nbv.metric->name, "unobserved-voxel");
+  EXPECT_EQ(nbv.parameters.num_candidates, 8);
+  r.set_strategy("greedy");
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
+            "field 'strategy': unknown name 'greedy' (known: s-ave, ave, frontier)");
+  r.set_strategy("ave");
+  r.set_gain_metric("volume");
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
+            "field 'gain_metric': unknown name 'volume' (known: unobserved-voxel, average-entropy, occlusion-aware, "
+            "rear-side-voxel, rear-side-entropy, proximity-count, area-factor)");
+  r.clear_gain_metric();
   r.mutable_parameters()->set_offset_m(-1.0);
-  EXPECT_NE(CheckNextBestView(r).error_message().find("parameters.offset_m"), std::string::npos);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(), "field 'parameters.offset_m': must be in [0, 5] (got -1)");
+  r.mutable_parameters()->clear_offset_m();
+  r.mutable_parameters()->set_num_candidates(2);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(), "field 'parameters.num_candidates': must be in [3, 256] (got 2)");
+  // 4e9 saturates to INT_MAX instead of wrapping to a negative count.
+  r.mutable_parameters()->set_num_candidates(4000000000u);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
+            "field 'parameters.num_candidates': must be in [3, 256] (got 2147483647)");
+  // 256 x 4096 x 4096 rays: each value in range, together too much work.
+  r.mutable_parameters()->set_num_candidates(256);
+  r.mutable_parameters()->set_gain_rays_h(4096);
+  r.mutable_parameters()->set_gain_rays_v(4096);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  r.clear_parameters();
+  r.mutable_frontier()->set_max_reached(101);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(), "field 'frontier.max_reached': must be in [1, 100] (got 101)");
+  r.clear_frontier();
+  r.set_strategy("frontier");
+  r.set_target_instance_id(4);
+  EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
+            "field 'target_instance_id': this strategy plans no views of objects; leave it 0");
 }
 
 TEST(PlannerRequestsTest, ReportOutcomeChecks) {

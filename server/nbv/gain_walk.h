@@ -1,0 +1,176 @@
+// How a gain metric plugs into the ray walk.
+//
+// A metric is a small struct with:
+//   static constexpr bool kNeedsEntropy;                    // whether InBox reads v.h
+//   void InBox(const InBoxVoxel& v, const SemanticMap& map);   // one in-box voxel of a ray
+//   void EndRay(const RayOutcome& ray);                     // the ray is over
+//   double Result() const;                                  // after the last ray
+// MetricScorer<Metric> runs the part every metric shares (the in-box test, p and H(p),
+// the visibility product, where a ray ends) and calls the metric's members directly:
+// the metric is chosen once per query, when ComputeGain picks its compute function, so
+// the per-voxel loop has no switch and no virtual call. GainMetricOf<Metric> makes
+// its GainMetricInfo. gains/unobserved_voxel.cc is the smallest example.
+#pragma once
+
+#include <cmath>
+#include <memory>
+
+#include "server/map/ray_keys.h"
+#include "server/nbv/info_gain.h"
+#include "server/nbv/occlusion_grid.h"
+
+namespace save::planner {
+namespace gain_detail {
+
+// A ray whose visibility fell below this ends: all it could add is below 2e-6 (a run of
+// unknown voxels halves it each time), far under any gain threshold.
+constexpr double kMinVisibility = 1e-6;
+
+inline double Entropy(double p) {
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -p * std::log(p) - (1.0 - p) * std::log(1.0 - p);
+}
+
+inline double Probability(float log_odds) {
+  return std::isnan(log_odds) ? 0.5 : 1.0 - 1.0 / (1.0 + std::exp(double(log_odds)));
+}
+
+}  // namespace gain_detail
+
+/* Whether one of the voxel's 6 neighbours is occupied. */
+bool NextToOccupied(const SemanticMap& map, const VoxelKey& k);
+
+template <class Metric>
+class MetricScorer final : public RayScorer {
+ public:
+  MetricScorer(const SemanticMap& map, const GainQuery& query)
+      : RayScorer(&rays_), map_(map), rays_(map, query), occupied_log_odds_(map.occupied_log_odds()) {}
+
+  bool Visit(const VoxelKey& key, float log_odds) override {
+    const VoxelKey& lo = rays_.box_lo;
+    const VoxelKey& hi = rays_.box_hi;
+    const bool in_box = key.x >= lo.x && key.x <= hi.x && key.y >= lo.y && key.y <= hi.y && key.z >= lo.z &&
+                        key.z <= hi.z;
+    // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
+    if (!in_box) return !(log_odds >= occupied_log_odds_);
+    return VisitInBox(key, log_odds);
+  }
+
+  void EndRay() override {
+    metric_.EndRay(outcome_);
+    outcome_ = RayOutcome();
+    visibility_ = 1.0;
+    previous_unknown_ = seen_known_in_box_ = false;
+    first_in_box_ = true;
+  }
+
+  double Result() const override { return metric_.Result(); }
+
+ private:
+  bool VisitInBox(const VoxelKey& key, float log_odds) {
+    const VoxelState state = map_.StateOf(log_odds);
+    static const double kUnknownEntropy = gain_detail::Entropy(0.5);
+    double p = 0.5, h = Metric::kNeedsEntropy ? kUnknownEntropy : 0.0;
+    if (!std::isnan(log_odds)) Known(log_odds, &p, &h);
+    outcome_.hit_box = true;
+    metric_.InBox(InBoxVoxel{key, state, visibility_, p, h, first_in_box_, previous_unknown_, seen_known_in_box_}, map_);
+    first_in_box_ = false;
+    if (state != VoxelState::kUnknown) seen_known_in_box_ = true;
+    if (state == VoxelState::kOccupied) {
+      outcome_.ended_occupied = true;
+      return false;   // the ray ends on the surface
+    }
+    previous_unknown_ = state == VoxelState::kUnknown;
+    visibility_ *= 1.0 - p;
+    // Below this the voxels further along cannot show in any score: the ray ends.
+    return visibility_ >= gain_detail::kMinVisibility;
+  }
+
+  /* p and H(p) of a log-odds, remembered for the last known value met: a map's known
+     voxels take few distinct values (sums of the hit and miss steps, clamped), so runs of
+     them cost no exp() or log(). */
+  void Known(float log_odds, double* p, double* h) {
+    if (log_odds != memo_log_odds_) {   // NaN (unknown) never equals: the caller handles it
+      memo_log_odds_ = log_odds;
+      memo_p_ = gain_detail::Probability(log_odds);
+      memo_h_ = Metric::kNeedsEntropy ? gain_detail::Entropy(memo_p_) : 0.0;
+    }
+    *p = memo_p_;
+    *h = memo_h_;
+  }
+
+  const SemanticMap& map_;
+  const GainRays rays_;
+  const float occupied_log_odds_;
+  Metric metric_;
+  float memo_log_odds_ = std::numeric_limits<float>::quiet_NaN();
+  double memo_p_ = 0.5, memo_h_ = 0.0;
+  // The current ray.
+  RayOutcome outcome_;
+  double visibility_ = 1.0;
+  bool previous_unknown_ = false, first_in_box_ = true, seen_known_in_box_ = false;
+};
+
+/* The fast walk of a query's rays with one scorer: rays that cannot reach the target's
+   box are skipped, the stretch before the box is skipped when the occlusion grid shows
+   it clear, and each ray stops past the box. */
+template <class Scorer>
+double WalkRays(const SemanticMap& map, const GainQuery& query) {
+  Scorer scorer(map, query);
+  const GainRays& rays = scorer.rays();
+  const Eigen::Vector3d& o = rays.origin;
+  const Eigen::Vector3f origin = o.cast<float>();
+  const double res = map.resolution();
+  const Eigen::Vector3d& lo = rays.box_min_W;
+  const Eigen::Vector3d& hi = rays.box_max_W;
+  const double range = query.camera.range_max_m;
+  VoxelStore::Cursor cursor(map.store());
+  size_t ray = 0;
+  for (const Eigen::Vector3d& d : rays.directions) {
+    if (query.stop && (++ray & 4095) == 0 && query.stop()) break;
+    // Slab test: a ray that never enters the box (grown by a voxel, since the walked voxels
+    // and not the exact ray decide) within range scores nothing.
+    double t0 = 0.0, t1 = range;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(d[k]) < 1e-12) {
+        if (o[k] < lo[k] - res || o[k] > hi[k] + res) t0 = range + 1.0;
+        continue;
+      }
+      double a = (lo[k] - res - o[k]) / d[k], b = (hi[k] + res - o[k]) / d[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    }
+    if (t0 > t1) continue;
+    // Voxels entered before the (grown) box less two voxels lie outside the box: when none
+    // of them can be occupied either, the walk starts after them.
+    double skip = 0.0;
+    const double cut = t0 - 2.0 * res;
+    if (query.occluders != nullptr && cut > 0.0 && query.occluders->SegmentClear(o, d, cut)) skip = cut;
+    // Past the box nothing can score: a DDA step crosses one voxel boundary, so
+    // sqrt(3) (t1 - skip) / res + 3 steps take the walk beyond it.
+    const size_t max_steps = static_cast<size_t>((t1 - skip) / res * 1.7321) + 3;
+    const Eigen::Vector3f end = rays.RayEnd(d);
+    size_t steps = 0;
+    ForEachRayKey(
+        map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+        [&](const VoxelKey& k) {
+          if (++steps > max_steps) return false;
+          return scorer.Visit(k, cursor.Get(k));
+        },
+        skip);
+    scorer.EndRay();
+  }
+  return scorer.Result();
+}
+
+/* The registry entry of a metric. */
+template <class Metric>
+GainMetricInfo GainMetricOf(std::string name, std::string description) {
+  return {std::move(name), std::move(description), &WalkRays<MetricScorer<Metric>>,
+          [](const SemanticMap& map, const GainQuery& query) -> std::unique_ptr<RayScorer> {
+            return std::make_unique<MetricScorer<Metric>>(map, query);
+          }};
+}
+
+}  // namespace save::planner

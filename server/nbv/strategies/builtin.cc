@@ -1,0 +1,24 @@
+// The strategies that ship with the planner, in the order `--list-strategies` shows
+// them; the first is the default. Adding one: its file in this folder, and one line here.
+#include <iostream>
+#include <cstdlib>
+
+#include "server/nbv/strategy.h"
+
+namespace save::planner {
+
+StrategyInfo SaveStrategy();       // save.cc
+StrategyInfo AveStrategy();        // ave.cc
+StrategyInfo FrontierStrategy();   // frontier.cc
+
+void RegisterBuiltinStrategies(StrategyRegistry* registry) {
+  for (StrategyInfo (*make)() : {SaveStrategy, AveStrategy, FrontierStrategy}) {
+    std::string error;
+    if (!registry->Register(make(), &error)) {
+      std::cerr << "built-in strategy refused: " << error << "\n";   // a programming error
+      std::abort();
+    }
+  }
+}
+
+}  // namespace save::planner

@@ -1,0 +1,73 @@
+#include "server/nbv/strategy.h"
+
+#include "server/nbv/nbv_parameters.h"
+
+namespace save::planner {
+
+ViewCircle Strategy::ViewsOf(const ObservedObject& object, const StrategyContext& context) const {
+  return AveCircle(object, context.ave);
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+const std::vector<std::string> kBudgetParameters = {"budget.max_sim_time_s", "budget.max_views",
+                                                    "budget.max_path_length_m"};
+
+const std::vector<std::string> kFrontierParameters = {
+    "frontier.min_cluster_cells", "frontier.min_distance_m",  "frontier.weight_distance",
+    "frontier.weight_heading",    "frontier.weight_clearance", "frontier.look_around_turns",
+    "frontier.look_around_turn_rad", "frontier.max_reached"};
+
+// With no object left the loop explores frontiers, so it reads their fields too.
+const std::vector<std::string> kObjectLoopParameters =
+    Concat(Concat({"parameters.num_candidates", "parameters.sphere_rings", "parameters.sphere_max_pitch_rad",
+                   "parameters.gain_rays_h", "parameters.gain_rays_v", "parameters.gain_threshold",
+                   "parameters.views_per_object", "parameters.box_inflation_m"},
+                  kFrontierParameters),
+           kBudgetParameters);
+
+
+StrategyRegistry& StrategyRegistry::Global() {
+  static StrategyRegistry* const registry = [] {
+    auto* r = new StrategyRegistry;   // never destroyed: serving threads may outlive main
+    RegisterBuiltinStrategies(r);
+    return r;
+  }();
+  return *registry;
+}
+
+bool StrategyRegistry::Register(StrategyInfo info, std::string* error) {
+  const std::string name = info.name;
+  if (!CheckPluginName("strategy", name, error)) return false;
+  if (info.label.empty() || info.description.empty()) {
+    *error = "strategy '" + name + "' needs a label and a description";
+    return false;
+  }
+  if (!info.make) {
+    *error = "strategy '" + name + "' has no factory";
+    return false;
+  }
+  for (const std::string& field : info.parameters) {
+    if (FindParameter(field) == nullptr) {
+      *error = "strategy '" + name + "' reads '" + field + "', which no decision parameter is called";
+      return false;
+    }
+  }
+  std::shared_ptr<const Strategy> strategy = info.make();
+  if (strategy == nullptr) {
+    *error = "strategy '" + name + "': its factory made nothing";
+    return false;
+  }
+  return entries_.Add({name, std::move(info), std::move(strategy)}, error);
+}
+
+const Strategy* FindStrategy(const std::string& name) {
+  const StrategyEntry* entry = StrategyRegistry::Global().Find(name);
+  return entry == nullptr ? nullptr : entry->strategy.get();
+}
+
+
+}  // namespace save::planner

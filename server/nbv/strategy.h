@@ -1,0 +1,112 @@
+// Strategies: how the planner chooses what to look at next, registered by name.
+//
+// A strategy is a class with two decisions to make (both have defaults):
+//   - ViewsObjects(): whether it plans views of the objects on the map at all; a strategy
+//     that does not (the frontier baseline) only ever answers frontier goals;
+//   - ViewsOf(): the circle of candidate views around the target object; the decision
+//     loop (next_best_view.h) generates the candidates on it, checks their reachability,
+//     scores them by information gain and answers with the best one it can reach.
+// The registry holds, per strategy, its name (what NextBestView's `strategy` field and
+// `save explore --strategy` take), the label the benchmark's tables and figures show,
+// a one-line description and the request fields it reads (server/nbv/nbv_parameters.h
+// has their ranges). The service's validation, `save-planner --list-strategies`, the
+// ListStrategies RPC and with it the CLI's checks and the benchmark's labels all read it.
+//
+// Adding a strategy (docs/architecture.md has a worked example): one file in
+// server/nbv/strategies/ with a function returning its StrategyInfo, and one line in
+// strategies/builtin.cc. A planner built outside the tree registers its own before it
+// serves: StrategyRegistry::Global().Register(MyStrategy(), &error).
+//
+// Thread-safety: Register and the lookups may be called concurrently; a registered
+// strategy is never removed, so the pointers Find returns stay valid (NamedRegistry).
+// Strategies are stateless: one instance serves every session at once.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/named_registry.h"
+#include "common/robot_models.h"
+#include "server/nbv/view_geometry.h"
+#include "server/ontology/ontology.h"
+
+namespace save::planner {
+
+/* The inputs a strategy may use to place its views. */
+struct StrategyContext {
+  const Ontology* ontology = nullptr;
+  CameraModel camera;
+  Eigen::Vector2d camera_xy = Eigen::Vector2d::Zero();   // where the robot's camera is now
+  AveParams ave;
+  double dmax_m = 2.5;
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  /* false: no views of objects, only frontier goals. */
+  virtual bool ViewsObjects() const { return true; }
+  /* The circle of candidate views around `object`. Default: AVE's circle around the
+     observed box. */
+  virtual ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& context) const;
+};
+
+struct StrategyInfo {
+  std::string name;          // lower case, digits and '-', e.g. "s-ave"
+  std::string label;         // the benchmark's series label, e.g. "S-AvE"
+  std::string description;   // one line
+  // The request fields it reads, as nbv_parameters.h names them ("parameters.dmax_m",
+  // "frontier.max_reached"); an object strategy lists the decision loop's too
+  // (kObjectLoopParameters).
+  std::vector<std::string> parameters;
+  std::function<std::unique_ptr<Strategy>()> make;
+};
+
+/* `a` followed by `b`. */
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b);
+
+/* The fields every decision reads (the budget), the frontier search's, and those the
+   object decision loop reads whatever the strategy (its own, the frontier search's for
+   when no object is left, and the budget). */
+extern const std::vector<std::string> kBudgetParameters;
+extern const std::vector<std::string> kFrontierParameters;
+extern const std::vector<std::string> kObjectLoopParameters;
+
+/* A registered strategy: its description and its one instance. */
+struct StrategyEntry {
+  std::string name;   // info.name
+  StrategyInfo info;
+  std::shared_ptr<const Strategy> strategy;
+};
+
+class StrategyRegistry {
+ public:
+  /* The planner's registry, with the built-in strategies (strategies/builtin.cc). */
+  static StrategyRegistry& Global();
+
+  /* false with `error` for a bad or taken name, an empty label or description, no
+     factory, or a parameter nbv_parameters.h does not know. */
+  bool Register(StrategyInfo info, std::string* error);
+  /* The strategy of that name; the empty name is the first registered (the default).
+     Null when unknown. */
+  const StrategyEntry* Find(const std::string& name) const { return entries_.Find(name); }
+  /* In registration order. */
+  std::vector<const StrategyEntry*> All() const { return entries_.All(); }
+  /* "s-ave, ave, frontier". */
+  std::string Names() const { return entries_.Names(); }
+
+ private:
+  NamedRegistry<StrategyEntry> entries_{"strategy"};
+};
+
+/* The global registry's strategy of that name ("" = the default), or null. */
+const Strategy* FindStrategy(const std::string& name);
+
+/* Registers the strategies that ship with the planner (strategies/builtin.cc). */
+void RegisterBuiltinStrategies(StrategyRegistry* registry);
+
+}  // namespace save::planner

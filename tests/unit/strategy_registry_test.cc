@@ -1,0 +1,140 @@
+// The strategy registry, the decision's parameter table and the rules the core's options
+// check themselves.
+#include <gtest/gtest.h>
+
+#include "server/core/session.h"
+#include "server/nbv/nbv_parameters.h"
+#include "server/nbv/strategy.h"
+
+namespace save::planner {
+namespace {
+
+TEST(StrategyRegistryTest, TheBuiltInsInOrderWithTheirLabels) {
+  const std::vector<const StrategyEntry*> all = StrategyRegistry::Global().All();
+  ASSERT_GE(all.size(), 3u);
+  EXPECT_EQ(all[0]->info.name, "s-ave");
+  EXPECT_EQ(all[0]->info.label, "S-AvE");
+  EXPECT_EQ(all[1]->info.label, "AVE");
+  EXPECT_EQ(all[2]->info.name, "frontier");
+  EXPECT_EQ(all[2]->info.label, "FE");
+  EXPECT_EQ(StrategyRegistry::Global().Find(""), all[0]);   // the default
+  EXPECT_EQ(StrategyRegistry::Global().Find("greedy"), nullptr);
+  EXPECT_TRUE(FindStrategy("ave")->ViewsObjects());
+  EXPECT_FALSE(FindStrategy("frontier")->ViewsObjects());
+  // Every field a strategy reads is a row of the table.
+  for (const StrategyEntry* e : all) {
+    for (const std::string& field : e->info.parameters) EXPECT_NE(FindParameter(field), nullptr) << field;
+  }
+}
+
+/* A circle 1 m across around the observed box's centre, whatever the object. */
+class Small final : public Strategy {
+ public:
+  ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext&) const override {
+    ViewCircle c;
+    c.centre = (0.5 * (object.box_min + object.box_max)).head<2>();
+    c.radius_m = 0.5;
+    return c;
+  }
+};
+
+StrategyInfo SmallInfo(const std::string& name) {
+  return {name, "Small", "a 1 m circle", {"parameters.num_candidates"}, [] { return std::make_unique<Small>(); }};
+}
+
+TEST(StrategyRegistryTest, RegisteringChecksTheEntry) {
+  StrategyRegistry registry;
+  std::string error;
+  EXPECT_FALSE(registry.Register(SmallInfo("Small"), &error));
+  EXPECT_EQ(error, "strategy name 'Small' must be 1-32 of a-z, 0-9 and '-', not starting or ending with '-'");
+  EXPECT_FALSE(registry.Register(SmallInfo("-x"), &error));
+  StrategyInfo unknown_field = SmallInfo("small");
+  unknown_field.parameters = {"parameters.radius_m"};
+  EXPECT_FALSE(registry.Register(unknown_field, &error));
+  EXPECT_EQ(error, "strategy 'small' reads 'parameters.radius_m', which no decision parameter is called");
+  StrategyInfo no_factory = SmallInfo("small");
+  no_factory.make = nullptr;
+  EXPECT_FALSE(registry.Register(no_factory, &error));
+  EXPECT_EQ(error, "strategy 'small' has no factory");
+  StrategyInfo no_label = SmallInfo("small");
+  no_label.label.clear();
+  EXPECT_FALSE(registry.Register(no_label, &error));
+
+  ASSERT_TRUE(registry.Register(SmallInfo("small"), &error)) << error;
+  EXPECT_FALSE(registry.Register(SmallInfo("small"), &error));
+  EXPECT_EQ(error, "strategy 'small' is registered already");
+  const StrategyEntry* small = registry.Find("small");
+  ASSERT_NE(small, nullptr);
+  EXPECT_EQ(registry.Find(""), small);   // the first registered is the default
+  ObservedObject box{{1.0, 2.0, 0.0}, {2.0, 4.0, 1.0}, {}, "chair"};
+  const ViewCircle circle = small->strategy->ViewsOf(box, StrategyContext{});
+  EXPECT_DOUBLE_EQ(circle.centre.x(), 1.5);
+  EXPECT_DOUBLE_EQ(circle.centre.y(), 3.0);
+  EXPECT_DOUBLE_EQ(circle.radius_m, 0.5);
+  // The base class's default is AVE's circle: R' = sqrt(X'^2 + Y'^2) with
+  // X' = 0.5 + 0.1 + 0.6 = 1.2 and Y' = 1.0 + 0.1 + 0.6 = 1.7, so R' = 2.0809.
+  const ViewCircle ave = Strategy().ViewsOf(box, StrategyContext{});
+  EXPECT_NEAR(ave.radius_m, std::sqrt(1.2 * 1.2 + 1.7 * 1.7), 1e-9);
+}
+
+TEST(NbvParametersTest, TheTableGivesTheStructsDefaultsAndRanges) {
+  const ParameterInfo* n = FindParameter("parameters.num_candidates");
+  ASSERT_NE(n, nullptr);
+  EXPECT_EQ(n->default_value, 8);
+  EXPECT_EQ(n->min, 3);
+  EXPECT_EQ(n->max, 256);
+  EXPECT_EQ(FindParameter("frontier.max_reached")->default_value, 2);
+  EXPECT_EQ(FindParameter("budget.max_views")->default_value, 0);
+  EXPECT_EQ(FindParameter("radius"), nullptr);
+
+  NbvParameters p;
+  FieldError error;
+  EXPECT_TRUE(p.IsValid(&error));
+  EXPECT_EQ(p.RaysPerObject(), 8.0 * 320 * 240);   // 614,400
+  p.sphere = true;
+  EXPECT_EQ(p.RaysPerObject(), 3.0 * 8 * 320 * 240);
+  p.gain_threshold = std::nan("");
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error.field, "parameters.gain_threshold");
+  EXPECT_EQ(error.problem, "must be finite (got nan)");
+  p = NbvParameters();
+  p.num_candidates = 256;
+  p.gain_rays_h = p.gain_rays_v = 450;   // 256 x 450 x 450 = 51,840,000 > 50,000,000
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error.kind, FieldError::Kind::kTooMuchWork);
+  p.gain_rays_v = 434;   // 256 x 450 x 434 = 49,996,800
+  EXPECT_TRUE(p.IsValid(&error));
+
+  Budget b;
+  b.max_sim_time_s = -1;
+  EXPECT_FALSE(b.IsValid(&error));
+  EXPECT_EQ(error.field, "budget.max_sim_time_s");
+}
+
+TEST(SessionConfigTest, TheRulesOfAMap) {
+  SessionConfig c;
+  FieldError error;
+  EXPECT_TRUE(c.IsValid(&error));
+  c.sensor_model.free_threshold = 0.6;   // above the occupied threshold of 0.5
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error.field, "sensor_model.free_threshold");
+  EXPECT_EQ(error.problem, "must not exceed occupied_threshold");
+  c = SessionConfig();
+  c.sensor_model.clamp_min = 0.45;   // above prob_miss 0.4: clamping must enclose it
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error.field, "sensor_model.clamp_min");
+  c = SessionConfig();
+  c.sensor_model.prob_hit = 0.5;   // the open interval (0.5, 1)
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error.problem, "must be in (0.5, 1) (got 0.5)");
+  c = SessionConfig();
+  c.resolution_m = 0.01;
+  c.sensor_model.max_range_m = 20.0;   // 2,000 voxels: the limit
+  EXPECT_TRUE(c.IsValid(&error));
+  c.sensor_model.max_range_m = 20.02;   // 2,002
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_EQ(error.field, "sensor_model.max_range_m");
+}
+
+}  // namespace
+}  // namespace save::planner
