@@ -177,16 +177,27 @@ int EpisodeComputeThreads(unsigned cores, int jobs) {
   return std::clamp(static_cast<int>(cores) / std::max(1, jobs), 1, 2);
 }
 
+namespace {
+
+std::map<std::string, std::string>& Labels() {
+  static std::map<std::string, std::string> labels = {{"human", "Human"}};
+  return labels;
+}
+
+}  // namespace
+
+void SetStrategyLabels(std::map<std::string, std::string> labels) {
+  labels.emplace("human", "Human");
+  Labels() = std::move(labels);
+}
+
 std::string StrategyLabel(const std::string& strategy) {
   // A grid's series: the strategy's label and its parameters.
   if (const size_t at = strategy.find('@'); at != std::string::npos) {
     return StrategyLabel(strategy.substr(0, at)) + " " + strategy.substr(at + 1);
   }
-  if (strategy == "s-ave") return "S-AvE";
-  if (strategy == "ave") return "AVE";
-  if (strategy == "frontier") return "FE";
-  if (strategy == "human") return "Human";
-  return strategy;
+  const auto found = Labels().find(strategy);
+  return found == Labels().end() ? strategy : found->second;
 }
 
 bool WriteResultsCsv(const std::vector<RunRecord>& runs, const std::string& path, std::string* error) {

@@ -38,9 +38,14 @@ void LoadRun(RunRecord* run);
    "human" (written by `save teleop`), as records with repeat numbers per world. */
 std::vector<RunRecord> FindHumanRuns(const std::string& dir, std::string* error);
 
-/* The display name of a strategy in tables and figures: S-AvE, AVE, FE, Human; a grid's
-   series "s-ave@camera-width=320" is "S-AvE camera-width=320". */
+/* The display name of a strategy in tables and figures: its label in the planner's
+   listing (S-AvE, AVE, FE), as SetStrategyLabels was given it, "Human" for teleop runs,
+   else the name itself; a grid's series "s-ave@camera-width=320" is
+   "S-AvE camera-width=320". */
 std::string StrategyLabel(const std::string& strategy);
+/* The labels by strategy name (client/strategies.h: UseStrategyLabels); set once by a
+   command before it reports. */
+void SetStrategyLabels(std::map<std::string, std::string> labels);
 
 /* The compute threads each episode's servers get when `jobs` episodes share `cores`: their
    share, at least 1 and at most 2 (the servers' own default). Side by side, two processes

@@ -21,6 +21,7 @@
 #include "client/commands.h"
 #include "client/oracle.h"
 #include "client/server_process.h"
+#include "client/strategies.h"
 #include "client/sweep.h"
 #include "common/flags.h"
 
@@ -149,12 +150,36 @@ unsigned AvailableCpus() {
 // `save benchmark --task DIR`: runs one episode of the sweep in DIR, the one --index (or
 // the scheduler's SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX) names, by becoming its
 // `save explore`: the scheduler's signals (a preemption's SIGTERM) reach it directly.
+/* Asks the save-planner beside save which strategies it knows, checks `strategies`
+   against them and takes its labels for the report. False with the usage error in
+   `error`, or with `error` empty when the planner could not be asked (said on stderr). */
+bool CheckStrategies(const std::vector<std::string>& strategies, std::string* error) {
+  PlannerListing listing;
+  std::string why;
+  if (!LocalPlannerListing(std::filesystem::temp_directory_path().string(), &listing, &why)) {
+    std::cerr << "save benchmark: " << why << "\n";
+    error->clear();
+    return false;
+  }
+  for (const std::string& strategy : strategies) {
+    if (std::string unknown = UnknownStrategy(listing, "--strategies", strategy); !unknown.empty()) {
+      *error = std::move(unknown);
+      return false;
+    }
+  }
+  UseStrategyLabels(listing);
+  return true;
+}
+
 int RunTask(const std::string& dir, int64_t index, bool index_set) {
   Matrix matrix;
   std::string error;
   if (!ReadSweepFile(dir + "/sweep.tsv", &matrix, &error)) {
     std::cerr << "save benchmark --task: " << error << "\n";
     return 2;
+  }
+  if (!CheckStrategies(matrix.settings.strategies, &error)) {   // the episode itself says more
+    std::cerr << "save benchmark --task: " << (error.empty() ? "the log shows strategy names, not labels" : error) << "\n";
   }
   if (!index_set) {
     for (const char* name : {"SLURM_ARRAY_TASK_ID", "JOB_COMPLETION_INDEX"}) {
@@ -221,6 +246,10 @@ int Collect(const std::string& dir, const std::string& human_dir, bool no_plots)
     std::cerr << "save benchmark --collect: " << error << "\n";
     return 2;
   }
+  if (!CheckStrategies(matrix.settings.strategies, &error)) {
+    std::cerr << "save benchmark --collect: " << (error.empty() ? "the tables show strategy names, not labels" : error)
+              << "\n";
+  }
   const std::string base = std::filesystem::absolute(dir).lexically_normal().string();
   std::vector<RunRecord> runs;
   std::vector<int> rerun;
@@ -274,7 +303,7 @@ int RunBenchmark(int argc, const char* const* argv) {
   flags.AddString("worlds", &worlds_flag, "LIST",
                   "comma-separated world names, or 'all' for the paper's five (prof_office, phd_office, apartment_4, "
                   "rococolab, test_apartment_2)");
-  flags.AddString("strategies", &strategies_flag, "LIST", "comma-separated: s-ave, ave, frontier (default all three)");
+  flags.AddString("strategies", &strategies_flag, "LIST", "comma-separated strategies the planner knows (save strategies lists them; default s-ave,ave,frontier)");
   flags.AddString("out", &out, "DIR", "where the results go (required, but with --task and --collect)");
   flags.AddInt("jobs", &jobs, "N",
                "episodes run at once (default 2); each one's servers compute on their share of the cores (1 or 2 threads)");
@@ -367,12 +396,11 @@ int RunBenchmark(int argc, const char* const* argv) {
   settings.strategies = SplitList(strategies_flag);
   settings.repeats = static_cast<int>(repeats);
   settings.worlds_dir = worlds_dir.empty() ? "" : std::filesystem::absolute(worlds_dir).lexically_normal().string();
-  for (const std::string& strategy : settings.strategies) {
-    if (strategy != "s-ave" && strategy != "ave" && strategy != "frontier") {
-      return flags.UsageError("--strategies: unknown strategy '" + strategy + "'");
-    }
-  }
   std::string error;
+  if (!CheckStrategies(settings.strategies, &error)) {
+    if (!error.empty()) return flags.UsageError(error);
+    return 1;
+  }
   if (!ParseGrid(grid_flag, &settings.grid, &error)) return flags.UsageError(error);
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.

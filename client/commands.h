@@ -14,5 +14,6 @@ int RunOracle(int argc, const char* const* argv);
 int RunBenchmark(int argc, const char* const* argv);
 int RunTeleop(int argc, const char* const* argv);
 int RunLoad(int argc, const char* const* argv);
+int RunStrategies(int argc, const char* const* argv);
 
 }  // namespace save::client

@@ -5,6 +5,7 @@
 
 #include "client/channel.h"
 #include "client/oracle.h"
+#include "client/strategies.h"
 
 namespace save::client {
 
@@ -62,7 +63,7 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
 }
 
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
-                    std::string* error) {
+                    std::string* error, bool* usage_error) {
   std::error_code ec;
   std::filesystem::create_directories(setup.out, ec);
   if (ec) {
@@ -70,9 +71,23 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
     return false;
   }
   CatchStopSignals();
+  if (!servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error,
+                        setup.compute_threads, setup.security)) {
+    return false;
+  }
+  if (setup.check_strategy) {
+    // The strategy is the planner's to know: one built with strategies of its own takes
+    // their names too.
+    PlannerListing listing;
+    if (!FetchListing(servers->planner(), &listing, error)) return false;
+    if (std::string unknown = UnknownStrategy(listing, "--strategy", options->strategy); !unknown.empty()) {
+      *error = std::move(unknown);
+      if (usage_error != nullptr) *usage_error = true;
+      return false;
+    }
+  }
   if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
-  return servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error,
-                          setup.compute_threads, setup.security);
+  return true;
 }
 
 }  // namespace save::client

@@ -44,7 +44,8 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
 /* What `save explore` and `save teleop` do before their loop: create `out`, catch
    SIGINT/SIGTERM (they end the episode in order), attach the oracle unless `no_oracle`,
    connect or start the servers (logs in `out`). False with `error` when `out` cannot be
-   created or the servers do not come up. */
+   created or the servers do not come up; with `check_strategy`, `usage_error` is set when
+   the planner does not know options->strategy (before the oracle costs anything). */
 struct EpisodeSetup {
   std::string command;                     // "save explore", for messages
   std::string planner_address, sim_address;  // both empty: start them
@@ -52,8 +53,9 @@ struct EpisodeSetup {
   bool no_oracle = false;
   int compute_threads = 0;                 // for the servers it starts; 0 = their default
   ClientSecurity security;                 // for servers given by address
+  bool check_strategy = true;              // options->strategy must be one the planner knows
 };
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
-                    std::string* error);
+                    std::string* error, bool* usage_error = nullptr);
 
 }  // namespace save::client

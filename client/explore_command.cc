@@ -43,7 +43,7 @@ int RunExplore(int argc, const char* const* argv) {
                    "(docs/metrics.md). ori_achievable comes from the visibility oracle of the world\n"
                    "(save oracle), computed on first use and cached.");
   flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
-  flags.AddString("strategy", &options.strategy, "NAME", "s-ave, ave or frontier (default s-ave)");
+  flags.AddString("strategy", &options.strategy, "NAME", "a strategy the planner knows (save strategies lists them; default s-ave)");
   flags.AddString("out", &out, "DIR", "where the episode's files go (required)");
   flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
   flags.AddString("sim", &sim_address, "HOST:PORT", "a running simulator (default: start one)");
@@ -85,9 +85,6 @@ int RunExplore(int argc, const char* const* argv) {
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   if (options.world.empty()) return flags.UsageError("--world is required");
   if (out.empty()) return flags.UsageError("--out is required");
-  if (options.strategy != "s-ave" && options.strategy != "ave" && options.strategy != "frontier") {
-    return flags.UsageError("--strategy must be s-ave, ave or frontier (got '" + options.strategy + "')");
-  }
   // The flags a benchmark passes to its episodes are checked against the table its grid
   // is checked against (client/sweep.h), so the two can never disagree on a range.
   for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
@@ -126,10 +123,11 @@ int RunExplore(int argc, const char* const* argv) {
   const bool live = isatty(STDERR_FILENO);
   EpisodeServers servers;
   std::string connect_error;
+  bool usage_error = false;
   if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle,
                        static_cast<int>(compute_threads), security},
-                      live, &options,
-                      &servers, &connect_error)) {
+                      live, &options, &servers, &connect_error, &usage_error)) {
+    if (usage_error) return flags.UsageError(connect_error);
     std::cerr << "save explore: " << connect_error << "\n";
     return 1;
   }

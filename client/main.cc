@@ -21,6 +21,7 @@ constexpr Command kCommands[] = {
     {"teleop", "drive the robot from the keyboard (the Human baseline), ORI live, same files", save::client::RunTeleop},
     {"nbv", "ask the planner for one NextBestView decision and print it", save::client::RunNbv},
     {"oracle", "compute (and cache) which truth voxels a reachable camera pose can see", save::client::RunOracle},
+    {"strategies", "the strategies, gain metrics and tunables a planner knows", save::client::RunStrategies},
     {"load", "put a planner under a fleet's load: errors, latency percentiles, memory", save::client::RunLoad},
 };
 

@@ -65,7 +65,7 @@ void Print(const v1::NextBestViewResponse& r, std::ostream& out) {
 }  // namespace
 
 int RunNbv(int argc, const char* const* argv) {
-  std::string planner = kDefaultPlannerAddress, session, pose_text, strategy = "s-ave", metric;
+  std::string planner = kDefaultPlannerAddress, session, pose_text, strategy, metric;
   double timeout_s = 10.0;
   FlagParser flags("save nbv",
                    "Asks the planner for one NextBestView decision for a session and prints it:\n"
@@ -74,7 +74,7 @@ int RunNbv(int argc, const char* const* argv) {
   flags.AddString("planner", &planner, "HOST:PORT", "the planning server");
   flags.AddString("session", &session, "ID", "the session holding the robot's map (required)");
   flags.AddString("pose", &pose_text, "X,Y,YAW", "the robot's base pose, metres and radians (required)");
-  flags.AddString("strategy", &strategy, "NAME", "s-ave, ave or frontier");
+  flags.AddString("strategy", &strategy, "NAME", "a strategy the planner knows (save strategies lists them; default: the planner's first)");
   flags.AddString("gain-metric", &metric, "NAME", "information-gain metric (default: the planner's)");
   flags.AddDouble("timeout-s", &timeout_s, "S", "deadline of the call");
   ClientSecurity security;

@@ -188,6 +188,7 @@ int RunTeleop(int argc, const char* const* argv) {
   setup.oracle_cache = oracle_cache;
   setup.out = out;
   setup.no_oracle = no_oracle;
+  setup.check_strategy = false;   // a human drives: the planner only keeps the map
   if (!PrepareEpisode(setup, live, &options, &servers, &error)) {
     std::cerr << "save teleop: " << error << "\n";
     return 1;

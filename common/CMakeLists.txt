@@ -1,5 +1,5 @@
 # save_common: code both servers and the client share, with no gRPC in it.
-add_library(save_common STATIC flags.cc log.cc yaml_file.cc)
+add_library(save_common STATIC flags.cc log.cc yaml_file.cc planner_listing.cc)
 target_include_directories(save_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(save_common PUBLIC yaml-cpp Threads::Threads)
 save_warnings(save_common)

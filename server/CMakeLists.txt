@@ -23,11 +23,11 @@ target_link_libraries(save_planner_store PUBLIC save_planner_api)
 save_warnings(save_planner_store)
 
 # save_planner_service: the thin gRPC layer over the core.
-add_library(save_planner_service STATIC service/planner_service.cc service/planner_config.cc)
+add_library(save_planner_service STATIC service/planner_service.cc service/planner_config.cc service/planner_main.cc)
 target_link_libraries(save_planner_service PUBLIC save_planner_store save_planner_api)
+target_compile_definitions(save_planner_service PRIVATE SAVE_DEFAULT_ONTOLOGY="${SAVE_DATA_DIR}/ontology/typical_sizes.yaml")
 save_warnings(save_planner_service)
 
 add_executable(save-planner main.cc)
-target_compile_definitions(save-planner PRIVATE SAVE_DEFAULT_ONTOLOGY="${SAVE_DATA_DIR}/ontology/typical_sizes.yaml")
 target_link_libraries(save-planner PRIVATE save_planner_service)
 save_warnings(save-planner)

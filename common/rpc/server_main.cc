@@ -46,6 +46,7 @@ int RunServerMain(const ServerProgram& program, int argc, char** argv) {
                   program.help_extra +
                   "Exit codes: 0 after a clean shutdown, 1 on a startup error, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv); code >= 0) return code;
+  if (program.print_only && program.print_only()) return 0;
 
   try {
     const YamlFile file = config_path.empty() ? YamlFile() : LoadYamlFile(config_path);

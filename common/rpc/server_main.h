@@ -32,6 +32,10 @@ struct ServerProgram {
   std::vector<std::string> config_sections;   // top-level keys it reads besides server, log_level
   /* Adds the program's own flags (their variables must outlive RunServerMain). */
   std::function<void(FlagParser& flags)> add_flags;
+  /* Runs right after the flags are parsed: true when a flag asked only for something to
+     be printed (e.g. --list-strategies), which it printed; the program then exits 0
+     without serving. */
+  std::function<bool()> print_only;
   /* Reads the program's sections of a config file; throws YamlError. */
   std::function<void(const YamlFile& file)> read_config;
   /* Applies the program's flags over its config and builds its service; false with

@@ -11,7 +11,7 @@ struct Row {
 };
 
 template <class T>
-ParameterInfo WithDefault(ParameterInfo info, double (*get)(const T&)) {
+ParameterInfo WithDefault(ParameterInfo info, double (*get)(const T&)) {   // the row with T{}'s value
   info.default_value = get(T{});
   return info;
 }

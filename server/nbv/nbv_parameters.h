@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/field_error.h"
+#include "common/planner_listing.h"
 #include "server/explore/frontier_goals.h"
 #include "server/nbv/view_geometry.h"
 
@@ -53,13 +54,8 @@ struct Budget {
 /* FrontierParams (explore/frontier_goals.h) against the table's "frontier." rows. */
 bool IsValidFrontier(const FrontierParams& frontier, FieldError* error);
 
-/* One row of the table. */
-struct ParameterInfo {
-  std::string field;       // as NextBestViewRequest names it
-  double min = 0.0, max = 0.0;
-  double default_value = 0.0;
-  std::string meaning;
-};
+/* One row of the table: field, range, default, meaning. */
+using ParameterInfo = ListedTunable;
 
 /* Every tunable of a decision, in the request's order. */
 const std::vector<ParameterInfo>& DecisionParameters();

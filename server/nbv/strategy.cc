@@ -1,5 +1,6 @@
 #include "server/nbv/strategy.h"
 
+#include "server/nbv/info_gain.h"
 #include "server/nbv/nbv_parameters.h"
 
 namespace save::planner {
@@ -69,5 +70,14 @@ const Strategy* FindStrategy(const std::string& name) {
   return entry == nullptr ? nullptr : entry->strategy.get();
 }
 
+PlannerListing ListPlanner() {
+  PlannerListing listing;
+  for (const StrategyEntry* e : StrategyRegistry::Global().All()) {
+    listing.strategies.push_back({e->info.name, e->info.label, e->info.description, e->info.parameters});
+  }
+  for (const GainMetricInfo* g : GainMetrics().All()) listing.gain_metrics.push_back({g->name, g->description});
+  listing.tunables = DecisionParameters();
+  return listing;
+}
 
 }  // namespace save::planner

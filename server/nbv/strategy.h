@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "common/named_registry.h"
+#include "common/planner_listing.h"
 #include "common/robot_models.h"
 #include "server/nbv/view_geometry.h"
 #include "server/ontology/ontology.h"
@@ -105,6 +106,10 @@ class StrategyRegistry {
 
 /* The global registry's strategy of that name ("" = the default), or null. */
 const Strategy* FindStrategy(const std::string& name);
+
+/* The global registries and the decision's table, for --list-strategies and the
+   ListStrategies RPC. */
+PlannerListing ListPlanner();
 
 /* Registers the strategies that ship with the planner (strategies/builtin.cc). */
 void RegisterBuiltinStrategies(StrategyRegistry* registry);

@@ -131,6 +131,29 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
   correction->set_distance_m(d.circle.distance_m);
 }
 
+void ToProto(const PlannerListing& listing, v1::ListStrategiesResponse* out) {
+  for (const ListedStrategy& s : listing.strategies) {
+    v1::StrategyInfo* info = out->add_strategies();
+    info->set_name(s.name);
+    info->set_label(s.label);
+    info->set_description(s.description);
+    for (const std::string& p : s.parameters) info->add_parameters(p);
+  }
+  for (const ListedGainMetric& g : listing.gain_metrics) {
+    v1::GainMetricInfo* info = out->add_gain_metrics();
+    info->set_name(g.name);
+    info->set_description(g.description);
+  }
+  for (const ListedTunable& t : listing.tunables) {
+    v1::TunableInfo* info = out->add_tunables();
+    info->set_field(t.field);
+    info->set_min(t.min);
+    info->set_max(t.max);
+    info->set_default_value(t.default_value);
+    info->set_meaning(t.meaning);
+  }
+}
+
 void ToProto(const ObjectProgress& progress, v1::ObjectInfo* info) {
   info->set_state(progress.processed ? v1::OBJECT_STATE_PROCESSED : v1::OBJECT_STATE_UNPROCESSED);
   info->set_processed_reason(progress.reason);

@@ -474,6 +474,15 @@ grpc::ServerWriteReactor<v1::ExportMapChunk>* PlannerService::ExportMap(grpc::Ca
   });
 }
 
+grpc::ServerUnaryReactor* PlannerService::ListStrategies(grpc::CallbackServerContext* context,
+                                                         const v1::ListStrategiesRequest*,
+                                                         v1::ListStrategiesResponse* response) {
+  return rpc::Unary(calls_, context, [=](const std::string&) {
+    ToProto(ListPlanner(), response);
+    return grpc::Status::OK;
+  });
+}
+
 grpc::ServerUnaryReactor* PlannerService::GetSessionStats(grpc::CallbackServerContext* context,
                                                           const v1::GetSessionStatsRequest* request,
                                                           v1::SessionStats* response) {

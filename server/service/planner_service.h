@@ -64,6 +64,8 @@ class PlannerService final : public v1::Planner::CallbackService {
                                             v1::SessionStats* response) override;
   grpc::ServerUnaryReactor* QueryVoxels(grpc::CallbackServerContext* context, const v1::QueryVoxelsRequest* request,
                                         v1::QueryVoxelsResponse* response) override;
+  grpc::ServerUnaryReactor* ListStrategies(grpc::CallbackServerContext* context, const v1::ListStrategiesRequest* request,
+                                           v1::ListStrategiesResponse* response) override;
 
   /* The session named by `id` if `principal` owns it: NOT_FOUND, or PERMISSION_DENIED for
      another principal's, naming `field`. */

@@ -41,3 +41,9 @@ save_test(crash_test SOURCES crash_test.cc LIBS save_client LABELS integration)
 target_compile_definitions(crash_test PRIVATE SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner>"
   SAVE_SIM_BIN="$<TARGET_FILE:save-sim>" SAVE_CLI_BIN="$<TARGET_FILE:save>" SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 add_dependencies(crash_test save-planner save-sim save)
+
+save_test(plugin_episode_test SOURCES plugin_episode_test.cc LIBS save_client LABELS integration)
+target_compile_definitions(plugin_episode_test PRIVATE SAVE_CLI_BIN="$<TARGET_FILE:save>"
+  SAVE_PLANNER_BIN="$<TARGET_FILE:save-planner-example>" SAVE_SIM_BIN="$<TARGET_FILE:save-sim>"
+  SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+add_dependencies(plugin_episode_test save save-planner save-planner-example save-sim)

@@ -9,3 +9,7 @@ set_tests_properties(python_interop PROPERTIES LABELS integration TIMEOUT 120)
 # docs/api.md is generated from the protos; this fails when someone forgot to regenerate.
 add_test(NAME api_doc_current COMMAND ${SAVE_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/gen_api_doc.py --check)
 set_tests_properties(api_doc_current PROPERTIES LABELS unit)
+
+# docs/strategies.md is the planner's own --list-strategies output.
+add_test(NAME strategies_doc_current COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen_strategies_doc $<TARGET_FILE:save-planner> --check)
+set_tests_properties(strategies_doc_current PROPERTIES LABELS unit)

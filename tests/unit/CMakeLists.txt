@@ -12,7 +12,7 @@ target_compile_definitions(sim_core_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOUR
 save_test(semantic_map_test SOURCES semantic_map_test.cc LIBS save_planner_service save_sim_core save::octomap LABELS unit)
 target_compile_definitions(semantic_map_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 
-save_test(nbv_core_test SOURCES nbv_core_test.cc strategy_registry_test.cc LIBS save_planner_core LABELS unit)
+save_test(nbv_core_test SOURCES nbv_core_test.cc strategy_registry_test.cc LIBS save_planner_core save_example_plugins LABELS unit)
 target_compile_definitions(nbv_core_test PRIVATE SAVE_ONTOLOGY_FILE="${PROJECT_SOURCE_DIR}/ontology/typical_sizes.yaml")
 
 save_test(frontiers_test SOURCES frontiers_test.cc LIBS save_planner_core save_sim_core LABELS unit)

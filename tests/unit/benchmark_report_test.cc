@@ -17,6 +17,8 @@ namespace {
 class BenchmarkReportTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The built-in planner's labels, as `save benchmark` takes them from its listing.
+    SetStrategyLabels({{"s-ave", "S-AvE"}, {"ave", "AVE"}, {"frontier", "FE"}});
     dir_ = std::filesystem::path(::testing::TempDir()) / ("bench_report_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
   }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/plugins/example_plugins.h"
+
 #include "server/map/ray_keys.h"
 #include "server/core/session_store.h"
 #include "server/nbv/info_gain.h"
@@ -170,6 +172,11 @@ TEST_F(GainMetricTest, EachMetricByHand) {
   EXPECT_NEAR(Gain("proximity-count"), v4, 1e-6);
   // Its one ray meets a free voxel first: neither an occupied nor an occlusion-plane ray.
   EXPECT_NEAR(Gain("area-factor"), 0.0, 1e-12);
+  // The docs' example metric (tests/plugins), not registered: its one ray meets the box.
+  EXPECT_EQ(ComputeGain(map_, query_, testing::RaysInBoxGain()), 1.0);
+  query_.box_min.y() = 0.3;   // the box beside the ray
+  query_.box_max.y() = 0.4;
+  EXPECT_EQ(ComputeGain(map_, query_, testing::RaysInBoxGain()), 0.0);
 }
 
 TEST(AreaFactorTest, PeaksAtAlphaAndVanishesAtTheEnds) {
