@@ -19,6 +19,7 @@
 #include "server/core/session_store.h"
 #include "server/map/octree_io.h"
 #include "server/map/ray_keys.h"
+#include "server/nbv/gains/unobserved_voxel.h"
 #include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"
 #include "sim_server/simulator.h"
@@ -108,19 +109,20 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   octomap::KeyRay ray;
   result.baseline_ms = bench::MedianMs(std::min(options.repeats, 3), [&] {
     for (size_t i = 0; i < queries.size(); ++i) {
-      const std::unique_ptr<RayScorer> scorer = metric.make(map, queries[i]);
-      const GainRays& rays = scorer->rays();
+      // The metric's own scorer, called directly as ComputeGain calls it.
+      MetricScorer<UnobservedVoxel> scorer(map, queries[i]);
+      const GainRays& rays = scorer.rays();
       const octomap::point3d origin(float(rays.origin.x()), float(rays.origin.y()), float(rays.origin.z()));
       for (const Eigen::Vector3d& d : rays.directions) {
         const Eigen::Vector3f end = rays.RayEnd(d);
         tree->computeRayKeys(origin, octomap::point3d(end.x(), end.y(), end.z()), ray);
         for (const octomap::OcTreeKey& k : ray) {
           const octomap::OcTreeNode* node = tree->search(k);
-          if (!scorer->Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
+          if (!scorer.Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
         }
-        scorer->EndRay();
+        scorer.EndRay();
       }
-      theirs[i] = scorer->Result();
+      theirs[i] = scorer.Result();
     }
   });
   result.agree = ours == theirs;

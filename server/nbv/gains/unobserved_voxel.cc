@@ -1,24 +1,6 @@
-// unobserved-voxel (the paper's): the sum of P_v over the unknown voxels in the box. With
-// p = 0.5 a ray adds 0.5 + 0.25 + ..., like the original's 0.5^k.
-#include "server/nbv/gain_walk.h"
+#include "server/nbv/gains/unobserved_voxel.h"
 
 namespace save::planner {
-namespace {
-
-struct UnobservedVoxel {
-  static constexpr bool kNeedsEntropy = false;
-  double ray = 0.0, total = 0.0;
-  void InBox(const InBoxVoxel& v, const SemanticMap&) {
-    if (v.state == VoxelState::kUnknown) ray += v.visibility;
-  }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    ray = 0.0;
-  }
-  double Result() const { return total; }
-};
-
-}  // namespace
 
 GainMetricInfo UnobservedVoxelGain() {
   return GainMetricOf<UnobservedVoxel>("unobserved-voxel", "sum of P_v over the unknown voxels in the box (the paper's)");
