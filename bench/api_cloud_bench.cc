@@ -8,7 +8,7 @@
 #include "per_point_cloud.pb.h"  // generated from bench/per_point_cloud.proto
 #include "common/rpc/cloud_chunks.h"
 #include "save/v1/planner.pb.h"
-#include "server/service/cloud_assembler.h"
+#include "server/api/cloud_assembler.h"
 
 namespace save::bench {
 namespace {

@@ -9,11 +9,11 @@
 
 #include "bench/bench_registry.h"
 #include "server/explore/frontier_goals.h"
-#include "server/explore/frontiers.h"
+#include "server/map/frontiers.h"
 #include "server/map/semantic_map.h"
-#include "sim_server/simulator.h"
+#include "sim/simulator.h"
 #include "tests/support/sim_capture.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::planner {
 namespace {

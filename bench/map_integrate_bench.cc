@@ -11,9 +11,9 @@
 
 #include "bench/bench_registry.h"
 #include "server/map/semantic_map.h"
-#include "sim_server/simulator.h"
+#include "sim/simulator.h"
 #include "tests/support/sim_capture.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::planner {
 namespace {

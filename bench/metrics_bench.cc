@@ -11,10 +11,10 @@
 #include "bench/bench_registry.h"
 #include "server/map/octree_io.h"
 #include "server/map/semantic_map.h"
-#include "sim_server/sensors/depth_camera.h"
-#include "sim_server/truth/ground_truth.h"
-#include "sim_server/world/ray_caster.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/sensors/depth_camera.h"
+#include "sim/truth/ground_truth.h"
+#include "sim/world/ray_caster.h"
+#include "sim/world/world_loader.h"
 #include "tests/support/sim_capture.h"
 
 namespace save::planner {

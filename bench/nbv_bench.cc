@@ -16,15 +16,15 @@
 
 #include "bench/bench_registry.h"
 #include "common/parallel.h"
-#include "server/core/session_store.h"
+#include "server/session/session_store.h"
 #include "server/map/octree_io.h"
 #include "server/map/ray_keys.h"
 #include "server/nbv/gains/unobserved_voxel.h"
 #include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"
-#include "sim_server/simulator.h"
+#include "sim/simulator.h"
 #include "tests/support/sim_capture.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::planner {
 namespace {

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "bench/bench_registry.h"
-#include "sim_server/sensors/depth_camera.h"
-#include "sim_server/world/bullet_world.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/sensors/depth_camera.h"
+#include "sim/world/bullet_world.h"
+#include "sim/world/world_loader.h"
 
 namespace save::sim {
 namespace {

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::client {
 

@@ -1,5 +1,5 @@
 // The visibility oracle behind `ori_achievable` (docs/metrics.md): computed from the world
-// file with sim_server/truth/visibility_oracle and cached on disk, once per world,
+// file with sim/truth/visibility_oracle and cached on disk, once per world,
 // resolution and fingerprint (the world's geometry, camera, robot and the sampling
 // options), so that `save explore` and `save benchmark` pay for it once.
 //
@@ -13,7 +13,7 @@
 #include <map>
 #include <string>
 
-#include "sim_server/truth/visibility_oracle.h"
+#include "sim/truth/visibility_oracle.h"
 
 namespace save::client {
 

@@ -1,6 +1,6 @@
 # save_planner_core: the planner's logic, with no gRPC in it.
-add_library(save_planner_core STATIC core/session.cc core/session_store.cc core/exploration_state.cc
-  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc explore/frontiers.cc explore/frontier_goals.cc
+add_library(save_planner_core STATIC model/exploration_state.cc model/session_config.cc session/session.cc session/session_store.cc
+  map/semantic_map.cc map/nav_grid.cc map/octree_io.cc map/frontiers.cc explore/frontier_goals.cc
   ontology/ontology.cc nbv/view_geometry.cc nbv/info_gain.cc nbv/occlusion_grid.cc nbv/next_best_view.cc
   nbv/nbv_parameters.cc nbv/strategy.cc nbv/strategies/builtin.cc nbv/strategies/save.cc nbv/strategies/ave.cc
   nbv/strategies/frontier.cc nbv/gains/builtin.cc nbv/gains/unobserved_voxel.cc nbv/gains/occlusion_aware.cc
@@ -12,8 +12,8 @@ target_link_libraries(save_planner_core PUBLIC save_common Eigen3::Eigen PRIVATE
 save_warnings(save_planner_core)
 
 # save_planner_api: save.v1 requests checked and turned into core structs, and back.
-add_library(save_planner_api STATIC service/planner_requests.cc service/cloud_assembler.cc service/map_messages.cc
-            service/nbv_messages.cc)
+add_library(save_planner_api STATIC api/planner_requests.cc api/cloud_assembler.cc api/map_messages.cc
+            api/nbv_messages.cc)
 target_link_libraries(save_planner_api PUBLIC save_planner_core save_rpc)
 save_warnings(save_planner_api)
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "server/core/exploration_state.h"
-#include "server/explore/frontiers.h"
+#include "server/model/exploration_state.h"
+#include "server/map/frontiers.h"
 #include "server/map/semantic_map.h"
 #include "server/reach/reachability.h"
 

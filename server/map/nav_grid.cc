@@ -136,4 +136,13 @@ void NavGrid::Extent(uint16_t* x_min, uint16_t* y_min, uint16_t* x_max, uint16_t
   *y_max = known_y_max_;
 }
 
+NavGridConfig NavGridFor(const RobotModel& robot, double resolution_m) {
+  NavGridConfig nav;
+  nav.band_max_m = robot.height_m;
+  // A voxel's extent of margin: obstacles are known as voxels, and the cell test measures
+  // to their centres, so the true surface can be up to half a voxel diagonal nearer.
+  nav.inflation_radius_m = robot.footprint.CircumscribedRadiusM() + resolution_m;
+  return nav;
+}
+
 }  // namespace save::planner

@@ -22,6 +22,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/robot_models.h"
 #include "server/map/voxel_key.h"
 
 namespace save::planner {
@@ -115,5 +116,9 @@ class NavGrid {
   Tile* last_tile_ = nullptr;
   size_t known_ = 0;
 };
+
+/* The navigation grid's band and inflation for a robot: its height, and its
+   circumscribed radius plus one voxel. */
+NavGridConfig NavGridFor(const RobotModel& robot, double resolution_m);
 
 }  // namespace save::planner

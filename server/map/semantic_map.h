@@ -27,9 +27,9 @@
 
 #include <Eigen/Core>
 
-#include "server/core/labelled_cloud.h"
-#include "server/core/sensor_model.h"
-#include "server/explore/frontiers.h"
+#include "server/model/labelled_cloud.h"
+#include "server/model/sensor_model.h"
+#include "server/map/frontiers.h"
 #include "server/map/nav_grid.h"
 #include "server/map/voxel_store.h"
 

@@ -25,12 +25,15 @@
 #include <vector>
 
 #include "common/pose2d.h"
-#include "server/core/session.h"
 #include "server/explore/frontier_goals.h"
+#include "server/map/semantic_map.h"
+#include "server/model/exploration_state.h"
+#include "server/model/session_config.h"
 #include "server/nbv/info_gain.h"
 #include "server/nbv/nbv_parameters.h"
 #include "server/nbv/strategy.h"
 #include "server/nbv/view_geometry.h"
+#include "server/ontology/ontology.h"
 #include "server/reach/reachability.h"
 
 namespace save::planner {

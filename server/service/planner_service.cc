@@ -10,10 +10,10 @@
 #include "common/rpc/stream_writer.h"
 #include "common/rpc/validate.h"
 #include "server/map/octree_io.h"
-#include "server/service/cloud_assembler.h"
-#include "server/service/map_messages.h"
-#include "server/service/nbv_messages.h"
-#include "server/service/planner_requests.h"
+#include "server/api/cloud_assembler.h"
+#include "server/api/map_messages.h"
+#include "server/api/nbv_messages.h"
+#include "server/api/planner_requests.h"
 
 namespace save::planner {
 

@@ -19,7 +19,7 @@
 
 #include "common/rpc/call_context.h"
 #include "save/v1/planner.grpc.pb.h"
-#include "server/core/session_store.h"
+#include "server/session/session_store.h"
 #include "server/ontology/ontology.h"
 #include "server/store/data_dir.h"
 

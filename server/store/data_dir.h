@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "server/core/session.h"
+#include "server/session/session.h"
 
 namespace save::planner {
 

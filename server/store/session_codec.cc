@@ -4,8 +4,8 @@
 #include <limits>
 
 #include "server/map/octree_io.h"
-#include "server/service/map_messages.h"
-#include "server/service/planner_requests.h"
+#include "server/api/map_messages.h"
+#include "server/api/planner_requests.h"
 
 namespace save::planner {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "save/store/v1/journal.pb.h"
-#include "server/core/session.h"
+#include "server/session/session.h"
 
 namespace save::planner {
 

@@ -8,7 +8,7 @@
 #include "common/rpc/proto_convert.h"
 #include "common/rpc/stream_writer.h"
 #include "common/rpc/validate.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::sim {
 

@@ -15,7 +15,7 @@
 
 #include "common/rpc/call_context.h"
 #include "save/v1/simulator.grpc.pb.h"
-#include "sim_server/simulator.h"
+#include "sim/simulator.h"
 
 namespace save::sim {
 

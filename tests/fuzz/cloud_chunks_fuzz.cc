@@ -2,8 +2,8 @@
 // IntegrateScanRequest), through CloudAssembler, and a cloud it accepts into a map.
 #include <string>
 
-#include "server/core/session.h"
-#include "server/service/cloud_assembler.h"
+#include "server/session/session.h"
+#include "server/api/cloud_assembler.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

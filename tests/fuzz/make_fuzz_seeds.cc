@@ -9,7 +9,7 @@
 
 #include "common/rpc/cloud_chunks.h"
 #include "server/map/octree_io.h"
-#include "server/service/map_messages.h"
+#include "server/api/map_messages.h"
 #include "server/store/record_file.h"
 #include "server/store/session_codec.h"
 

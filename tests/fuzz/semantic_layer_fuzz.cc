@@ -2,7 +2,7 @@
 // that holds a few voxels, then exported again.
 #include <string>
 
-#include "server/service/map_messages.h"
+#include "server/api/map_messages.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace save::planner;

@@ -2,7 +2,7 @@
 #include <string>
 
 #include "common/yaml_file.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -7,8 +7,8 @@
 #include "client/channel.h"
 #include "client/server_process.h"
 #include "save/v1/simulator.grpc.pb.h"
-#include "sim_server/simulator.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/simulator.h"
+#include "sim/world/world_loader.h"
 
 namespace save {
 namespace {

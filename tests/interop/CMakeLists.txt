@@ -13,3 +13,7 @@ set_tests_properties(api_doc_current PROPERTIES LABELS unit)
 # docs/strategies.md is the planner's own --list-strategies output.
 add_test(NAME strategies_doc_current COMMAND ${PROJECT_SOURCE_DIR}/scripts/gen_strategies_doc $<TARGET_FILE:save-planner> --check)
 set_tests_properties(strategies_doc_current PROPERTIES LABELS unit)
+
+# No #include runs from a lower layer back up (docs/architecture.md, "Layers").
+add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+set_tests_properties(layers PROPERTIES LABELS unit)

@@ -3,11 +3,11 @@
 // assemble from it.
 #pragma once
 
-#include "server/core/labelled_cloud.h"
+#include "server/model/labelled_cloud.h"
 #include <string>
 
-#include "sim_server/simulator.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/simulator.h"
+#include "sim/world/world_loader.h"
 
 namespace save::testing {
 

@@ -1,4 +1,4 @@
-#include "server/service/cloud_assembler.h"
+#include "server/api/cloud_assembler.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "server/explore/frontiers.h"
+#include "server/map/frontiers.h"
 
 #include <gtest/gtest.h>
 
 #include "server/map/semantic_map.h"
-#include "sim_server/simulator.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/simulator.h"
+#include "sim/world/world_loader.h"
 #include "tests/support/sim_capture.h"
 
 namespace save::planner {

@@ -7,7 +7,7 @@
 #include "tests/plugins/example_plugins.h"
 
 #include "server/map/ray_keys.h"
-#include "server/core/session_store.h"
+#include "server/session/session_store.h"
 #include "server/nbv/info_gain.h"
 #include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"

@@ -1,6 +1,6 @@
-#include "server/service/planner_requests.h"
+#include "server/api/planner_requests.h"
 
-#include "server/service/nbv_messages.h"
+#include "server/api/nbv_messages.h"
 
 #include <limits>
 

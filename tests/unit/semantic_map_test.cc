@@ -14,10 +14,10 @@
 
 #include "server/map/key_set.h"
 #include "server/map/octree_io.h"
-#include "server/service/map_messages.h"
-#include "sim_server/simulator.h"
+#include "server/api/map_messages.h"
+#include "sim/simulator.h"
 #include "tests/support/sim_capture.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 
 namespace save::planner {
 namespace {

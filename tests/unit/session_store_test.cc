@@ -1,4 +1,4 @@
-#include "server/core/session_store.h"
+#include "server/session/session_store.h"
 
 #include <set>
 #include <thread>

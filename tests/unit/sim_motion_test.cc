@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "sim_server/robot/motion.h"
-#include "sim_server/simulator.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/robot/motion.h"
+#include "sim/simulator.h"
+#include "sim/world/world_loader.h"
 #include "sim_test_world.h"
 
 namespace save::sim {

@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
-#include "sim_server/sensors/depth_camera.h"
-#include "sim_server/sensors/laser_scanner.h"
-#include "sim_server/truth/ground_truth.h"
-#include "sim_server/world/bullet_world.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/sensors/depth_camera.h"
+#include "sim/sensors/laser_scanner.h"
+#include "sim/truth/ground_truth.h"
+#include "sim/world/bullet_world.h"
+#include "sim/world/world_loader.h"
 #include "sim_test_world.h"
 
 namespace save::sim {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 #include "sim_test_world.h"
 
 namespace save::sim {

@@ -2,7 +2,7 @@
 // check themselves.
 #include <gtest/gtest.h>
 
-#include "server/core/session.h"
+#include "server/session/session.h"
 #include "server/nbv/nbv_parameters.h"
 #include "server/nbv/strategy.h"
 

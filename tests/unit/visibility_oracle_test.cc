@@ -1,10 +1,10 @@
 // The visibility oracle behind ori_achievable: which truth voxels a reachable camera
 // pose sees, checked on a room whose answer is worked out by hand.
-#include "sim_server/truth/visibility_oracle.h"
+#include "sim/truth/visibility_oracle.h"
 
 #include <gtest/gtest.h>
 
-#include "sim_server/world/world_loader.h"
+#include "sim/world/world_loader.h"
 #include "sim_test_world.h"
 
 namespace save::sim {

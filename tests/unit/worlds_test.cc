@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "sim_server/world/bullet_world.h"
-#include "sim_server/world/world_loader.h"
+#include "sim/world/bullet_world.h"
+#include "sim/world/world_loader.h"
 
 namespace save::sim {
 namespace {

@@ -1,0 +1,101 @@
+#include "sim/truth/ground_truth.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace save::sim {
+namespace {
+
+class KeyCollector {
+ public:
+  KeyCollector(const PlacedPose& pose, double resolution) : pose_(pose), inverse_(1.0 / resolution) {}
+  void Add(const Eigen::Vector3d& p_M) {
+    const Eigen::Vector3d p = pose_.ToWorld(p_M);
+    keys_.push_back({CoordToKey(p.x(), inverse_), CoordToKey(p.y(), inverse_), CoordToKey(p.z(), inverse_)});
+  }
+  std::vector<VoxelKey> Take() {
+    std::sort(keys_.begin(), keys_.end());
+    keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
+    return std::move(keys_);
+  }
+
+ private:
+  PlacedPose pose_;
+  double inverse_;
+  std::vector<VoxelKey> keys_;
+};
+
+int Steps(double length, double spacing) { return std::max(1, static_cast<int>(std::ceil(length / spacing))); }
+
+/* Samples the parallelogram origin + s * u + t * v, s, t in [0, 1]. */
+void SampleQuad(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double spacing,
+                KeyCollector* out) {
+  const int nu = Steps(u.norm(), spacing), nv = Steps(v.norm(), spacing);
+  for (int i = 0; i <= nu; ++i) {
+    for (int j = 0; j <= nv; ++j) out->Add(origin + (double(i) / nu) * u + (double(j) / nv) * v);
+  }
+}
+
+void SampleBox(const Part& part, double spacing, KeyCollector* out) {
+  const Eigen::Vector3d lo = part.box_min_M, hi = part.box_max_M, size = hi - lo;
+  const Eigen::Vector3d ex(size.x(), 0, 0), ey(0, size.y(), 0), ez(0, 0, size.z());
+  SampleQuad(lo, ex, ey, spacing, out);
+  SampleQuad(lo + ez, ex, ey, spacing, out);
+  SampleQuad(lo, ex, ez, spacing, out);
+  SampleQuad(lo + ey, ex, ez, spacing, out);
+  SampleQuad(lo, ey, ez, spacing, out);
+  SampleQuad(lo + ex, ey, ez, spacing, out);
+}
+
+void SampleCylinder(const Part& part, double spacing, KeyCollector* out) {
+  const double r = part.radius_m;
+  const int around = Steps(2 * 3.14159265358979323846 * r, spacing);
+  const int up = Steps(part.z_max_m - part.z_min_m, spacing);
+  const int rings = Steps(r, spacing);
+  for (int a = 0; a < around; ++a) {
+    const double angle = 2 * 3.14159265358979323846 * a / around;
+    const double c = std::cos(angle), s = std::sin(angle);
+    for (int k = 0; k <= up; ++k) {
+      const double z = part.z_min_m + (part.z_max_m - part.z_min_m) * k / up;
+      out->Add({part.centre_M.x() + r * c, part.centre_M.y() + r * s, z});
+    }
+    for (int q = 0; q <= rings; ++q) {
+      const double rr = r * q / rings;
+      out->Add({part.centre_M.x() + rr * c, part.centre_M.y() + rr * s, part.z_min_m});
+      out->Add({part.centre_M.x() + rr * c, part.centre_M.y() + rr * s, part.z_max_m});
+    }
+  }
+}
+
+void SampleMesh(const Part& part, double spacing, KeyCollector* out) {
+  for (const auto& tri : part.mesh->triangles) {
+    const Eigen::Vector3d& a = part.mesh->vertices[tri[0]];
+    const Eigen::Vector3d u = part.mesh->vertices[tri[1]] - a, v = part.mesh->vertices[tri[2]] - a;
+    const int n = Steps(std::max({u.norm(), v.norm(), (u - v).norm()}), spacing);
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) out->Add(a + (double(i) / n) * u + (double(j) / n) * v);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<ObjectSurface> SurfaceVoxels(const WorldSpec& world, double resolution, const std::vector<uint32_t>& ids) {
+  const double spacing = 0.25 * resolution;
+  std::vector<ObjectSurface> result;
+  for (const ObjectSpec& object : world.objects) {
+    if (!ids.empty() && std::find(ids.begin(), ids.end(), object.id) == ids.end()) continue;
+    KeyCollector collector(object.pose, resolution);
+    for (const Part& part : object.model->parts) {
+      switch (part.kind) {
+        case Part::Kind::kBox: SampleBox(part, spacing, &collector); break;
+        case Part::Kind::kCylinder: SampleCylinder(part, spacing, &collector); break;
+        case Part::Kind::kMesh: SampleMesh(part, spacing, &collector); break;
+      }
+    }
+    result.push_back({object.id, collector.Take()});
+  }
+  return result;
+}
+
+}  // namespace save::sim

@@ -1,0 +1,106 @@
+// RayCaster: the interface the sensors cast rays through, and Scene, the simulator's own
+// implementation: a bounding-volume hierarchy over the world's primitives in W (boxes
+// rotated about z, vertical cylinders, triangles) with exact ray-primitive tests.
+//
+// Scene is immutable after construction and Cast() is const and re-entrant, so any number
+// of threads may cast into one Scene. (Bullet's btCollisionWorld, built without thread
+// safety on Debian, may not be shared that way: engineering-notes.md section 5.)
+//
+//   Scene scene(world);
+//   RayHit hit = scene.Cast(origin_W, direction_W, 5.0f);
+//   if (hit.hit) ... hit.t is the distance, hit.instance_id the object (0 = wall/floor)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sim/world/world_spec.h"
+
+namespace save::sim {
+
+struct RayHit {
+  bool hit = false;
+  float t = 0.0f;              // distance along the unit direction, metres
+  uint32_t instance_id = 0;    // 0 = wall or floor
+};
+
+class RayCaster {
+ public:
+  virtual ~RayCaster() = default;
+  /* The first surface along origin + t * direction for t in (0, t_max]; `direction` unit. */
+  virtual RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const = 0;
+  /* Whether Cast() may be called from several threads at once. */
+  virtual bool thread_safe() const = 0;
+};
+
+/* One primitive of the world in W. */
+struct ScenePrimitive {
+  enum class Kind : uint8_t { kAlignedBox, kBox, kCylinder, kTriangle };
+  Kind kind = Kind::kBox;
+  uint32_t instance_id = 0;
+  // kAlignedBox (yaw a multiple of 90 degrees): a = min, b = max in W.
+  // kBox: centre, half extents in the box frame, and the box frame's yaw as cos/sin.
+  // kCylinder: a = (centre x, centre y, radius), b = (z_min, z_max, -).
+  // kTriangle: a = v0, b = v1 - v0, c = v2 - v0.
+  Eigen::Vector3f a = Eigen::Vector3f::Zero();
+  Eigen::Vector3f b = Eigen::Vector3f::Zero();
+  Eigen::Vector3f c = Eigen::Vector3f::Zero();
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;
+};
+
+/* Every primitive of the world in W: the floor and walls (instance id 0) and each part of
+   each object, in that order. The single place that places model parts into the world. */
+std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world);
+
+class Scene final : public RayCaster {
+ public:
+  explicit Scene(const WorldSpec& world);
+  /* The primitives a pinhole camera at X_WC can hit: those whose box reaches into its
+     viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max).
+     Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
+     smaller hierarchy to walk. */
+  Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const;
+  /* The same for any pyramid of rays from X_WC's origin: in the camera frame (x forward,
+     y left, z up) every ray has y/x in [y_lo, y_hi] and z/x in [z_lo, z_hi], x > 0. A
+     tile of an image is such a pyramid. */
+  struct Pyramid {
+    float y_lo, y_hi, z_lo, z_hi, depth_max;
+  };
+  Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
+  RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
+  /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]), without a call
+     per ray (an image's rows are cast this way). */
+  void Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
+            size_t n) const;
+  bool thread_safe() const override { return true; }
+  size_t num_primitives() const;
+  /* Levels of the hierarchy below the root (0 for a single leaf): at most 62, so that the
+     walks' stacks of 64 nodes always suffice. */
+  int depth() const;
+
+ private:
+  struct Node {
+    Eigen::Vector3f min, max;
+    int32_t first = 0;   // leaf: first primitive index; inner: index of the right child
+    int32_t count = 0;   // leaf: number of primitives (> 0); inner: 0
+  };
+  Scene() = default;
+  /* Cast's walk, inlined into both forms of Cast. */
+  RayHit CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const;
+  /* The hierarchy over `all` (large_ set by the caller). */
+  void BuildFrom(const std::vector<ScenePrimitive>& all);
+  int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
+            const std::vector<Eigen::Vector3f>& hi, int depth);
+
+  std::vector<ScenePrimitive> primitives_;   // in leaf order
+  std::vector<Node> nodes_;                  // nodes_[0] is the root; left child follows its parent
+  // Primitives whose bounds span much of the world (the floor): inside the hierarchy
+  // their boxes would make every ray descend into their subtree, so they are tested
+  // first, for every ray, and their hit prunes the traversal.
+  std::vector<ScenePrimitive> large_;
+};
+
+}  // namespace save::sim
