@@ -355,21 +355,19 @@ grpc::Status PlannerService::Decide(const std::string& principal, grpc::Callback
   if (conflict) {
     return rpc::InvalidField("request_id", "was answered before for a different request; use a new id per request");
   }
-  const SemanticMap& map = session->map();
-  uint16_t key;
-  if (!map.keys().ToKey(nbv.robot.x, &key) || !map.keys().ToKey(nbv.robot.y, &key)) {
-    return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE, "robot_pose", "lies outside the map's key range");
-  }
-  if (nbv.target_id != 0 && map.objects().count(nbv.target_id) == 0) {
-    return rpc::FieldError(grpc::StatusCode::NOT_FOUND, "target_instance_id",
-                           "the session knows no object " + std::to_string(nbv.target_id));
-  }
   // Decided on a copy of the episode's state: a decision that fails, or whose client is
   // gone, leaves the session as it was.
+  Session::DecideAnswer decided = session->Decide(nbv, *ontology_);
+  switch (decided.status) {
+    case Session::DecideAnswer::Status::kDecided: break;
+    case Session::DecideAnswer::Status::kPoseOutsideMap:
+      return rpc::FieldError(grpc::StatusCode::OUT_OF_RANGE, "robot_pose", decided.error);
+    case Session::DecideAnswer::Status::kUnknownTarget:
+      return rpc::FieldError(grpc::StatusCode::NOT_FOUND, "target_instance_id", decided.error);
+  }
+  const NbvDecision& decision = decided.decision;
   DecisionCommit commit;
-  commit.exploration = session->exploration();
-  const NbvDecision decision =
-      DecideNextBestView(map, session->config(), session->counters(), *ontology_, &commit.exploration, nbv);
+  commit.exploration = std::move(decided.exploration);
   if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client; nothing changed");
   if (decision.timed_out) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,

@@ -12,6 +12,24 @@ Session::Session(std::string id, std::string owner, SessionConfig config)
   memory_bytes_ = map_.memory_bytes();
 }
 
+Session::DecideAnswer Session::Decide(const NbvRequest& request, const Ontology& ontology) const {
+  DecideAnswer answer;
+  uint16_t key;
+  if (!map_.keys().ToKey(request.robot.x, &key) || !map_.keys().ToKey(request.robot.y, &key)) {
+    answer.status = DecideAnswer::Status::kPoseOutsideMap;
+    answer.error = "lies outside the map's key range";
+    return answer;
+  }
+  if (request.target_id != 0 && map_.objects().count(request.target_id) == 0) {
+    answer.status = DecideAnswer::Status::kUnknownTarget;
+    answer.error = "the session knows no object " + std::to_string(request.target_id);
+    return answer;
+  }
+  answer.exploration = exploration_;
+  answer.decision = DecideNextBestView(map_, config_, counters_, ontology, &answer.exploration, request);
+  return answer;
+}
+
 Session::ScanAnswer Session::IntegrateScan(const LabelledCloud& cloud, const std::string& scan_id,
                                            size_t memory_limit_bytes) {
   ScanAnswer answer;

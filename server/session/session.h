@@ -32,6 +32,7 @@
 #include "server/model/sensor_model.h"
 #include "server/model/session_config.h"
 #include "server/map/semantic_map.h"
+#include "server/nbv/next_best_view.h"
 
 namespace save::planner {
 
@@ -117,6 +118,16 @@ class Session {
   /* The answer kept for `request_id`, or null. `conflict` is set when the id was given
      with another request. */
   const std::string* AnswerFor(const std::string& request_id, uint64_t request_hash, bool* conflict) const;
+  struct DecideAnswer {
+    enum class Status { kDecided, kPoseOutsideMap, kUnknownTarget } status = Status::kDecided;
+    NbvDecision decision;
+    ExplorationState exploration;   // the episode's state after the decision
+    std::string error;              // the other statuses
+  };
+  /* A NextBestView decision for this session's map and episode: the robot inside the
+     map's key range, a requested target the session knows, then DecideNextBestView on a
+     copy of the exploration state. Changes nothing; CommitDecision keeps the result. */
+  DecideAnswer Decide(const NbvRequest& request, const Ontology& ontology) const;
   /* Keeps a decision: the new exploration state, one more decision counted. false (and
      nothing kept) when the log failed. */
   bool CommitDecision(DecisionCommit commit, std::string* error);

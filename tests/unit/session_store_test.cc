@@ -60,3 +60,31 @@ TEST(SessionStoreTest, ConcurrentAddsAllLand) {
 
 }  // namespace
 }  // namespace save::planner
+
+namespace save::planner {
+namespace {
+
+TEST(SessionDecideTest, ChecksTheRequestAgainstTheSessionAndChangesNothing) {
+  Session session("s", "", SessionConfig{});
+  const Ontology ontology;
+  NbvRequest request;
+  request.strategy = FindStrategy("s-ave");
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  // Keys are 16 bit around the origin: at 5 cm the map reaches 32768 x 0.05 = 1638.4 m.
+  request.robot = {2000.0, 0.0, 0.0};
+  EXPECT_EQ(session.Decide(request, ontology).status, Session::DecideAnswer::Status::kPoseOutsideMap);
+  request.robot = {0.0, 0.0, 0.0};
+  request.target_id = 42;
+  const Session::DecideAnswer unknown = session.Decide(request, ontology);
+  EXPECT_EQ(unknown.status, Session::DecideAnswer::Status::kUnknownTarget);
+  EXPECT_EQ(unknown.error, "the session knows no object 42");
+  request.target_id = 0;
+  // An empty map: no object and no frontier, so the episode is done at once.
+  const Session::DecideAnswer done = session.Decide(request, ontology);
+  ASSERT_EQ(done.status, Session::DecideAnswer::Status::kDecided);
+  EXPECT_TRUE(done.decision.done);
+  EXPECT_EQ(session.counters().decisions, 0u);   // kept only by CommitDecision
+}
+
+}  // namespace
+}  // namespace save::planner
