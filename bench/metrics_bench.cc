@@ -51,7 +51,7 @@ BenchResult Run(const BenchOptions& options) {
   result.ours_ms = bench::MedianMs(options.repeats, [&] {
     for (size_t i = 0; i < truth.size(); ++i) {
       ours[i] = 0;
-      for (const sim::VoxelKey& k : truth[i].keys) ours[i] += map.State({k[0], k[1], k[2]}) == VoxelState::kOccupied;
+      for (const VoxelKey& k : truth[i].keys) ours[i] += map.State(k) == VoxelState::kOccupied;
     }
   });
   size_t bt_bytes = 0;
@@ -65,8 +65,8 @@ BenchResult Run(const BenchOptions& options) {
     tree.readBinaryData(in);   // it prints " done." on stderr
     for (size_t i = 0; i < truth.size(); ++i) {
       theirs[i] = 0;
-      for (const sim::VoxelKey& k : truth[i].keys) {
-        const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k[0], k[1], k[2]));
+      for (const VoxelKey& k : truth[i].keys) {
+        const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(k.x, k.y, k.z));
         theirs[i] += n != nullptr && tree.isNodeOccupied(n);
       }
     }

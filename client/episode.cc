@@ -16,7 +16,7 @@
 #include "client/metrics.h"
 #include "client/relay.h"
 #include "common/rpc/status_name.h"
-#include "common/packed_keys.h"
+#include "common/voxel_key.h"
 
 namespace save::client {
 namespace {
@@ -213,7 +213,7 @@ class Episode {
     }
     for (const VisibleVoxels& o : v) {
       visible_.push_back(&o.keys);
-      for (const VoxelKey& k : o.keys) AppendPackedKey(k.x, k.y, k.z, &query_keys_);
+      for (const VoxelKey& k : o.keys) AppendPackedKey(k, &query_keys_);
     }
   }
 

@@ -56,8 +56,7 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
   if (!answer.cache_warning.empty()) std::cerr << command << ": " << answer.cache_warning << "\n";
   options->visible.clear();
   for (const sim::ObjectVisibility& o : answer.result.objects) {
-    VisibleVoxels v{o.instance_id, o.truth_voxels, {}};
-    for (const sim::VoxelKey& k : o.visible) v.keys.push_back({k[0], k[1], k[2]});
+    VisibleVoxels v{o.instance_id, o.truth_voxels, o.visible};
     options->visible.push_back(std::move(v));
   }
 }

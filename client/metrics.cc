@@ -1,6 +1,6 @@
 #include "client/metrics.h"
 
-#include "common/packed_keys.h"
+#include "common/voxel_key.h"
 
 namespace save::client {
 
@@ -11,10 +11,7 @@ bool UnpackKeys(const std::string& packed, std::vector<VoxelKey>* keys, std::str
   }
   keys->clear();
   keys->reserve(packed.size() / 6);
-  for (size_t i = 0; i < packed.size() / 6; ++i) {
-    const PackedKey k = PackedKeyAt(packed, i);
-    keys->push_back({k[0], k[1], k[2]});
-  }
+  for (size_t i = 0; i < packed.size() / 6; ++i) keys->push_back(PackedKeyAt(packed, i));
   return true;
 }
 

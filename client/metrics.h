@@ -11,12 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace save::client {
+#include "common/voxel_key.h"
 
-struct VoxelKey {
-  uint16_t x = 0, y = 0, z = 0;
-  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
+namespace save::client {
 
 /* ObjectTruth.keys: packed little-endian uint16 triples. False (and `error`) when the
    length is not a multiple of 6 bytes. */

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "common/robot_models.h"
-#include "server/map/voxel_key.h"
+#include "common/voxel_key.h"
 
 namespace save::planner {
 

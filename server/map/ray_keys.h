@@ -9,7 +9,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "server/map/voxel_key.h"
+#include "common/voxel_key.h"
 
 namespace save::planner {
 

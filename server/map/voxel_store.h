@@ -14,7 +14,7 @@
 #include <memory>
 #include <unordered_map>
 
-#include "server/map/voxel_key.h"
+#include "common/voxel_key.h"
 
 namespace save::planner {
 

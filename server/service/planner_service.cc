@@ -6,7 +6,7 @@
 
 #include "common/log.h"
 #include "common/memory.h"
-#include "common/packed_keys.h"
+#include "common/voxel_key.h"
 #include "common/rpc/stream_writer.h"
 #include "common/rpc/validate.h"
 #include "server/map/octree_io.h"
@@ -537,9 +537,8 @@ grpc::ServerUnaryReactor* PlannerService::QueryVoxels(grpc::CallbackServerContex
       std::lock_guard<std::mutex> lock(session->mutex());
       const SemanticMap& map = session->map();
       for (size_t i = 0; i < n; ++i) {
-        const PackedKey k = PackedKeyAt(keys, i);
         v1::VoxelState state = v1::VOXEL_STATE_UNKNOWN;
-        switch (map.State({k[0], k[1], k[2]})) {
+        switch (map.State(PackedKeyAt(keys, i))) {
           case VoxelState::kUnknown: break;
           case VoxelState::kFree: state = v1::VOXEL_STATE_FREE; break;
           case VoxelState::kOccupied: state = v1::VOXEL_STATE_OCCUPIED; break;

@@ -8,10 +8,11 @@ namespace {
 
 class KeyCollector {
  public:
-  KeyCollector(const PlacedPose& pose, double resolution) : pose_(pose), inverse_(1.0 / resolution) {}
+  KeyCollector(const PlacedPose& pose, double resolution) : pose_(pose), keys_of_(resolution) {}
   void Add(const Eigen::Vector3d& p_M) {
     const Eigen::Vector3d p = pose_.ToWorld(p_M);
-    keys_.push_back({CoordToKey(p.x(), inverse_), CoordToKey(p.y(), inverse_), CoordToKey(p.z(), inverse_)});
+    VoxelKey k;
+    if (keys_of_.ToKey(p.x(), p.y(), p.z(), &k)) keys_.push_back(k);   // else beyond the key range: no voxel
   }
   std::vector<VoxelKey> Take() {
     std::sort(keys_.begin(), keys_.end());
@@ -21,7 +22,7 @@ class KeyCollector {
 
  private:
   PlacedPose pose_;
-  double inverse_;
+  KeyMath keys_of_;
   std::vector<VoxelKey> keys_;
 };
 

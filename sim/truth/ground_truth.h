@@ -3,23 +3,18 @@
 //
 // The surface of every part (box faces, cylinder side and caps, mesh triangles) is sampled
 // on a grid no coarser than a quarter voxel, and each sample is turned into a key exactly
-// as octomap::OcTree::coordToKey does: floor(coordinate * (1 / resolution)) + 32768.
+// as octomap::OcTree::coordToKey does, by KeyMath (common/voxel_key.h); a sample outside
+// the key range has no key and is left out.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "common/voxel_key.h"
 #include "sim/world/world_spec.h"
 
 namespace save::sim {
-
-using VoxelKey = std::array<uint16_t, 3>;
-
-/* OctoMap's key of a coordinate; `inverse_resolution` must be computed as 1.0 / resolution. */
-inline uint16_t CoordToKey(double coordinate, double inverse_resolution) {
-  return static_cast<uint16_t>(static_cast<int>(std::floor(inverse_resolution * coordinate)) + 32768);
-}
 
 struct ObjectSurface {
   uint32_t instance_id = 0;

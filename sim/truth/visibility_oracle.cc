@@ -22,8 +22,6 @@ namespace {
 // Bumped whenever the computation changes, so older cache entries no longer match.
 constexpr char kMagic[] = "save-visibility 3";   // 3: rendered by DepthCamera
 
-uint64_t Pack(const VoxelKey& k) { return (uint64_t{k[0]} << 32) | (uint64_t{k[1]} << 16) | k[2]; }
-
 /* Every object's truth voxels in one table: the packed key -> the (object, key) slots
    that hold it (a voxel two objects pass through belongs to both). */
 class TruthIndex {
@@ -32,8 +30,8 @@ class TruthIndex {
     for (size_t o = 0; o < surfaces.size(); ++o) {
       offsets_.push_back(slots_.size());
       for (const VoxelKey& k : surfaces[o].keys) {
-        by_key_.emplace(Pack(k), 0);
-        slots_.push_back(Pack(k));
+        by_key_.emplace(k.Pack(), 0);
+        slots_.push_back(k.Pack());
       }
     }
     offsets_.push_back(slots_.size());
@@ -186,7 +184,7 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
   model.depth_noise_stddev_m = 0.0;
   // A hit counts within the planner's ray length; the camera's own depth limits apply too.
   const float range_max = static_cast<float>(options.max_range_m > 0.0 ? options.max_range_m : model.range_max_m);
-  const double inverse = 1.0 / resolution_m;
+  const KeyMath keys(resolution_m);
 
   const Scene scene(world);
   std::vector<Pose2D> poses;
@@ -210,7 +208,8 @@ VisibilityResult ComputeVisibility(const WorldSpec& world, double resolution_m, 
         if (!image.point_hit[k]) continue;   // a no-return ray marks nothing
         const Eigen::Vector3f p(image.xyz_W[3 * k], image.xyz_W[3 * k + 1], image.xyz_W[3 * k + 2]);
         if ((p - origin).squaredNorm() > range_max * range_max) continue;
-        index.Mark(Pack({CoordToKey(p.x(), inverse), CoordToKey(p.y(), inverse), CoordToKey(p.z(), inverse)}), &seen[t]);
+        VoxelKey key;
+        if (keys.ToKey(p.x(), p.y(), p.z(), &key)) index.Mark(key.Pack(), &seen[t]);
       }
       ++done;
     }
@@ -288,7 +287,7 @@ std::string SerializeVisibility(const VisibilityResult& r, uint64_t fingerprint)
       << r.poses << "\nobjects " << r.objects.size() << "\n";
   for (const ObjectVisibility& o : r.objects) {
     out << o.instance_id << ' ' << o.truth_voxels << ' ' << o.visible.size();
-    for (const VoxelKey& k : o.visible) out << ' ' << k[0] << ' ' << k[1] << ' ' << k[2];
+    for (const VoxelKey& k : o.visible) out << ' ' << k.x << ' ' << k.y << ' ' << k.z;
     out << '\n';
   }
   return out.str();

@@ -320,8 +320,9 @@ grpc::ServerUnaryReactor* SimulatorService::GetGroundTruth(grpc::CallbackServerC
       truth->set_voxel_count(surface.keys.size());
       ToProto(ObjectBoundsW(object), truth->mutable_box());
       if (request->include_keys()) {
-        static_assert(sizeof(VoxelKey) == 6, "keys are sent as three packed uint16");
-        truth->set_keys(reinterpret_cast<const char*>(surface.keys.data()), 6 * surface.keys.size());
+        std::string* keys = truth->mutable_keys();
+        keys->reserve(6 * surface.keys.size());
+        for (const VoxelKey& k : surface.keys) AppendPackedKey(k, keys);
       }
     }
     return grpc::Status::OK;

@@ -25,7 +25,7 @@
 #include <gtest/gtest.h>
 
 #include "client/csv.h"
-#include "common/packed_keys.h"
+#include "common/voxel_key.h"
 #include "run_cli.h"
 #include "two_servers.h"
 
@@ -178,8 +178,8 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     ASSERT_EQ(k.size(), o.voxel_count() * 6);
     size_t seen = 0;
     for (size_t i = 0; i < k.size() / 6; ++i) {
-      const PackedKey key = PackedKeyAt(k, i);
-      const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(key[0], key[1], key[2]));
+      const VoxelKey key = PackedKeyAt(k, i);
+      const octomap::OcTreeNode* n = tree->search(octomap::OcTreeKey(key.x, key.y, key.z));
       seen += n != nullptr && tree->isNodeOccupied(n);
     }
     sum += double(seen) / double(o.voxel_count());

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/packed_keys.h"
+#include "common/voxel_key.h"
 #include "two_servers.h"
 
 namespace save {
@@ -47,7 +47,7 @@ class PlannerMapTest : public testing::TwoServersTest {
 
 std::string PackKey(uint16_t x, uint16_t y, uint16_t z) {
   std::string packed;
-  AppendPackedKey(x, y, z, &packed);
+  AppendPackedKey({x, y, z}, &packed);
   return packed;
 }
 
@@ -229,8 +229,8 @@ TEST_F(PlannerMapTest, QueryVoxelsAnswersWhatTheBtExportSaysWithoutAnUncertainBa
   ASSERT_TRUE(tree.readBinary(in));
   uint64_t counts[3] = {0, 0, 0};
   for (size_t i = 0; i < n; ++i) {
-    const PackedKey k = PackedKeyAt(keys, i);
-    const octomap::OcTreeKey key(k[0], k[1], k[2]);
+    const VoxelKey k = PackedKeyAt(keys, i);
+    const octomap::OcTreeKey key(k.x, k.y, k.z);
     const octomap::OcTreeNode* node = tree.search(key);
     const int expected = node == nullptr          ? v1::VOXEL_STATE_UNKNOWN
                          : tree.isNodeOccupied(node) ? v1::VOXEL_STATE_OCCUPIED

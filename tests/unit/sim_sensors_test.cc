@@ -265,16 +265,26 @@ TEST(GroundTruthTest, KeysAreOctomapsAndCoverTheSurface) {
   for (const double x : {0.0, 0.05, 0.1}) {
     for (const double y : {0.0, 0.1}) {
       const octomap::OcTreeKey k = tree.coordToKey(octomap::point3d(float(x), float(y), 0.0f));
-      EXPECT_EQ(keys.count({k[0], k[1], k[2]}), 1u) << x << " " << y;
+      EXPECT_EQ(keys.count(VoxelKey{k[0], k[1], k[2]}), 1u) << x << " " << y;
     }
   }
   // Negative coordinates and another resolution, against octomap's own computation.
   for (const double c : {-1.234, -0.05, -0.0001, 0.0499, 3.7}) {
     for (const double res : {0.05, 0.1, 0.02}) {
       octomap::OcTree t(res);
-      EXPECT_EQ(CoordToKey(c, 1.0 / res), t.coordToKey(c)) << c << " at " << res;
+      uint16_t key = 0;
+      ASSERT_TRUE(KeyMath(res).ToKey(c, &key));
+      EXPECT_EQ(key, t.coordToKey(c)) << c << " at " << res;
     }
   }
+  // Beyond the key range (32768 voxels from the origin) there is no key, where a bare
+  // cast would wrap around: 1638.4 m at 5 cm is the first coordinate outside.
+  uint16_t key = 0;
+  EXPECT_TRUE(KeyMath(0.05).ToKey(1638.35, &key));
+  EXPECT_EQ(key, 65535);
+  EXPECT_FALSE(KeyMath(0.05).ToKey(1638.4, &key));
+  EXPECT_FALSE(KeyMath(0.05).ToKey(-1638.45, &key));
+  EXPECT_FALSE(KeyMath(0.05).ToKey(std::nan(""), &key));
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(VisibilityOracleTest, ACameraBelowTheTopSeesEverySideVoxelAndNoTopOrBottomI
   // so every side voxel is seen: exactly the 1600 perimeter voxels.
   EXPECT_EQ(crate.visible.size(), 1600u);
   for (const VoxelKey& k : crate.visible) {
-    const int x = k[0] - 32768, y = k[1] - 32768, z = k[2] - 32768;
+    const int x = k.x - 32768, y = k.y - 32768, z = k.z - 32768;
     ASSERT_TRUE(z >= 0 && z <= 19) << z;
     ASSERT_TRUE(x == 40 || x == 60 || y == -10 || y == 10) << x << " " << y << " " << z;   // a perimeter column
   }
