@@ -184,24 +184,20 @@ bool SemanticMap::Integrate(const LabelledCloud& cloud, IntegrationResult* resul
   return true;
 }
 
-bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, std::string* error,
-                          size_t* bad_point) const {
-  prepared->state_ = std::make_unique<PreparedCloud::State>();
-  Scratch& s = *prepared->state_->lease;
-  IntegrationResult* result = &prepared->state_->partial;
-  const size_t n = cloud.size();
-  const float ox = static_cast<float>(cloud.p_WS.x()), oy = static_cast<float>(cloud.p_WS.y()),
-              oz = static_cast<float>(cloud.p_WS.z());
-  VoxelKey& origin_key = prepared->state_->origin_key;
-  if (!math_.ToKey(ox, oy, oz, &origin_key)) {
-    *error = "the sensor origin lies outside the map's key range";
-    *bad_point = static_cast<size_t>(-1);
-    prepared->state_.reset();
-    return false;
-  }
-  const double max_range = sensor_.max_range_m;
+namespace {
 
-  // 1. Validate and deduplicate the endpoints per voxel (nothing changes yet).
+/* The sensor origin of a cloud, as the rays start from it, and the integration range. */
+struct RayFrame {
+  float ox, oy, oz;
+  double max_range;
+};
+
+/* Step 1: validates the points and deduplicates their endpoints per voxel (changing
+   nothing). False with `error` and `bad_point` for a point within range outside the key
+   range, or one whose instance id has no class. */
+bool DeduplicateEndpoints(const KeyMath& math, const LabelledCloud& cloud, const RayFrame& f, Scratch& s,
+                          IntegrationResult* result, std::string* error, size_t* bad_point) {
+  const size_t n = cloud.size();
   // Pixels far outnumber their voxels: a 640x480 capture of rococolab's rooms ends in
   // 9,000 distinct voxels (median; 34,000 at most). A table sized for the voxels stays in
   // the cache, and it grows when a cloud needs more.
@@ -218,13 +214,12 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
       continue;
     }
     VoxelKey k;
-    if (!math_.ToKey(x, y, z, &k)) {
+    if (!math.ToKey(x, y, z, &k)) {
       last_slot = kNoSlot;
-      const float dx = x - ox, dy = y - oy, dz = z - oz;
-      if (std::sqrt(double(dx * dx + dy * dy + dz * dz)) <= max_range) {
+      const float dx = x - f.ox, dy = y - f.oy, dz = z - f.oz;
+      if (std::sqrt(double(dx * dx + dy * dy + dz * dz)) <= f.max_range) {
         *error = "point " + std::to_string(i) + " lies outside the map's key range";
         *bad_point = i;
-        prepared->state_.reset();
         return false;
       }
       ++result->points_skipped;   // a no-return ray so far out that even its voxel is off the map
@@ -238,7 +233,6 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
         *error = "point " + std::to_string(i) + " has instance id " + std::to_string(id) +
                  ", which instance_classes does not name";
         *bad_point = i;
-        prepared->state_.reset();
         return false;
       }
       last_named_id = id;
@@ -256,60 +250,72 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
     last_slot = slot;
   }
   result->points_integrated = n - result->points_skipped;
+  return true;
+}
 
-  // 2. Where each ray ends: the endpoint voxel's centre, or max_range along it.
+/* Step 2: where each ray ends, the endpoint voxel's centre or max_range along it, and the
+   key box of the origin and every end. False with `error` when an end lies outside the
+   key range. */
+bool FindRayEnds(const KeyMath& math, const RayFrame& f, const VoxelKey& origin_key, Scratch& s, VoxelKey* lo,
+                 VoxelKey* hi, std::string* error) {
   const size_t m = s.unique_endpoints.size();
   s.ends.resize(m);
   s.has_endpoint.resize(m);
-  VoxelKey lo = origin_key, hi = origin_key;
+  *lo = *hi = origin_key;
   for (size_t j = 0; j < m; ++j) {
     const VoxelKey& k = s.unique_endpoints[j];
-    const float cx = static_cast<float>(math_.ToCoord(k.x)), cy = static_cast<float>(math_.ToCoord(k.y)),
-                cz = static_cast<float>(math_.ToCoord(k.z));
-    const float dx = cx - ox, dy = cy - oy, dz = cz - oz;
+    const float cx = static_cast<float>(math.ToCoord(k.x)), cy = static_cast<float>(math.ToCoord(k.y)),
+                cz = static_cast<float>(math.ToCoord(k.z));
+    const float dx = cx - f.ox, dy = cy - f.oy, dz = cz - f.oz;
     const double length = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
     Eigen::Vector3f end(cx, cy, cz);
-    s.has_endpoint[j] = length <= max_range;
+    s.has_endpoint[j] = length <= f.max_range;
     if (!s.has_endpoint[j]) {
       const float inv = static_cast<float>(length);
-      end = Eigen::Vector3f(ox + dx / inv * static_cast<float>(max_range), oy + dy / inv * static_cast<float>(max_range),
-                            oz + dz / inv * static_cast<float>(max_range));
+      const float range = static_cast<float>(f.max_range);
+      end = Eigen::Vector3f(f.ox + dx / inv * range, f.oy + dy / inv * range, f.oz + dz / inv * range);
     }
     s.ends[j] = end;
     VoxelKey ek;
-    if (!math_.ToKey(end.x(), end.y(), end.z(), &ek)) {
+    if (!math.ToKey(end.x(), end.y(), end.z(), &ek)) {
       *error = "a ray ends outside the map's key range";
-      *bad_point = static_cast<size_t>(-1);
-      prepared->state_.reset();
       return false;
     }
-    lo = {std::min(lo.x, ek.x), std::min(lo.y, ek.y), std::min(lo.z, ek.z)};
-    hi = {std::max(hi.x, ek.x), std::max(hi.y, ek.y), std::max(hi.z, ek.z)};
+    *lo = {std::min(lo->x, ek.x), std::min(lo->y, ek.y), std::min(lo->z, ek.z)};
+    *hi = {std::max(hi->x, ek.x), std::max(hi->y, ek.y), std::max(hi->z, ek.z)};
   }
+  return true;
+}
 
-  // 3. Mark the occupied endpoints, then every voxel the rays pass as free unless occupied.
-  s.occupied_keys.clear();
-  s.free_keys.clear();
-  const double box_voxels = double(hi.x - lo.x + 1) * (hi.y - lo.y + 1) * (hi.z - lo.z + 1);
-  if (box_voxels > kMaxMarkGridVoxels) {
-    // A cloud whose rays span more than the byte grid may hold (fine voxels, a long range,
-    // points far apart): the same marks in hash sets, on one thread.
-    KeySet& occupied = s.endpoint_keys;   // its endpoint numbering is no longer needed
-    occupied.Reset(m);
-    for (size_t j = 0; j < m; ++j) {
-      if (!s.has_endpoint[j]) continue;
-      const uint32_t next = static_cast<uint32_t>(s.occupied_keys.size());
-      if (occupied.Insert(s.unique_endpoints[j].Pack(), next) == next) s.occupied_keys.push_back(s.unique_endpoints[j]);
-    }
-    s.free_set.Reset(m * 16);
-    for (size_t j = 0; j < m; ++j) {
-      ForEachRayKey(math_, ox, oy, oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
-        const uint64_t packed = k.Pack();
-        const uint32_t next = static_cast<uint32_t>(s.free_keys.size());
-        if (!occupied.Contains(packed) && s.free_set.Insert(packed, next) == next) s.free_keys.push_back(k);
-      });
-    }
-  } else {
+/* Step 3, for rays that span more than the byte grid may hold (fine voxels, a long
+   range, points far apart): the occupied endpoints and the free voxels in hash sets, on
+   one thread. */
+void MarkRaysInSets(const KeyMath& math, const RayFrame& f, Scratch& s) {
+  const size_t m = s.unique_endpoints.size();
+  KeySet& occupied = s.endpoint_keys;   // its endpoint numbering is no longer needed
+  occupied.Reset(m);
+  for (size_t j = 0; j < m; ++j) {
+    if (!s.has_endpoint[j]) continue;
+    const uint32_t next = static_cast<uint32_t>(s.occupied_keys.size());
+    if (occupied.Insert(s.unique_endpoints[j].Pack(), next) == next) s.occupied_keys.push_back(s.unique_endpoints[j]);
+  }
+  s.free_set.Reset(m * 16);
+  for (size_t j = 0; j < m; ++j) {
+    ForEachRayKey(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
+      const uint64_t packed = k.Pack();
+      const uint32_t next = static_cast<uint32_t>(s.free_keys.size());
+      if (!occupied.Contains(packed) && s.free_set.Insert(packed, next) == next) s.free_keys.push_back(k);
+    });
+  }
+}
+
+/* Step 3 in the byte grid over the rays' key box: the occupied endpoints first, then
+   every voxel the rays pass as free unless occupied. The rays are split between two
+   threads (they only read shared state and claim untouched voxels with an atomic
+   exchange, so each free voxel lands in exactly one list); the result does not depend
+   on the split. */
+void MarkRaysInGrid(const KeyMath& math, const RayFrame& f, const VoxelKey& lo, const VoxelKey& hi, Scratch& s) {
+  const size_t m = s.unique_endpoints.size();
   s.marks.Reset(lo, hi);
   for (size_t j = 0; j < m; ++j) {
     if (!s.has_endpoint[j]) continue;
@@ -319,12 +325,9 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
       s.occupied_keys.push_back(s.unique_endpoints[j]);
     }
   }
-  // The rays are split between two threads (they only read shared state and claim
-  // untouched voxels with an atomic exchange, so each free voxel lands in exactly one list);
-  // the result does not depend on the split.
   const auto cast_rays = [&](size_t begin, size_t end, std::vector<VoxelKey>* free_keys) {
     for (size_t j = begin; j < end; ++j) {
-      ForEachRayKey(math_, ox, oy, oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
+      ForEachRayKey(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
         uint8_t& mark = s.marks.At(k);
         // Most voxels near the sensor are claimed already: read before writing, so the
         // cache lines they share stay shared between the cores.
@@ -341,18 +344,42 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
   } else {
     cast_rays(0, m, &s.free_keys);
   }
-  }
-
-  return true;
 }
 
-void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, IntegrationResult* result) {
-  Scratch& s = *prepared->state_->lease;
-  *result = prepared->state_->partial;
-  const size_t n = cloud.size();
-  const size_t m = s.unique_endpoints.size();
+}  // namespace
 
-  // 4. Apply: free voxels first, then the occupied ones (each voxel once per cloud).
+bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, std::string* error,
+                          size_t* bad_point) const {
+  prepared->state_ = std::make_unique<PreparedCloud::State>();
+  Scratch& s = *prepared->state_->lease;
+  const RayFrame f{static_cast<float>(cloud.p_WS.x()), static_cast<float>(cloud.p_WS.y()),
+                   static_cast<float>(cloud.p_WS.z()), sensor_.max_range_m};
+  VoxelKey& origin_key = prepared->state_->origin_key;
+  VoxelKey lo, hi;
+  if (!math_.ToKey(f.ox, f.oy, f.oz, &origin_key)) {
+    *error = "the sensor origin lies outside the map's key range";
+    *bad_point = static_cast<size_t>(-1);
+  } else if (!DeduplicateEndpoints(math_, cloud, f, s, &prepared->state_->partial, error, bad_point)) {
+    // error and bad_point say which point
+  } else if (!FindRayEnds(math_, f, origin_key, s, &lo, &hi, error)) {
+    *bad_point = static_cast<size_t>(-1);
+  } else {
+    s.occupied_keys.clear();
+    s.free_keys.clear();
+    const double box_voxels = double(hi.x - lo.x + 1) * (hi.y - lo.y + 1) * (hi.z - lo.z + 1);
+    if (box_voxels > kMaxMarkGridVoxels) {
+      MarkRaysInSets(math_, f, s);
+    } else {
+      MarkRaysInGrid(math_, f, lo, hi, s);
+    }
+    return true;
+  }
+  prepared->state_.reset();
+  return false;
+}
+
+void SemanticMap::UpdateOccupancy(const std::vector<VoxelKey>& free_keys, const std::vector<VoxelKey>& occupied_keys,
+                                  IntegrationResult* result) {
   touched_.clear();
   const auto update = [&](const VoxelKey& k, float delta) {
     float& v = store_.Slot(k);
@@ -370,11 +397,17 @@ void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, Int
       OnStateChange(k, before, after);
     }
   };
-  for (const VoxelKey& k : s.free_keys) update(k, miss_);
-  for (const VoxelKey& k : s.occupied_keys) update(k, hit_);
+  for (const VoxelKey& k : free_keys) update(k, miss_);
+  for (const VoxelKey& k : occupied_keys) update(k, hit_);
+}
 
-  // 5. Labels: every point votes for its voxel when that voxel got an endpoint. The votes
-  //    are gathered per endpoint first, so the map's label table is touched once per voxel.
+std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> SemanticMap::VoteLabels(const LabelledCloud& cloud,
+                                                                                 PreparedCloud::State& state) {
+  Scratch& s = *state.lease;
+  const size_t n = cloud.size();
+  const size_t m = s.unique_endpoints.size();
+  // The votes are gathered per endpoint first, so the map's label table is touched once
+  // per voxel.
   s.slot_id.assign(m, 0);
   s.slot_hits.assign(m, 0);
   s.slot_sum.assign(m, Eigen::Vector3d::Zero());
@@ -410,8 +443,12 @@ void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, Int
   for (const auto& [slot, id] : s.extra_votes) votes_[s.unique_endpoints[slot].Pack()].Add(id, 1);
   for (const VoxelKey& k : s.occupied_keys) touched_.push_back(k.Pack());
   for (const uint64_t packed : touched_) UpdateOwner(VoxelKey::Unpack(packed));
+  return seen;
+}
 
-  // 6. The registry: objects appear on first sight.
+void SemanticMap::UpdateRegistry(const LabelledCloud& cloud,
+                                 const std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>>& seen,
+                                 IntegrationResult* result) {
   for (const auto& [id, stats] : seen) {
     auto [it, inserted] = objects_.try_emplace(id);
     ObjectRecord& o = it->second;
@@ -428,7 +465,18 @@ void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, Int
     o.first_seen_s = std::min(o.first_seen_s, cloud.sim_time_s);
     o.last_seen_s = std::max(o.last_seen_s, cloud.sim_time_s);
   }
+}
 
+void SemanticMap::Apply(const LabelledCloud& cloud, PreparedCloud* prepared, IntegrationResult* result) {
+  PreparedCloud::State& state = *prepared->state_;
+  *result = state.partial;
+  Scratch& s = *state.lease;
+  // 4. Occupancy: free voxels first, then the occupied ones (each voxel once per cloud).
+  UpdateOccupancy(s.free_keys, s.occupied_keys, result);
+  // 5. Labels: every point votes for its voxel when that voxel got an endpoint.
+  const auto seen = VoteLabels(cloud, state);
+  // 6. The registry: objects appear on first sight.
+  UpdateRegistry(cloud, seen, result);
   // 7. The navigation grid over the columns that changed, and the frontiers around them.
   //    (Bumps change no cell's state, so the frontiers need nothing for them.)
   last_changed_cells_ = nav_.Refresh([this](const VoxelKey& k) { return static_cast<uint8_t>(State(k)); });

@@ -155,6 +155,15 @@ class SemanticMap {
   void FinishRestore(uint64_t scans_integrated);
 
  private:
+  // Apply's steps (semantic_map.cc).
+  void UpdateOccupancy(const std::vector<VoxelKey>& free_keys, const std::vector<VoxelKey>& occupied_keys,
+                       IntegrationResult* result);
+  /* Every point votes for its voxel's label; returns per object the sum and count of its
+     points that voted. */
+  std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> VoteLabels(const LabelledCloud& cloud,
+                                                                      PreparedCloud::State& state);
+  void UpdateRegistry(const LabelledCloud& cloud, const std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>>& seen,
+                      IntegrationResult* result);
   void UpdateOwner(const VoxelKey& key);
   void OnStateChange(const VoxelKey& key, VoxelState before, VoxelState after);
 

@@ -64,213 +64,279 @@ bool NbvRequest::IsValid(FieldError* error) const {
   return parameters.IsValid(error) && IsValidFrontier(frontier, error) && budget.IsValid(error);
 }
 
-NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters,
-                               const Ontology& ontology, ExplorationState* state, const NbvRequest& request) {
-  const auto start = std::chrono::steady_clock::now();
-  const NbvParameters& p = request.parameters;
-  NbvDecision decision;
-  const auto finish = [&](DoneReason reason, const std::string& detail) {
-    decision.done = true;
-    decision.done_reason = reason;
-    decision.done_detail = detail;
-    decision.total_ms = MsSince(start);
-    return decision;
-  };
-  const Budget& budget = request.budget;
+namespace {
+
+/* "" when the budget leaves room for another decision, else why not. */
+std::string BudgetSpent(const Budget& budget, const SessionCounters& counters) {
   if (budget.max_sim_time_s > 0 && counters.last_sim_time_s >= budget.max_sim_time_s) {
-    return finish(DoneReason::kBudgetExhausted, "sim time " + Format(counters.last_sim_time_s) + " s reached the budget of " +
-                                                    Format(budget.max_sim_time_s) + " s");
+    return "sim time " + Format(counters.last_sim_time_s) + " s reached the budget of " + Format(budget.max_sim_time_s) +
+           " s";
   }
   if (budget.max_views > 0 && counters.views_reached >= budget.max_views) {
-    return finish(DoneReason::kBudgetExhausted, std::to_string(counters.views_reached) + " views reached the budget");
+    return std::to_string(counters.views_reached) + " views reached the budget";
   }
   if (budget.max_path_length_m > 0 && counters.path_length_m >= budget.max_path_length_m) {
-    return finish(DoneReason::kBudgetExhausted, "path length " + Format(counters.path_length_m) + " m reached the budget");
+    return "path length " + Format(counters.path_length_m) + " m reached the budget";
   }
+  return "";
+}
 
-  const CameraModel& camera = config.camera;
-  const Eigen::Vector3d camera_W(request.robot.x, request.robot.y, camera.height_m);
-  StrategyContext context{&ontology, camera, camera_W.head<2>(), p.ave, p.dmax_m};
-  std::vector<double> pitches = {camera.pitch_rad};
-  if (p.sphere) {
-    pitches.clear();
-    for (int r = 0; r < p.sphere_rings; ++r) {
-      pitches.push_back(p.sphere_rings == 1 ? 0.0 : -p.sphere_max_pitch_rad + 2 * p.sphere_max_pitch_rad * r / (p.sphere_rings - 1));
+/* The camera pitches candidates are generated at: the camera's own, or the sphere's rings. */
+std::vector<double> CandidatePitches(const CameraModel& camera, const NbvParameters& p) {
+  if (!p.sphere) return {camera.pitch_rad};
+  std::vector<double> pitches;
+  for (int r = 0; r < p.sphere_rings; ++r) {
+    pitches.push_back(p.sphere_rings == 1 ? 0.0
+                                          : -p.sphere_max_pitch_rad + 2 * p.sphere_max_pitch_rad * r / (p.sphere_rings - 1));
+  }
+  return pitches;
+}
+
+/* One decision, step by step: the budget, then object after object (target, candidates,
+   cheap reachability, gains, judgement, paths) until one has a reachable view, and the
+   frontier search when no object is left. */
+class Decision {
+ public:
+  Decision(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters, const Ontology& ontology,
+           ExplorationState* state, const NbvRequest& request)
+      : map_(map),
+        counters_(counters),
+        state_(state),
+        request_(request),
+        p_(request.parameters),
+        camera_(config.camera),
+        camera_W_(request.robot.x, request.robot.y, config.camera.height_m),
+        context_{&ontology, config.camera, camera_W_.head<2>(), p_.ave, p_.dmax_m},
+        pitches_(CandidatePitches(config.camera, p_)),
+        reacher_(map, config.robot, request.robot, p_.unknown_is_obstacle) {}
+
+  NbvDecision Run() {
+    if (const std::string spent = BudgetSpent(request_.budget, counters_); !spent.empty()) {
+      return Finish(DoneReason::kBudgetExhausted, spent);
+    }
+    int objects_tried = 0;
+    while (true) {
+      if (OutOfTime()) return TimedOut("the planning time ran out after " + std::to_string(objects_tried) + " object(s)");
+      ++objects_tried;
+      const ObjectRecord* target = ChooseTarget();
+      if (request_.target_id != 0) {
+        if (target == nullptr) {
+          return Finish(DoneReason::kAllObjectsProcessed, "no view of object " + std::to_string(request_.target_id) +
+                                                              " passed the gain and reachability checks");
+        }
+        tried_requested_ = true;
+      }
+      if (target == nullptr) return ExploreFrontier();   // no object to look at (or the FE baseline)
+      if (TryObject(*target)) return Done();
     }
   }
-  GoalReacher reacher(map, config.robot, request.robot, request.parameters.unknown_is_obstacle);
-  std::unique_ptr<OcclusionGrid> occluders;   // built before the first gain
-  bool tried_requested = false;
 
-  const auto out_of_time = [&] {
-    return std::chrono::steady_clock::now() >= request.deadline || (request.cancelled && request.cancelled());
-  };
-  int objects_tried = 0;
-  while (true) {
-    if (out_of_time()) {
-      decision.timed_out = true;
-      decision.done_detail = "the planning time ran out after " + std::to_string(objects_tried) + " object(s)";
-      decision.total_ms = MsSince(start);
-      return decision;
-    }
-    ++objects_tried;
-    // 1. The target: the nearest object not processed yet.
+ private:
+  bool OutOfTime() const {
+    return std::chrono::steady_clock::now() >= request_.deadline || (request_.cancelled && request_.cancelled());
+  }
+  NbvDecision Done() {
+    decision_.total_ms = MsSince(start_);
+    return decision_;
+  }
+  NbvDecision Finish(DoneReason reason, const std::string& detail) {
+    decision_.done = true;
+    decision_.done_reason = reason;
+    decision_.done_detail = detail;
+    return Done();
+  }
+  NbvDecision TimedOut(const std::string& detail) {
+    decision_.timed_out = true;
+    decision_.done_detail = detail;
+    return Done();
+  }
+
+  /* The nearest object not processed yet (camera to the centre of its box), or the
+     requested one, once; null when there is none. */
+  const ObjectRecord* ChooseTarget() {
+    if (!request_.strategy->ViewsObjects()) return nullptr;
     const ObjectRecord* target = nullptr;
     double best_distance = std::numeric_limits<double>::infinity();
-    for (const auto& [id, o] : map.objects()) {
-      if (!request.strategy->ViewsObjects()) break;
-      if (request.target_id != 0) {   // the caller chose: that object, processed or not, once
-        if (id == request.target_id && decision.candidates.empty() && !tried_requested) target = &o;
+    for (const auto& [id, o] : map_.objects()) {
+      if (request_.target_id != 0) {   // the caller chose: that object, processed or not, once
+        if (id == request_.target_id && decision_.candidates.empty() && !tried_requested_) target = &o;
         continue;
       }
-      if (o.occupied_voxels == 0 || state->objects[id].processed) continue;
-      const double d = (0.5 * (o.box_min + o.box_max) - camera_W).norm();
+      if (o.occupied_voxels == 0 || state_->objects[id].processed) continue;
+      const double d = (0.5 * (o.box_min + o.box_max) - camera_W_).norm();
       if (d < best_distance) {
         best_distance = d;
         target = &o;
       }
     }
-    if (request.target_id != 0) {
-      if (target == nullptr) {
-        return finish(DoneReason::kAllObjectsProcessed, "no view of object " + std::to_string(request.target_id) +
-                                                            " passed the gain and reachability checks");
+    return target;
+  }
+
+  /* The best-scoring reachable frontier as the goal, or why there is none. */
+  NbvDecision ExploreFrontier() {
+    const auto t_frontier = std::chrono::steady_clock::now();
+    const FrontierChoice f =
+        ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, request_.frontier, request_.deadline, request_.cancelled);
+    decision_.reachability_ms += MsSince(t_frontier);
+    if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
+    if (!f.found) {
+      if (f.clusters == 0) {
+        return Finish(DoneReason::kAllObjectsProcessed, request_.strategy->ViewsObjects()
+                                                            ? "every known object is processed and no frontier is left"
+                                                            : "no frontier is left");
       }
-      tried_requested = true;
+      return Finish(DoneReason::kNoReachableFrontier, f.detail);
     }
-    if (target == nullptr) {
-      // No object to look at (or the FE baseline): explore the best-scoring reachable frontier.
-      const auto t_frontier = std::chrono::steady_clock::now();
-      const FrontierChoice f = ChooseFrontierGoal(map, &reacher, request.robot, *state, request.frontier, request.deadline,
-                                                  request.cancelled);
-      decision.reachability_ms += MsSince(t_frontier);
-      if (f.timed_out) {
-        decision.timed_out = true;
-        decision.done_detail = "the planning time ran out while choosing a frontier goal";
-        decision.total_ms = MsSince(start);
-        return decision;
-      }
-      if (!f.found) {
-        if (f.clusters == 0) {
-          return finish(DoneReason::kAllObjectsProcessed,
-                        request.strategy->ViewsObjects() ? "every known object is processed and no frontier is left"
-                                                          : "no frontier is left");
-        }
-        return finish(DoneReason::kNoReachableFrontier, f.detail);
-      }
-      decision.frontier_goal = true;
-      decision.goal.x = f.goal.x;
-      decision.goal.y = f.goal.y;
-      decision.goal.yaw = f.goal.yaw;
-      decision.goal.pitch_rad = camera.pitch_rad;
-      decision.goal.X_WC = CameraPoseW(f.goal, camera.height_m, camera.pitch_rad);
-      decision.path = f.path;
-      DecisionRecord record;
-      record.goal = f.goal;
-      record.frontier = true;
-      record.frontier_x = f.centroid.x();
-      record.frontier_y = f.centroid.y();
-      decision.decision_id = state->AddDecision(record);
-      decision.total_ms = MsSince(start);
-      return decision;
-    }
-    ObjectProgress& progress = state->objects[target->instance_id];
+    decision_.frontier_goal = true;
+    decision_.goal.x = f.goal.x;
+    decision_.goal.y = f.goal.y;
+    decision_.goal.yaw = f.goal.yaw;
+    decision_.goal.pitch_rad = camera_.pitch_rad;
+    decision_.goal.X_WC = CameraPoseW(f.goal, camera_.height_m, camera_.pitch_rad);
+    decision_.path = f.path;
+    DecisionRecord record;
+    record.goal = f.goal;
+    record.frontier = true;
+    record.frontier_x = f.centroid.x();
+    record.frontier_y = f.centroid.y();
+    decision_.decision_id = state_->AddDecision(record);
+    return Done();
+  }
+
+  /* The target's candidates on its strategy's circle, each through the cheap
+     reachability checks; returns the indices of those that pass. */
+  std::vector<size_t> Candidates(const ViewCircle& circle, const ObjectProgress& progress,
+                                 std::vector<ScoredCandidate>* scored) {
     const auto t_candidates = std::chrono::steady_clock::now();
-    ObservedObject observed{target->box_min, target->box_max, target->Centroid(), target->class_name};
-    const ViewCircle circle = request.strategy->ViewsOf(observed, context);
-    std::vector<ScoredCandidate> scored;
-    for (const CandidateView& v : CandidatesOnCircle(circle, p.num_candidates, camera, pitches)) {
+    for (const CandidateView& v : CandidatesOnCircle(circle, p_.num_candidates, camera_, pitches_)) {
       ScoredCandidate c;
       c.view = v;
-      scored.push_back(c);
+      scored->push_back(c);
     }
-    decision.candidates_ms += MsSince(t_candidates);
-
-    // 2. The cheap reachability checks of every candidate. Only the views that pass them
-    //    get a gain (an unreachable view reveals nothing); the path is planned later, for
-    //    the best of them only.
+    decision_.candidates_ms += MsSince(t_candidates);
+    // Only the views that pass get a gain (an unreachable view reveals nothing); the path
+    // is planned later, for the best of them only.
     const auto t_reach = std::chrono::steady_clock::now();
     std::vector<size_t> passing;
-    for (size_t i = 0; i < scored.size(); ++i) {
-      ScoredCandidate& c = scored[i];
-      c.reach = reacher.Check({c.view.x, c.view.y, c.view.yaw}, progress.failed_goals, &c.detail);
+    for (size_t i = 0; i < scored->size(); ++i) {
+      ScoredCandidate& c = (*scored)[i];
+      c.reach = reacher_.Check({c.view.x, c.view.y, c.view.yaw}, progress.failed_goals, &c.detail);
       if (c.reach == Reach::kUnchecked) passing.push_back(i);
     }
-    decision.reachability_ms += MsSince(t_reach);
+    decision_.reachability_ms += MsSince(t_reach);
+    return passing;
+  }
 
-    // 3. Information gain of the passing candidates, on ComputeThreads() threads.
+  /* The information gain of the passing candidates, on ComputeThreads() threads, then
+     the ranking: the scored candidates by gain, the unreachable ones after them. */
+  void ScoreAndRank(const ViewCircle& circle, const std::vector<size_t>& passing, std::vector<ScoredCandidate>* scored) {
     const auto t_gain = std::chrono::steady_clock::now();
-    if (!occluders && !passing.empty()) occluders = std::make_unique<OcclusionGrid>(map);
-    const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p.box_inflation_m);
+    if (!occluders_ && !passing.empty()) occluders_ = std::make_unique<OcclusionGrid>(map_);
+    const Eigen::Vector3d inflate = Eigen::Vector3d::Constant(p_.box_inflation_m);
+    const auto out_of_time = [this] { return OutOfTime(); };
     ParallelFor(passing.size(), [&](size_t j) {
-      {
-        if (out_of_time()) return;   // the loop's next check answers DEADLINE_EXCEEDED
-        ScoredCandidate& c = scored[passing[j]];
-        GainQuery q;
-        q.X_WC = c.view.X_WC;
-        q.rays_h = p.gain_rays_h;
-        q.rays_v = p.gain_rays_v;
-        q.camera = camera;
-        q.box_min = circle.box_min - inflate;
-        q.box_max = circle.box_max + inflate;
-        q.stop = out_of_time;
-        q.occluders = occluders.get();
-        c.gain = ComputeGain(map, q, *request.metric);
-      }
+      if (OutOfTime()) return;   // the loop's next check answers DEADLINE_EXCEEDED
+      ScoredCandidate& c = (*scored)[passing[j]];
+      GainQuery q;
+      q.X_WC = c.view.X_WC;
+      q.rays_h = p_.gain_rays_h;
+      q.rays_v = p_.gain_rays_v;
+      q.camera = camera_;
+      q.box_min = circle.box_min - inflate;
+      q.box_max = circle.box_max + inflate;
+      q.stop = out_of_time;
+      q.occluders = occluders_.get();
+      c.gain = ComputeGain(map_, q, *request_.metric);
     });
-    // Ranked: the scored candidates by gain, then the unreachable ones.
-    std::stable_sort(scored.begin(), scored.end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
+    std::stable_sort(scored->begin(), scored->end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
       const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
       if (a_open != b_open) return a_open;
       return a.gain > b.gain;
     });
-    decision.gain_ms += MsSince(t_gain);
-    if (out_of_time()) continue;   // some gains are missing: do not judge the object on them
-    if (passing.empty()) {
-      progress.processed = true;
-      progress.reason = UnreachableReason(scored);
-      continue;
-    }
-    if (scored.front().gain < p.gain_threshold) {
-      progress.processed = true;
-      progress.reason = "reconstructed: best reachable gain " + Format(scored.front().gain) + " below the threshold " +
-                        Format(p.gain_threshold);
-      continue;
-    }
+    decision_.gain_ms += MsSince(t_gain);
+  }
 
-    // 4. Paths, in ranked order; the first candidate with one is the answer.
+  /* Paths in ranked order; the first candidate with one, or null. */
+  const ScoredCandidate* FirstWithPath(std::vector<ScoredCandidate>* scored, PlannedPath* path) {
     const auto t_path = std::chrono::steady_clock::now();
     const ScoredCandidate* answer = nullptr;
-    PlannedPath path;
-    for (ScoredCandidate& c : scored) {
+    for (ScoredCandidate& c : *scored) {
       if (c.reach != Reach::kUnchecked) break;   // the rest failed a cheap check
-      path = reacher.Plan({c.view.x, c.view.y, c.view.yaw}, request.deadline, request.cancelled);
-      if (path.found && !path.detail.empty()) c.detail = path.detail;
-      if (!path.found) {
+      *path = reacher_.Plan({c.view.x, c.view.y, c.view.yaw}, request_.deadline, request_.cancelled);
+      if (path->found && !path->detail.empty()) c.detail = path->detail;
+      if (!path->found) {
         c.reach = Reach::kNoPath;
-        c.detail = path.detail;
+        c.detail = path->detail;
         continue;
       }
       c.reach = Reach::kReachable;
       answer = &c;
       break;
     }
-    decision.reachability_ms += MsSince(t_path);
+    decision_.reachability_ms += MsSince(t_path);
+    return answer;
+  }
+
+  /* One object: true with the decision made, false when the object was processed (or the
+     time ran out) and the next one is to be tried. */
+  bool TryObject(const ObjectRecord& target) {
+    ObjectProgress& progress = state_->objects[target.instance_id];
+    const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
+    const ViewCircle circle = request_.strategy->ViewsOf(observed, context_);
+    std::vector<ScoredCandidate> scored;
+    const std::vector<size_t> passing = Candidates(circle, progress, &scored);
+    ScoreAndRank(circle, passing, &scored);
+    if (OutOfTime()) return false;   // some gains are missing: do not judge the object on them
+    if (passing.empty()) {
+      progress.processed = true;
+      progress.reason = UnreachableReason(scored);
+      return false;
+    }
+    if (scored.front().gain < p_.gain_threshold) {
+      progress.processed = true;
+      progress.reason = "reconstructed: best reachable gain " + Format(scored.front().gain) + " below the threshold " +
+                        Format(p_.gain_threshold);
+      return false;
+    }
+    PlannedPath path;
+    const ScoredCandidate* answer = FirstWithPath(&scored, &path);
     if (answer == nullptr) {
       progress.processed = true;
       progress.reason = UnreachableReason(scored);
-      continue;
+      return false;
     }
-    decision.goal = answer->view;
-    decision.path = path.waypoints;
-    decision.target_id = target->instance_id;
-    decision.target_class = target->class_name;
-    decision.circle = circle;
-    decision.candidates = scored;
-    decision.decision_id =
-        state->AddDecision({target->instance_id, {answer->view.x, answer->view.y, answer->view.yaw}, p.views_per_object});
-    decision.total_ms = MsSince(start);
-    return decision;
+    decision_.goal = answer->view;
+    decision_.path = path.waypoints;
+    decision_.target_id = target.instance_id;
+    decision_.target_class = target.class_name;
+    decision_.circle = circle;
+    decision_.candidates = scored;
+    decision_.decision_id =
+        state_->AddDecision({target.instance_id, {answer->view.x, answer->view.y, answer->view.yaw}, p_.views_per_object});
+    return true;
   }
+
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  const SemanticMap& map_;
+  const SessionCounters& counters_;
+  ExplorationState* state_;
+  const NbvRequest& request_;
+  const NbvParameters& p_;
+  const CameraModel& camera_;
+  const Eigen::Vector3d camera_W_;
+  const StrategyContext context_;
+  const std::vector<double> pitches_;
+  GoalReacher reacher_;
+  std::unique_ptr<OcclusionGrid> occluders_;   // built before the first gain
+  bool tried_requested_ = false;
+  NbvDecision decision_;
+};
+
+}  // namespace
+
+NbvDecision DecideNextBestView(const SemanticMap& map, const SessionConfig& config, const SessionCounters& counters,
+                               const Ontology& ontology, ExplorationState* state, const NbvRequest& request) {
+  return Decision(map, config, counters, ontology, state, request).Run();
 }
 
 }  // namespace save::planner
