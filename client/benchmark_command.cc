@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -282,15 +283,19 @@ int Collect(const std::string& dir, const std::string& human_dir, bool no_plots)
   return written && rerun.empty() ? 0 : 1;
 }
 
-}  // namespace
 
-int RunBenchmark(int argc, const char* const* argv) {
+/* Every flag of `save benchmark`, with its default. */
+struct BenchmarkFlags {
   std::string worlds_flag = "all", strategies_flag = "s-ave,ave,frontier", out, human_dir, worlds_dir, oracle_cache;
   std::string grid_flag, emit, task_dir, collect_dir, partition, time_limit, image = "save:latest", claim = "save-sweep";
   int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0, views_per_object = 0, index = -1;
   int64_t task_cpus = 1, task_mem_mib = 0, parallel = 0;
   double budget_sim_s = 0.0, depth_noise_m = 0.0;
   bool no_plots = false;
+};
+
+/* The parser of `save benchmark`'s flags, writing into `f` (which must outlive it). */
+FlagParser BenchmarkFlagParser(BenchmarkFlags& f) {
   FlagParser flags("save benchmark",
                    "Runs the exploration matrix: every world x strategy x grid point x repeat as its own\n"
                    "`save explore` process (each with its own servers), --jobs at a time, then writes\n"
@@ -300,46 +305,46 @@ int RunBenchmark(int argc, const char* const* argv) {
                    "Episodes go to DIR/runs/WORLD/STRATEGY/rN (docs/benchmark.md). With --emit it runs\n"
                    "nothing and writes the matrix as a Slurm job array or a Kubernetes Indexed Job instead,\n"
                    "one task per episode; --collect merges their results (docs/deploy.md).");
-  flags.AddString("worlds", &worlds_flag, "LIST",
+  flags.AddString("worlds", &f.worlds_flag, "LIST",
                   "comma-separated world names, or 'all' for the paper's five (prof_office, phd_office, apartment_4, "
                   "rococolab, test_apartment_2)");
-  flags.AddString("strategies", &strategies_flag, "LIST", "comma-separated strategies the planner knows (save strategies lists them; default s-ave,ave,frontier)");
-  flags.AddString("out", &out, "DIR", "where the results go (required, but with --task and --collect)");
-  flags.AddInt("jobs", &jobs, "N",
+  flags.AddString("strategies", &f.strategies_flag, "LIST", "comma-separated strategies the planner knows (save strategies lists them; default s-ave,ave,frontier)");
+  flags.AddString("out", &f.out, "DIR", "where the results go (required, but with --task and --collect)");
+  flags.AddInt("jobs", &f.jobs, "N",
                "episodes run at once (default 2); each one's servers compute on their share of the cores (1 or 2 threads)");
-  flags.AddInt("repeats", &repeats, "K", "episodes per world and strategy, seeds 1..K (default 1)");
-  flags.AddString("grid", &grid_flag, "SPEC",
+  flags.AddInt("repeats", &f.repeats, "K", "episodes per world and strategy, seeds 1..K (default 1)");
+  flags.AddString("grid", &f.grid_flag, "SPEC",
                   "a parameter grid, every combination its own series: 'camera-width=320,640;views-per-object=1,2' "
                   "(any of budget-sim-s, camera-width, depth-noise-m, max-steps, views-per-object)");
-  flags.AddString("human", &human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
-  flags.AddString("worlds-dir", &worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
-  flags.AddString("oracle-cache", &oracle_cache, "DIR",
+  flags.AddString("human", &f.human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
+  flags.AddString("worlds-dir", &f.worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
+  flags.AddString("oracle-cache", &f.oracle_cache, "DIR",
                   "visibility oracle cache (default: " + DefaultOracleCacheDir() + "; --emit copies the oracles from it "
                   "into DIR/oracle, for the tasks)");
-  flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "sim-time budget of each episode (default: none)");
-  flags.AddInt("max-steps", &max_steps, "N", "decisions per episode at most (default 200)");
-  flags.AddInt("camera-width", &camera_width, "PX", "camera width of every episode (default: the world's, 640)");
-  flags.AddDouble("depth-noise-m", &depth_noise_m, "M", "depth noise of every episode, so repeats differ (default 0)");
-  flags.AddInt("views-per-object", &views_per_object, "N",
+  flags.AddDouble("budget-sim-s", &f.budget_sim_s, "S", "sim-time budget of each episode (default: none)");
+  flags.AddInt("max-steps", &f.max_steps, "N", "decisions per episode at most (default 200)");
+  flags.AddInt("camera-width", &f.camera_width, "PX", "camera width of every episode (default: the world's, 640)");
+  flags.AddDouble("depth-noise-m", &f.depth_noise_m, "M", "depth noise of every episode, so repeats differ (default 0)");
+  flags.AddInt("views-per-object", &f.views_per_object, "N",
                "views each episode reaches of an object before moving on, [1, 100] (default 1, as the paper)");
-  flags.AddBool("no-plots", &no_plots, "skip the figures (no gnuplot needed)");
-  flags.AddString("emit", &emit, "KIND",
+  flags.AddBool("no-plots", &f.no_plots, "skip the figures (no gnuplot needed)");
+  flags.AddString("emit", &f.emit, "KIND",
                   "write the matrix for a cluster and run nothing: 'slurm' (DIR/sweep.sbatch, a job array) or "
                   "'kubernetes' (DIR/sweep-job.yaml, an Indexed Job); the oracles are computed into DIR/oracle first");
-  flags.AddInt("task-cpus", &task_cpus, "N", "--emit: CPUs per task, [1, 64] (default 1)");
-  flags.AddInt("task-mem-mib", &task_mem_mib, "MIB",
+  flags.AddInt("task-cpus", &f.task_cpus, "N", "--emit: CPUs per task, [1, 64] (default 1)");
+  flags.AddInt("task-mem-mib", &f.task_mem_mib, "MIB",
                "--emit: memory per task (default: Slurm's own; Kubernetes 512: an apartment_4 episode peaks at 276)");
-  flags.AddInt("parallel", &parallel, "N", "--emit: tasks at once at most (default: Slurm's choice; Kubernetes 2)");
-  flags.AddString("partition", &partition, "NAME", "--emit slurm: the partition (default: the cluster's)");
-  flags.AddString("time-limit", &time_limit, "TIME", "--emit slurm: each task's limit, e.g. 01:00:00 (default: the partition's)");
-  flags.AddString("image", &image, "IMAGE", "--emit kubernetes: the client image (default save:latest)");
-  flags.AddString("volume-claim", &claim, "NAME",
+  flags.AddInt("parallel", &f.parallel, "N", "--emit: tasks at once at most (default: Slurm's choice; Kubernetes 2)");
+  flags.AddString("partition", &f.partition, "NAME", "--emit slurm: the partition (default: the cluster's)");
+  flags.AddString("time-limit", &f.time_limit, "TIME", "--emit slurm: each task's limit, e.g. 01:00:00 (default: the partition's)");
+  flags.AddString("image", &f.image, "IMAGE", "--emit kubernetes: the client image (default save:latest)");
+  flags.AddString("volume-claim", &f.claim, "NAME",
                   "--emit kubernetes: the PersistentVolumeClaim holding DIR, mounted at /sweep (default save-sweep)");
-  flags.AddString("task", &task_dir, "DIR",
+  flags.AddString("task", &f.task_dir, "DIR",
                   "run one episode of the sweep in DIR (a cluster task's command): the one --index names, else "
                   "$SLURM_ARRAY_TASK_ID, else $JOB_COMPLETION_INDEX");
-  flags.AddInt("index", &index, "I", "--task: the episode, from 0");
-  flags.AddString("collect", &collect_dir, "DIR",
+  flags.AddInt("index", &f.index, "I", "--task: the episode, from 0");
+  flags.AddString("collect", &f.collect_dir, "DIR",
                   "merge the episodes of the sweep (or earlier run) in DIR into its results.csv, summary.md and "
                   "figures, and list what is missing");
   flags.SetEpilog(
@@ -350,117 +355,78 @@ int RunBenchmark(int argc, const char* const* argv) {
       "Exit codes: 0 when every episode ran and the files were written, 1 when an episode or the\n"
       "plotting failed or (--collect) an episode is missing (the rest is still written), 2 on a\n"
       "usage error.\n");
-  if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
-  if (!task_dir.empty() || !collect_dir.empty()) {
-    if (!task_dir.empty() && !collect_dir.empty()) return flags.UsageError("--task and --collect exclude each other");
-    for (const char* matrix_flag : {"out", "worlds", "strategies", "repeats", "grid", "emit", "jobs", "worlds-dir",
-                                    "oracle-cache", "budget-sim-s", "max-steps", "camera-width", "depth-noise-m",
-                                    "views-per-object"}) {
-      if (flags.WasSet(matrix_flag)) {
-        return flags.UsageError("--" + std::string(matrix_flag) + " does not go with --" +
-                                (task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");
-      }
-    }
-    if (!collect_dir.empty() && flags.WasSet("index")) return flags.UsageError("--index goes with --task, not --collect");
-    if (!task_dir.empty()) return RunTask(task_dir, index, flags.WasSet("index"));
-    return Collect(collect_dir, human_dir, no_plots);
-  }
-  if (flags.WasSet("index")) return flags.UsageError("--index goes with --task");
-  if (out.empty()) return flags.UsageError("--out is required");
-  if (!emit.empty() && emit != "slurm" && emit != "kubernetes") {
-    return flags.UsageError("--emit must be 'slurm' or 'kubernetes', got '" + emit + "'");
+  return flags;
+}
+
+/* The usage error of flags that do not go together or lie out of range, or "". */
+std::string FlagConflicts(const BenchmarkFlags& f, const FlagParser& flags) {
+  if (flags.WasSet("index")) return "--index goes with --task";
+  if (f.out.empty()) return "--out is required";
+  if (!f.emit.empty() && f.emit != "slurm" && f.emit != "kubernetes") {
+    return "--emit must be 'slurm' or 'kubernetes', got '" + f.emit + "'";
   }
   // The job files' flags only with the job file they go into.
   for (const auto& [flag, kind] : std::vector<std::pair<const char*, const char*>>{
            {"task-cpus", ""}, {"task-mem-mib", ""}, {"parallel", ""}, {"partition", "slurm"}, {"time-limit", "slurm"},
            {"image", "kubernetes"}, {"volume-claim", "kubernetes"}}) {
     if (!flags.WasSet(flag)) continue;
-    if (emit.empty() || (*kind != '\0' && emit != kind)) {
-      return flags.UsageError("--" + std::string(flag) + " goes with --emit " + (*kind ? kind : "slurm or kubernetes"));
+    if (f.emit.empty() || (*kind != '\0' && f.emit != kind)) {
+      return "--" + std::string(flag) + " goes with --emit " + (*kind ? kind : "slurm or kubernetes");
     }
   }
   // A pod sees the image's worlds, not this machine's directories.
-  if (emit == "kubernetes" && !worlds_dir.empty()) {
-    return flags.UsageError("--worlds-dir does not go with --emit kubernetes: the pods use the image's worlds");
+  if (f.emit == "kubernetes" && !f.worlds_dir.empty()) {
+    return "--worlds-dir does not go with --emit kubernetes: the pods use the image's worlds";
   }
-  if (jobs < 1 || jobs > 64) return flags.UsageError("--jobs must be in [1, 64]");
-  if (repeats < 1 || repeats > 100) return flags.UsageError("--repeats must be in [1, 100]");
-  if (task_cpus < 1 || task_cpus > 64) return flags.UsageError("--task-cpus must be in [1, 64]");
-  if (task_mem_mib != 0 && (task_mem_mib < 64 || task_mem_mib > 1048576)) {
-    return flags.UsageError("--task-mem-mib must be in [64, 1048576]");
+  if (f.jobs < 1 || f.jobs > 64) return "--jobs must be in [1, 64]";
+  if (f.repeats < 1 || f.repeats > 100) return "--repeats must be in [1, 100]";
+  if (f.task_cpus < 1 || f.task_cpus > 64) return "--task-cpus must be in [1, 64]";
+  if (f.task_mem_mib != 0 && (f.task_mem_mib < 64 || f.task_mem_mib > 1048576)) {
+    return "--task-mem-mib must be in [64, 1048576]";
   }
-  if (parallel < 0 || parallel > 100000) return flags.UsageError("--parallel must be in [0, 100000]");
+  if (f.parallel < 0 || f.parallel > 100000) return "--parallel must be in [0, 100000]";
+  return "";
+}
 
+/* The matrix the flags describe, its strategies checked against the planner's. False
+   with the usage error in `error`, or with `error` empty when the planner could not be
+   asked (said on stderr). */
+bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* matrix, std::string* error) {
   MatrixSettings settings;
-  settings.worlds = worlds_flag == "all" ? kPaperWorlds : SplitList(worlds_flag);
-  settings.strategies = SplitList(strategies_flag);
-  settings.repeats = static_cast<int>(repeats);
-  settings.worlds_dir = worlds_dir.empty() ? "" : std::filesystem::absolute(worlds_dir).lexically_normal().string();
-  std::string error;
-  if (!CheckStrategies(settings.strategies, &error)) {
-    if (!error.empty()) return flags.UsageError(error);
-    return 1;
-  }
-  if (!ParseGrid(grid_flag, &settings.grid, &error)) return flags.UsageError(error);
+  settings.worlds = f.worlds_flag == "all" ? kPaperWorlds : SplitList(f.worlds_flag);
+  settings.strategies = SplitList(f.strategies_flag);
+  settings.repeats = static_cast<int>(f.repeats);
+  settings.worlds_dir = f.worlds_dir.empty() ? "" : std::filesystem::absolute(f.worlds_dir).lexically_normal().string();
+  if (!CheckStrategies(settings.strategies, error)) return false;
+  if (!ParseGrid(f.grid_flag, &settings.grid, error)) return false;
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.
   const auto pass = [&](const char* name, const std::string& value) { settings.common.emplace_back(name, value); };
   const bool steps_in_grid = std::any_of(settings.grid.begin(), settings.grid.end(),
                                          [](const auto& axis) { return axis.first == "max-steps"; });
-  if (flags.WasSet("max-steps") || !steps_in_grid) pass("max-steps", std::to_string(max_steps));
-  if (flags.WasSet("budget-sim-s")) pass("budget-sim-s", FlagText(budget_sim_s));
-  if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(camera_width));
-  if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", FlagText(depth_noise_m));
-  if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(views_per_object));
+  if (flags.WasSet("max-steps") || !steps_in_grid) pass("max-steps", std::to_string(f.max_steps));
+  if (flags.WasSet("budget-sim-s")) pass("budget-sim-s", FlagText(f.budget_sim_s));
+  if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(f.camera_width));
+  if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", FlagText(f.depth_noise_m));
+  if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(f.views_per_object));
   for (const auto& [name, value] : settings.common) {
-    if (!CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);
+    if (!CheckEpisodeFlag(name, value, error)) return false;
   }
-  Matrix matrix;
-  if (!BuildMatrix(settings, &matrix, &error)) return flags.UsageError(error);
+  return BuildMatrix(settings, matrix, error);
+}
 
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) {
-    std::cerr << "save benchmark: cannot create " << out << ": " << ec.message() << "\n";
-    return 1;
-  }
-  const std::string base = std::filesystem::absolute(out).lexically_normal().string();
-  // A sweep's collect reads whatever lies under runs/: an earlier run's episodes there
-  // would pass for this sweep's.
-  if (!emit.empty() && std::filesystem::exists(base + "/runs", ec)) {
-    std::cerr << "save benchmark: " << base << "/runs exists (an earlier run's episodes): emit into a new directory, "
-              << "or remove it first\n";
-    return 1;
-  }
-  SlurmOptions slurm;
-  if (emit == "slurm") {
-    slurm.save_binary = ExecutableDir() + "/save";
-    slurm.base_dir = base;
-    slurm.cpus_per_task = static_cast<int>(task_cpus);
-    slurm.max_parallel = static_cast<int>(parallel);
-    slurm.partition = partition;
-    slurm.time_limit = time_limit;
-    slurm.mem_mib = static_cast<int>(task_mem_mib);
-    if (!CheckSlurmOptions(slurm, matrix.episodes.size(), &error)) return flags.UsageError(error);
-  }
-  // A cluster's tasks read the oracles from the sweep directory, filled here once; a
-  // local run keeps its cache where it always has.
-  if (!emit.empty()) {
-    matrix.settings.oracle_cache = "oracle";
-  } else {
-    matrix.settings.oracle_cache =
-        std::filesystem::absolute(oracle_cache.empty() ? DefaultOracleCacheDir() : oracle_cache).lexically_normal().string();
-  }
-  // The oracles come from the usual cache (computed there when missing); a sweep gets a
-  // copy of each in its own directory, where its tasks read it.
-  const std::string cache_dir =
-      std::filesystem::absolute(oracle_cache.empty() ? DefaultOracleCacheDir() : oracle_cache).lexically_normal().string();
+/* Every world's visibility oracle, from the usual cache (computed there when missing),
+   so the episodes find it cached; a sweep (--emit) gets a copy of each in base/oracle,
+   where its tasks read it. False (said on stderr) when one cannot be had. */
+bool PrepareOracles(const Matrix& matrix, const BenchmarkFlags& f, const std::string& base, bool live) {
+  const std::string cache_dir = std::filesystem::absolute(f.oracle_cache.empty() ? DefaultOracleCacheDir() : f.oracle_cache)
+                                    .lexically_normal()
+                                    .string();
   const std::string sweep_cache = base + "/oracle";
-  const bool live = isatty(STDERR_FILENO);
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-
-  // The oracle of each world first, here: the episodes then find it cached.
+  const std::string& emit = f.emit;
+  const std::string& worlds_dir = f.worlds_dir;
+  std::string error;
+  std::error_code ec;
   for (const std::string& world : matrix.settings.worlds) {
     OracleRequest request;
     request.world = world;
@@ -472,7 +438,7 @@ int RunBenchmark(int argc, const char* const* argv) {
     };
     if (!LoadOrComputeOracle(request, progress, &answer, &error)) {
       std::cerr << (live ? "\n" : "") << "save benchmark: " << error << "\n";
-      return 1;   // an unknown world or a world file that does not load: its episodes could not run
+      return false;   // an unknown world or a world file that does not load: its episodes could not run
     }
     if (!answer.cache_warning.empty()) {
       std::cerr << (live ? "\n" : "") << "save benchmark: " << answer.cache_warning << "; each episode computes it again\n";
@@ -493,48 +459,62 @@ int RunBenchmark(int argc, const char* const* argv) {
       if (!LoadOrComputeOracle(request, progress, &answer, &error) || !answer.cache_warning.empty()) {
         std::cerr << (live ? "\n" : "") << "save benchmark: cannot keep the oracle of " << world << " in " << sweep_cache
                   << ": " << (error.empty() ? answer.cache_warning : error) << "\n";
-        return 1;
+        return false;
       }
     }
   }
-  // Every run leaves its matrix behind, so any of its episodes can be rerun alone
-  // (`--task DIR --index I`) and the whole collected again.
-  if (!WriteSweepFile(matrix, base + "/sweep.tsv", &error)) {
-    std::cerr << "save benchmark: " << error << "\n";
+  return true;
+}
+
+/* Writes the sweep's job file (a Slurm job array or a Kubernetes Indexed Job) and says how
+   to submit it; the exit code. */
+int EmitSweep(const Matrix& matrix, const BenchmarkFlags& f, const SlurmOptions& slurm, const std::string& base) {
+  const std::string& emit = f.emit;
+  std::error_code ec;
+  const std::string path = base + (emit == "slurm" ? "/sweep.sbatch" : "/sweep-job.yaml");
+  std::string text;
+  if (emit == "slurm") {
+    text = SlurmArrayScript(matrix, slurm);
+    std::filesystem::create_directories(base + "/logs", ec);
+  } else {
+    KubernetesOptions k8s;
+    k8s.image = f.image;
+    k8s.claim = f.claim;
+    k8s.cpus_per_task = static_cast<int>(f.task_cpus);
+    if (f.task_mem_mib > 0) k8s.mem_mib = static_cast<int>(f.task_mem_mib);
+    if (f.parallel > 0) k8s.parallelism = static_cast<int>(f.parallel);
+    text = KubernetesIndexedJob(matrix, k8s);
+  }
+  std::ofstream file(path, std::ios::trunc);
+  file << text;
+  if (!file.flush()) {
+    std::cerr << "save benchmark: cannot write " << path << "\n";
     return 1;
   }
-  if (!emit.empty()) {
-    const std::string path = base + (emit == "slurm" ? "/sweep.sbatch" : "/sweep-job.yaml");
-    std::string text;
-    if (emit == "slurm") {
-      text = SlurmArrayScript(matrix, slurm);
-      std::filesystem::create_directories(base + "/logs", ec);
-    } else {
-      KubernetesOptions k8s;
-      k8s.image = image;
-      k8s.claim = claim;
-      k8s.cpus_per_task = static_cast<int>(task_cpus);
-      if (task_mem_mib > 0) k8s.mem_mib = static_cast<int>(task_mem_mib);
-      if (parallel > 0) k8s.parallelism = static_cast<int>(parallel);
-      text = KubernetesIndexedJob(matrix, k8s);
-    }
-    std::ofstream file(path, std::ios::trunc);
-    file << text;
-    if (!file.flush()) {
-      std::cerr << "save benchmark: cannot write " << path << "\n";
-      return 1;
-    }
-    file.close();
-    if (emit == "slurm") std::filesystem::permissions(path, std::filesystem::perms::owner_exec, std::filesystem::perm_options::add, ec);
-    std::cout << "sweep of " << matrix.episodes.size() << " episodes: " << base << "/sweep.tsv\n"
-              << (emit == "slurm" ? "job array: " : "indexed job: ") << path << "\n"
-              << (emit == "slurm" ? "submit:     sbatch " + path
-                                  : "submit:     kubectl apply -f " + path + "  (with " + base +
-                                        " on the volume claim '" + claim + "')")
-              << "\nthen:       save benchmark --collect " << base << "\n";
-    return 0;
-  }
+  file.close();
+  if (emit == "slurm") std::filesystem::permissions(path, std::filesystem::perms::owner_exec, std::filesystem::perm_options::add, ec);
+  std::cout << "sweep of " << matrix.episodes.size() << " episodes: " << base << "/sweep.tsv\n"
+            << (emit == "slurm" ? "job array: " : "indexed job: ") << path << "\n"
+            << (emit == "slurm" ? "submit:     sbatch " + path
+                                : "submit:     kubectl apply -f " + path + "  (with " + base +
+                                      " on the volume claim '" + f.claim + "')")
+            << "\nthen:       save benchmark --collect " << base << "\n";
+  return 0;
+}
 
+/* What became of a run of the episodes. */
+struct RunOutcome {
+  std::vector<RunRecord> runs;   // those that ran (or failed to start)
+  size_t finished = 0, failed = 0;
+  bool stopping = false;         // stopped on request
+};
+
+/* Runs the matrix's episodes as `save explore` processes, `jobs` at a time, with a
+   progress bar on a terminal; Ctrl-C stops them (a second one kills them). */
+RunOutcome RunEpisodes(const Matrix& matrix, const std::string& base, int64_t jobs, bool live,
+                       const std::function<double()>& elapsed) {
+  std::error_code ec;
+  std::string error;
   std::vector<Job> queue;
   for (const Episode& e : matrix.episodes) {
     Job job;
@@ -620,14 +600,94 @@ int RunBenchmark(int argc, const char* const* argv) {
   }
   if (live) std::cerr << "\r\033[K";
 
-  std::vector<RunRecord> runs;
+  RunOutcome outcome;
   for (const Job& j : queue) {
-    if (j.pid > 0 || !j.run.error.empty()) runs.push_back(j.run);
+    if (j.pid > 0 || !j.run.error.empty()) outcome.runs.push_back(j.run);
   }
-  std::cout << "ran " << finished << " of " << queue.size() << " episodes in " << Clock(elapsed()) << (failed ? ", " : "")
-            << (failed ? std::to_string(failed) + " failed" : "") << (stopping ? " (stopped on request)" : "") << "\n";
-  const bool written = Report(runs, matrix, human_dir, base, no_plots);
-  return failed == 0 && written && !stopping ? 0 : 1;
+  outcome.finished = finished;
+  outcome.failed = failed;
+  outcome.stopping = stopping;
+  return outcome;
+}
+
+}  // namespace
+
+int RunBenchmark(int argc, const char* const* argv) {
+  BenchmarkFlags f;
+  FlagParser flags = BenchmarkFlagParser(f);
+  if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
+  if (!f.task_dir.empty() || !f.collect_dir.empty()) {
+    if (!f.task_dir.empty() && !f.collect_dir.empty()) return flags.UsageError("--task and --collect exclude each other");
+    for (const char* matrix_flag : {"out", "worlds", "strategies", "repeats", "grid", "emit", "jobs", "worlds-dir",
+                                    "oracle-cache", "budget-sim-s", "max-steps", "camera-width", "depth-noise-m",
+                                    "views-per-object"}) {
+      if (flags.WasSet(matrix_flag)) {
+        return flags.UsageError("--" + std::string(matrix_flag) + " does not go with --" +
+                                (f.task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");
+      }
+    }
+    if (!f.collect_dir.empty() && flags.WasSet("index")) return flags.UsageError("--index goes with --task, not --collect");
+    if (!f.task_dir.empty()) return RunTask(f.task_dir, f.index, flags.WasSet("index"));
+    return Collect(f.collect_dir, f.human_dir, f.no_plots);
+  }
+  if (const std::string conflict = FlagConflicts(f, flags); !conflict.empty()) return flags.UsageError(conflict);
+  Matrix matrix;
+  std::string error;
+  if (!MatrixOfFlags(f, flags, &matrix, &error)) {
+    if (!error.empty()) return flags.UsageError(error);
+    return 1;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(f.out, ec);
+  if (ec) {
+    std::cerr << "save benchmark: cannot create " << f.out << ": " << ec.message() << "\n";
+    return 1;
+  }
+  const std::string base = std::filesystem::absolute(f.out).lexically_normal().string();
+  // A sweep's collect reads whatever lies under runs/: an earlier run's episodes there
+  // would pass for this sweep's.
+  if (!f.emit.empty() && std::filesystem::exists(base + "/runs", ec)) {
+    std::cerr << "save benchmark: " << base << "/runs exists (an earlier run's episodes): emit into a new directory, "
+              << "or remove it first\n";
+    return 1;
+  }
+  SlurmOptions slurm;
+  if (f.emit == "slurm") {
+    slurm.save_binary = ExecutableDir() + "/save";
+    slurm.base_dir = base;
+    slurm.cpus_per_task = static_cast<int>(f.task_cpus);
+    slurm.max_parallel = static_cast<int>(f.parallel);
+    slurm.partition = f.partition;
+    slurm.time_limit = f.time_limit;
+    slurm.mem_mib = static_cast<int>(f.task_mem_mib);
+    if (!CheckSlurmOptions(slurm, matrix.episodes.size(), &error)) return flags.UsageError(error);
+  }
+  // A cluster's tasks read the oracles from the sweep directory, filled here once; a
+  // local run keeps its cache where it always has.
+  matrix.settings.oracle_cache =
+      !f.emit.empty() ? "oracle"
+                      : std::filesystem::absolute(f.oracle_cache.empty() ? DefaultOracleCacheDir() : f.oracle_cache)
+                            .lexically_normal()
+                            .string();
+  const bool live = isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (!PrepareOracles(matrix, f, base, live)) return 1;
+  // Every run leaves its matrix behind, so any of its episodes can be rerun alone
+  // (`--task DIR --index I`) and the whole collected again.
+  if (!WriteSweepFile(matrix, base + "/sweep.tsv", &error)) {
+    std::cerr << "save benchmark: " << error << "\n";
+    return 1;
+  }
+  if (!f.emit.empty()) return EmitSweep(matrix, f, slurm, base);
+
+  const RunOutcome ran = RunEpisodes(matrix, base, f.jobs, live, elapsed);
+  std::cout << "ran " << ran.finished << " of " << matrix.episodes.size() << " episodes in " << Clock(elapsed())
+            << (ran.failed ? ", " : "") << (ran.failed ? std::to_string(ran.failed) + " failed" : "")
+            << (ran.stopping ? " (stopped on request)" : "") << "\n";
+  const bool written = Report(ran.runs, matrix, f.human_dir, base, f.no_plots);
+  return ran.failed == 0 && written && !ran.stopping ? 0 : 1;
 }
 
 }  // namespace save::client
