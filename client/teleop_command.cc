@@ -128,6 +128,125 @@ bool ParseScript(const std::string& text, std::vector<ScriptStep>* steps, std::s
   return !steps->empty();
 }
 
+// Speeds: 0.12 m/s (the robot's limit) and 1 rad/s (half its limit, a steadier view)
+// times the speed factor. Each 0.5 s tick is one Drive command, which ramps up and down
+// within it (the simulator's acceleration limits): about 0.09 m/s and 0.5 rad/s
+// effective at full speed.
+constexpr double kMaxLinear = 0.12, kMaxAngular = 1.0, kTickS = 0.5, kCaptureEveryS = 1.0;
+
+/* What the keys set: forward or back, the turn, the speed factor. */
+struct DriveCommand {
+  int forward = 0, turn = 0;   // -1, 0, +1
+  double scale = 1.0;
+  double linear() const { return forward * kMaxLinear * scale; }
+  double angular() const { return turn * kMaxAngular * scale; }
+  /* Applies one key; true when it is the quit key. */
+  bool Apply(Key k) {
+    switch (k) {
+      case Key::kForward: forward = std::min(forward + 1, 1); break;
+      case Key::kBackward: forward = std::max(forward - 1, -1); break;
+      case Key::kLeft: turn = std::min(turn + 1, 1); break;
+      case Key::kRight: turn = std::max(turn - 1, -1); break;
+      case Key::kStop: forward = turn = 0; break;
+      case Key::kFaster: scale = std::min(scale + 0.25, 1.0); break;
+      case Key::kSlower: scale = std::max(scale - 0.25, 0.25); break;
+      case Key::kQuit: return true;
+      case Key::kNone: break;
+    }
+    return false;
+  }
+};
+
+/* The keys of each tick: from the terminal, or the script's next step once its wait is
+   over (a script that does not quit ends after its last step). */
+class KeySource {
+ public:
+  KeySource(RawTerminal* terminal, const std::vector<ScriptStep>& script) : terminal_(terminal), script_(script) {}
+  std::vector<Key> Next(double sim_time) {
+    std::vector<Key> keys;
+    if (terminal_ != nullptr) {
+      for (Key k = terminal_->Read(); k != Key::kNone; k = terminal_->Read()) keys.push_back(k);
+    } else if (sim_time >= wait_until_ - 1e-9) {
+      if (index_ < script_.size()) {
+        keys.push_back(script_[index_].key);
+        wait_until_ = sim_time + script_[index_].wait_s;
+        ++index_;
+      } else {
+        keys.push_back(Key::kQuit);
+      }
+    }
+    return keys;
+  }
+  /* The tick's length: at most kTickS, the budget left, and (scripted) the wait left. */
+  double TickS(double sim_time, double budget_sim_s) const {
+    double dt = kTickS;
+    if (budget_sim_s > 0) dt = std::min(dt, budget_sim_s - sim_time);
+    if (terminal_ == nullptr) dt = std::min(dt, std::max(wait_until_ - sim_time, 0.01));
+    return std::max(dt, 0.01);
+  }
+
+ private:
+  RawTerminal* terminal_;
+  const std::vector<ScriptStep>& script_;
+  size_t index_ = 0;
+  double wait_until_ = 0.0;
+};
+
+/* How a drive ended; an empty reason when a call failed. */
+struct DriveEnd {
+  std::string reason, detail;
+};
+
+/* Drives tick by tick until a stop request, the budget or the driver's quit: one Drive
+   command per tick, a capture every sim second, paced to `speedup` times the wall clock
+   at the keyboard. False when a call failed. */
+bool DriveLoop(EpisodeRunner& runner, KeySource& keys, bool keyboard, double budget_sim_s, double speedup,
+               DriveCommand& command, std::string& last_event, double sim_time,
+               const std::function<void(const TimelineRow&)>& show, TimelineRow& last_row, DriveEnd* end) {
+  double last_capture = sim_time;
+  auto tick_start = std::chrono::steady_clock::now();
+  while (true) {
+    if (StopRequested()) {
+      *end = {"INTERRUPTED", "stopped on request"};
+      return true;
+    }
+    if (budget_sim_s > 0 && sim_time >= budget_sim_s) {
+      *end = {"DONE_REASON_BUDGET_EXHAUSTED", "the sim-time budget ran out"};   // as save explore names it
+      return true;
+    }
+    bool quit = false;
+    for (const Key k : keys.Next(sim_time)) quit = command.Apply(k) || quit;
+    if (quit) {
+      *end = {"QUIT", "the driver quit"};
+      return true;
+    }
+    // The clock runs whether the robot moves or not: the driver's time counts.
+    v1::MotionResult motion;
+    const double dt = keys.TickS(sim_time, budget_sim_s);
+    if (!runner.Drive(command.linear(), command.angular(), dt, &motion)) return false;
+    sim_time = motion.sim_time_s();
+    if (motion.outcome() == v1::MOTION_OUTCOME_COLLISION) {
+      // The command ends at the contact and the clock with it; the robot stops, so the
+      // next tick's clock runs again.
+      command.forward = command.turn = 0;
+      last_event = "bump: " + motion.detail();
+    } else if (command.forward != 0 || command.turn != 0) {
+      last_event.clear();
+    }
+    if (sim_time - last_capture >= kCaptureEveryS - 1e-9) {
+      last_capture = sim_time;
+      if (!runner.Capture() || !runner.Measure(show)) return false;
+    } else {
+      show(last_row);
+    }
+    if (keyboard) {   // pace the sim clock to `speedup` times the wall clock
+      tick_start += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt / speedup));
+      std::this_thread::sleep_until(tick_start);
+      if (std::chrono::steady_clock::now() - tick_start > std::chrono::seconds(1)) tick_start = std::chrono::steady_clock::now();
+    }
+  }
+}
+
 }  // namespace
 
 int RunTeleop(int argc, const char* const* argv) {
@@ -198,23 +317,15 @@ int RunTeleop(int argc, const char* const* argv) {
   EpisodeRunner runner(servers.planner(), servers.sim(), options, &result, &error);
   std::unique_ptr<RawTerminal> terminal;
   if (script.empty()) terminal = std::make_unique<RawTerminal>();
-
-  // Speeds: 0.12 m/s (the robot's limit) and 1 rad/s (half its limit, a steadier view)
-  // times the speed factor. Each 0.5 s tick is one Drive command, which ramps up and down
-  // within it (the simulator's acceleration limits): about 0.09 m/s and 0.5 rad/s
-  // effective at full speed.
-  constexpr double kMaxLinear = 0.12, kMaxAngular = 1.0, kTickS = 0.5, kCaptureEveryS = 1.0;
-  double scale = 1.0;
-  int forward = 0, turn = 0;   // -1, 0, +1
-  std::string end_reason, end_detail, last_event;
+  DriveCommand command;
+  std::string last_event;
   TimelineRow last_row;
   const auto show = [&](const TimelineRow& r) {
     last_row = r;
     if (!live) return;
     std::cerr << "\r\033[K" << std::fixed << std::setprecision(1) << "sim " << r.sim_time_s << " s  v "
-              << std::setprecision(2) << forward * kMaxLinear * scale << " m/s  w " << turn * kMaxAngular * scale
-              << " rad/s  objects " << r.objects_detected << "/" << result.objects_total << "  ORI " << std::setprecision(3)
-              << r.ori;
+              << std::setprecision(2) << command.linear() << " m/s  w " << command.angular() << " rad/s  objects "
+              << r.objects_detected << "/" << result.objects_total << "  ORI " << std::setprecision(3) << r.ori;
     if (r.ori_achievable >= 0) std::cerr << " (of achievable " << r.ori_achievable << ")";
     std::cerr << "  " << last_event << "  [wasd/arrows, space, +/-, q]" << std::flush;
   };
@@ -222,85 +333,13 @@ int RunTeleop(int argc, const char* const* argv) {
   if (ok && live && script.empty()) {
     std::cerr << "\ndrive with w a s d or the arrows, space stops, + and - change the speed, q quits\n";
   }
-  size_t script_index = 0;
-  double script_wait_until = 0.0, sim_time = ok ? last_row.sim_time_s : 0.0, last_capture = sim_time;
-  auto tick_start = std::chrono::steady_clock::now();
-  while (ok) {
-    if (StopRequested()) {
-      end_reason = "INTERRUPTED";
-      end_detail = "stopped on request";
-      break;
-    }
-    if (budget_sim_s > 0 && sim_time >= budget_sim_s) {
-      end_reason = "DONE_REASON_BUDGET_EXHAUSTED";   // as save explore names it
-      end_detail = "the sim-time budget ran out";
-      break;
-    }
-    // Keys: from the terminal, or the script's next step once its wait is over.
-    std::vector<Key> keys;
-    if (terminal) {
-      for (Key k = terminal->Read(); k != Key::kNone; k = terminal->Read()) keys.push_back(k);
-    } else if (sim_time >= script_wait_until - 1e-9) {
-      if (script_index < script.size()) {
-        keys.push_back(script[script_index].key);
-        script_wait_until = sim_time + script[script_index].wait_s;
-        ++script_index;
-      } else {
-        keys.push_back(Key::kQuit);   // a script that does not quit ends after its last step
-      }
-    }
-    bool quit = false;
-    for (const Key k : keys) {
-      switch (k) {
-        case Key::kForward: forward = std::min(forward + 1, 1); break;
-        case Key::kBackward: forward = std::max(forward - 1, -1); break;
-        case Key::kLeft: turn = std::min(turn + 1, 1); break;
-        case Key::kRight: turn = std::max(turn - 1, -1); break;
-        case Key::kStop: forward = turn = 0; break;
-        case Key::kFaster: scale = std::min(scale + 0.25, 1.0); break;
-        case Key::kSlower: scale = std::max(scale - 0.25, 0.25); break;
-        case Key::kQuit: quit = true; break;
-        case Key::kNone: break;
-      }
-    }
-    if (quit) {
-      end_reason = "QUIT";
-      end_detail = "the driver quit";
-      break;
-    }
-    // The clock runs whether the robot moves or not: the driver's time counts.
-    v1::MotionResult motion;
-    double dt = kTickS;
-    if (budget_sim_s > 0) dt = std::min(dt, budget_sim_s - sim_time);
-    if (!script.empty()) dt = std::min(dt, std::max(script_wait_until - sim_time, 0.01));
-    if (!runner.Drive(forward * kMaxLinear * scale, turn * kMaxAngular * scale, std::max(dt, 0.01), &motion)) {
-      ok = false;
-      break;
-    }
-    sim_time = motion.sim_time_s();
-    if (motion.outcome() == v1::MOTION_OUTCOME_COLLISION) {
-      // The command ends at the contact and the clock with it; the robot stops, so the
-      // next tick's clock runs again.
-      forward = turn = 0;
-      last_event = "bump: " + motion.detail();
-    } else if (forward != 0 || turn != 0) {
-      last_event.clear();
-    }
-    if (sim_time - last_capture >= kCaptureEveryS - 1e-9) {
-      last_capture = sim_time;
-      if (!runner.Capture() || !runner.Measure(show)) {
-        ok = false;
-        break;
-      }
-    } else if (live) {
-      show(last_row);
-    }
-    if (terminal) {   // pace the sim clock to `speedup` times the wall clock
-      tick_start += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt / speedup));
-      std::this_thread::sleep_until(tick_start);
-      if (std::chrono::steady_clock::now() - tick_start > std::chrono::seconds(1)) tick_start = std::chrono::steady_clock::now();
-    }
+  KeySource keys(terminal.get(), script);
+  DriveEnd end;
+  if (ok) {
+    ok = DriveLoop(runner, keys, terminal != nullptr, budget_sim_s, speedup, command, last_event, last_row.sim_time_s, show,
+                   last_row, &end);
   }
+  const std::string end_reason = end.reason, end_detail = end.detail;
   terminal.reset();
   if (live) std::cerr << "\n";
   if (ok) ok = runner.Capture() && runner.Measure(nullptr) && runner.Finish();
