@@ -37,6 +37,17 @@ inline double Probability(float log_odds) {
 
 }  // namespace gain_detail
 
+/* The part of a metric whose gain is the sum over rays of what each ray's voxels add
+   (`ray`): the metric's InBox adds to `ray`. */
+struct SumOverRays {
+  double ray = 0.0, total = 0.0;
+  void EndRay(const RayOutcome&) {
+    total += ray;
+    ray = 0.0;
+  }
+  double Result() const { return total; }
+};
+
 /* Whether one of the voxel's 6 neighbours is occupied. */
 bool NextToOccupied(const SemanticMap& map, const VoxelKey& k);
 

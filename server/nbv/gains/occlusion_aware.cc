@@ -4,15 +4,9 @@
 namespace save::planner {
 namespace {
 
-struct OcclusionAware {
+struct OcclusionAware : SumOverRays {
   static constexpr bool kNeedsEntropy = true;
-  double ray = 0.0, total = 0.0;
   void InBox(const InBoxVoxel& v, const SemanticMap&) { ray += v.visibility * v.h; }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    ray = 0.0;
-  }
-  double Result() const { return total; }
 };
 
 }  // namespace

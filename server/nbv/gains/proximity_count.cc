@@ -5,17 +5,11 @@
 namespace save::planner {
 namespace {
 
-struct ProximityCount {
+struct ProximityCount : SumOverRays {
   static constexpr bool kNeedsEntropy = false;
-  double ray = 0.0, total = 0.0;
   void InBox(const InBoxVoxel& v, const SemanticMap& map) {
     if (v.state == VoxelState::kUnknown && NextToOccupied(map, v.key)) ray += v.visibility;
   }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    ray = 0.0;
-  }
-  double Result() const { return total; }
 };
 
 }  // namespace

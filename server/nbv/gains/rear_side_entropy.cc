@@ -5,9 +5,9 @@
 namespace save::planner {
 namespace {
 
-struct RearSideEntropy {
+struct RearSideEntropy : SumOverRays {
   static constexpr bool kNeedsEntropy = true;
-  double run = 0.0, ray = 0.0, total = 0.0;
+  double run = 0.0;   // P_v H(p) of the current run of unknown voxels
   void InBox(const InBoxVoxel& v, const SemanticMap&) {
     if (v.state == VoxelState::kUnknown) {
       run += v.visibility * v.h;
@@ -17,11 +17,10 @@ struct RearSideEntropy {
       run = 0.0;
     }
   }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    run = ray = 0.0;
+  void EndRay(const RayOutcome& ray_outcome) {
+    SumOverRays::EndRay(ray_outcome);
+    run = 0.0;
   }
-  double Result() const { return total; }
 };
 
 }  // namespace

@@ -5,17 +5,11 @@
 namespace save::planner {
 namespace {
 
-struct RearSideVoxel {
+struct RearSideVoxel : SumOverRays {
   static constexpr bool kNeedsEntropy = false;
-  double ray = 0.0, total = 0.0;
   void InBox(const InBoxVoxel& v, const SemanticMap&) {
     if (v.state == VoxelState::kOccupied && v.previous_unknown) ray += 1.0;
   }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    ray = 0.0;
-  }
-  double Result() const { return total; }
 };
 
 }  // namespace

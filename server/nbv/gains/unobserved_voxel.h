@@ -8,17 +8,11 @@
 
 namespace save::planner {
 
-struct UnobservedVoxel {
+struct UnobservedVoxel : SumOverRays {
   static constexpr bool kNeedsEntropy = false;
-  double ray = 0.0, total = 0.0;
   void InBox(const InBoxVoxel& v, const SemanticMap&) {
     if (v.state == VoxelState::kUnknown) ray += v.visibility;
   }
-  void EndRay(const RayOutcome&) {
-    total += ray;
-    ray = 0.0;
-  }
-  double Result() const { return total; }
 };
 
 }  // namespace save::planner
