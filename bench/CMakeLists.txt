@@ -13,3 +13,8 @@ target_link_libraries(save-bench PRIVATE save_common save_planner_service save_s
 target_compile_definitions(save-bench PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
                                               SAVE_ONTOLOGY_FILE="${PROJECT_SOURCE_DIR}/ontology/typical_sizes.yaml")
 save_warnings(save-bench)
+
+# Every benchmark's answers agree with its baseline's (one run each; its times are not
+# judged here: timed assertions do not belong in tests).
+add_test(NAME bench_agree COMMAND save-bench --repeats 1)
+set_tests_properties(bench_agree PROPERTIES LABELS integration TIMEOUT 300)

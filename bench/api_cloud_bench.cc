@@ -2,6 +2,7 @@
 // (packed little-endian chunks of 1 MiB, serialised, parsed and joined by the planner's
 // CloudAssembler) against protobuf's one-message-per-point encoding of the same points.
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "bench/bench_registry.h"
@@ -36,7 +37,9 @@ Cloud MakeCloud() {
 Cloud ThroughChunks(const Cloud& in, size_t* wire_bytes) {
   v1::Pose pose;
   pose.mutable_position()->set_z(0.6);
-  const auto chunks = rpc::SplitCloud("bench", pose, 1.0, in.xyz.data(), in.ids.data(), in.ids.size(), {});
+  // Every instance id a cloud names needs its class (the planner refuses nameless ones).
+  const std::map<uint32_t, std::string> classes = {{1, "chair"}, {2, "desk"}, {3, "monitor"}, {4, "plant"}};
+  const auto chunks = rpc::SplitCloud("bench", pose, 1.0, in.xyz.data(), in.ids.data(), in.ids.size(), classes);
   planner::CloudAssembler assembler(in.ids.size());
   *wire_bytes = 0;
   for (const auto& chunk : chunks) {
