@@ -14,22 +14,32 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
   return a;
 }
 
-const std::vector<std::string> kBudgetParameters = {"budget.max_sim_time_s", "budget.max_views",
-                                                    "budget.max_path_length_m"};
+// Functions, not globals: a registration during static initialisation (a lab's planner
+// registering at namespace scope) must find them built.
+const std::vector<std::string>& BudgetParameters() {
+  static const std::vector<std::string> fields = {"budget.max_sim_time_s", "budget.max_views",
+                                                  "budget.max_path_length_m"};
+  return fields;
+}
 
-const std::vector<std::string> kFrontierParameters = {
-    "frontier.min_cluster_cells", "frontier.min_distance_m",  "frontier.weight_distance",
-    "frontier.weight_heading",    "frontier.weight_clearance", "frontier.look_around_turns",
-    "frontier.look_around_turn_rad", "frontier.max_reached"};
+const std::vector<std::string>& FrontierParameters() {
+  static const std::vector<std::string> fields = {
+      "frontier.min_cluster_cells", "frontier.min_distance_m",  "frontier.weight_distance",
+      "frontier.weight_heading",    "frontier.weight_clearance", "frontier.look_around_turns",
+      "frontier.look_around_turn_rad", "frontier.max_reached"};
+  return fields;
+}
 
-// With no object left the loop explores frontiers, so it reads their fields too.
-const std::vector<std::string> kObjectLoopParameters =
-    Concat(Concat({"parameters.num_candidates", "parameters.sphere_rings", "parameters.sphere_max_pitch_rad",
-                   "parameters.gain_rays_h", "parameters.gain_rays_v", "parameters.gain_threshold",
-                   "parameters.views_per_object", "parameters.box_inflation_m"},
-                  kFrontierParameters),
-           kBudgetParameters);
-
+const std::vector<std::string>& ObjectLoopParameters() {
+  // With no object left the loop explores frontiers, so it reads their fields too.
+  static const std::vector<std::string> fields =
+      Concat(Concat({"parameters.num_candidates", "parameters.sphere_rings", "parameters.sphere_max_pitch_rad",
+                     "parameters.gain_rays_h", "parameters.gain_rays_v", "parameters.gain_threshold",
+                     "parameters.views_per_object", "parameters.box_inflation_m"},
+                    FrontierParameters()),
+             BudgetParameters());
+  return fields;
+}
 
 StrategyRegistry& StrategyRegistry::Global() {
   static StrategyRegistry* const registry = [] {

@@ -62,7 +62,7 @@ struct StrategyInfo {
   std::string description;   // one line
   // The request fields it reads, as nbv_parameters.h names them ("parameters.dmax_m",
   // "frontier.max_reached"); an object strategy lists the decision loop's too
-  // (kObjectLoopParameters).
+  // (ObjectLoopParameters()).
   std::vector<std::string> parameters;
   std::function<std::unique_ptr<Strategy>()> make;
 };
@@ -73,9 +73,9 @@ std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<st
 /* The fields every decision reads (the budget), the frontier search's, and those the
    object decision loop reads whatever the strategy (its own, the frontier search's for
    when no object is left, and the budget). */
-extern const std::vector<std::string> kBudgetParameters;
-extern const std::vector<std::string> kFrontierParameters;
-extern const std::vector<std::string> kObjectLoopParameters;
+const std::vector<std::string>& BudgetParameters();
+const std::vector<std::string>& FrontierParameters();
+const std::vector<std::string>& ObjectLoopParameters();
 
 /* A registered strategy: its description and its one instance. */
 struct StrategyEntry {

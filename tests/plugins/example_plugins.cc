@@ -28,7 +28,7 @@ struct RaysInBox {
 
 planner::StrategyInfo WideAveStrategy() {
   return {"wide-ave", "Wide AVE", "AVE's circle, half a metre wider (the architecture docs' example)",
-          planner::Concat({"parameters.offset_m", "parameters.clearance_m"}, planner::kObjectLoopParameters),
+          planner::Concat({"parameters.offset_m", "parameters.clearance_m"}, planner::ObjectLoopParameters()),
           [] { return std::make_unique<WideAve>(); }};
 }
 

@@ -6,7 +6,7 @@ namespace save::planner {
 
 StrategyInfo AveStrategy() {
   return {"ave", "AVE", "views of the nearest unprocessed object on a circle around its observed box (no semantics)",
-          Concat({"parameters.offset_m", "parameters.clearance_m"}, kObjectLoopParameters),
+          Concat({"parameters.offset_m", "parameters.clearance_m"}, ObjectLoopParameters()),
           [] { return std::make_unique<Strategy>(); }};
 }
 

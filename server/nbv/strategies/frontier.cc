@@ -14,7 +14,7 @@ class Frontier final : public Strategy {
 
 StrategyInfo FrontierStrategy() {
   return {"frontier", "FE", "frontier goals only, the best-scoring reachable one each time (no views of objects)",
-          Concat(kFrontierParameters, kBudgetParameters),
+          Concat(FrontierParameters(), BudgetParameters()),
           [] { return std::make_unique<Frontier>(); }};
 }
 

@@ -18,7 +18,7 @@ class Save final : public Strategy {
 StrategyInfo SaveStrategy() {
   return {"s-ave", "S-AvE",
           "views of the nearest unprocessed object on a circle sized by its class's typical size (the paper's)",
-          Concat({"parameters.offset_m", "parameters.clearance_m", "parameters.dmax_m"}, kObjectLoopParameters),
+          Concat({"parameters.offset_m", "parameters.clearance_m", "parameters.dmax_m"}, ObjectLoopParameters()),
           [] { return std::make_unique<Save>(); }};
 }
 
