@@ -13,8 +13,8 @@
 // ListStrategies RPC and with it the CLI's checks and the benchmark's labels all read it.
 //
 // Adding a strategy (docs/architecture.md has a worked example): one file in
-// server/nbv/strategies/ with a function returning its StrategyInfo, and one line in
-// strategies/builtin.cc. A planner built outside the tree registers its own before it
+// server/nbv/strategies/ with a function returning its StrategyInfo, declared and listed
+// in strategies/builtin.cc. A planner built outside the tree registers its own before it
 // serves: StrategyRegistry::Global().Register(MyStrategy(), &error).
 //
 // Thread-safety: Register and the lookups may be called concurrently; a registered

@@ -1,5 +1,6 @@
 // The gain metrics that ship with the planner, in the order they are listed; the first
-// is the default. Adding one: its file in this folder, and one line here.
+// is the default. Adding one: its file in this folder, its declaration below and its
+// name in the list.
 #include <cstdlib>
 #include <iostream>
 

@@ -1,5 +1,6 @@
 // The strategies that ship with the planner, in the order `--list-strategies` shows
-// them; the first is the default. Adding one: its file in this folder, and one line here.
+// them; the first is the default. Adding one: its file in this folder, its declaration
+// below and its name in the list.
 #include <iostream>
 #include <cstdlib>
 
