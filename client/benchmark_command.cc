@@ -179,9 +179,6 @@ int RunTask(const std::string& dir, int64_t index, bool index_set) {
     std::cerr << "save benchmark --task: " << error << "\n";
     return 2;
   }
-  if (!CheckStrategies(matrix.settings.strategies, &error)) {   // the episode itself says more
-    std::cerr << "save benchmark --task: " << (error.empty() ? "the log shows strategy names, not labels" : error) << "\n";
-  }
   if (!index_set) {
     for (const char* name : {"SLURM_ARRAY_TASK_ID", "JOB_COMPLETION_INDEX"}) {
       const char* value = std::getenv(name);
@@ -397,7 +394,6 @@ bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* mat
   settings.strategies = SplitList(f.strategies_flag);
   settings.repeats = static_cast<int>(f.repeats);
   settings.worlds_dir = f.worlds_dir.empty() ? "" : std::filesystem::absolute(f.worlds_dir).lexically_normal().string();
-  if (!CheckStrategies(settings.strategies, error)) return false;
   if (!ParseGrid(f.grid_flag, &settings.grid, error)) return false;
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.
@@ -412,7 +408,8 @@ bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* mat
   for (const auto& [name, value] : settings.common) {
     if (!CheckEpisodeFlag(name, value, error)) return false;
   }
-  return BuildMatrix(settings, matrix, error);
+  if (!BuildMatrix(settings, matrix, error)) return false;
+  return CheckStrategies(settings.strategies, error);   // last: it starts a planner to ask
 }
 
 /* Every world's visibility oracle, from the usual cache (computed there when missing),

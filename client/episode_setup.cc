@@ -78,10 +78,19 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
     // The strategy is the planner's to know: one built with strategies of its own takes
     // their names too.
     PlannerListing listing;
-    if (!FetchListing(servers->planner(), &listing, error)) return false;
-    if (std::string unknown = UnknownStrategy(listing, "--strategy", options->strategy); !unknown.empty()) {
-      *error = std::move(unknown);
-      if (usage_error != nullptr) *usage_error = true;
+    bool unimplemented = false;
+    if (FetchListing(servers->planner(), &listing, error, &unimplemented)) {
+      if (std::string unknown = UnknownStrategy(listing, "--strategy", options->strategy); !unknown.empty()) {
+        *error = std::move(unknown);
+        if (usage_error != nullptr) *usage_error = true;
+        return false;
+      }
+    } else if (unimplemented) {
+      // A planner older than ListStrategies: it still refuses an unknown name itself, at the
+      // first decision.
+      std::cerr << setup.command << ": the planner cannot list its strategies; --strategy is checked at the first decision\n";
+      error->clear();
+    } else {
       return false;
     }
   }

@@ -42,10 +42,12 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
                   EpisodeOptions* options);
 
 /* What `save explore` and `save teleop` do before their loop: create `out`, catch
-   SIGINT/SIGTERM (they end the episode in order), attach the oracle unless `no_oracle`,
-   connect or start the servers (logs in `out`). False with `error` when `out` cannot be
-   created or the servers do not come up; with `check_strategy`, `usage_error` is set when
-   the planner does not know options->strategy (before the oracle costs anything). */
+   SIGINT/SIGTERM (they end the episode in order), connect or start the servers (logs in
+   `out`), with `check_strategy` check options->strategy against the planner's list (a
+   planner older than ListStrategies checks it at the first decision), then attach the
+   oracle unless `no_oracle`. False with `error` when `out` cannot be created or the
+   servers do not come up, and with `usage_error` set too when the planner does not know
+   the strategy (before the oracle costs anything). */
 struct EpisodeSetup {
   std::string command;                     // "save explore", for messages
   std::string planner_address, sim_address;  // both empty: start them

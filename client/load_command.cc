@@ -60,7 +60,8 @@ class CallStats {
   void Print(std::ostream& out) {
     out << std::left << std::setw(16) << "call" << std::right << std::setw(8) << "ok" << std::setw(10) << "p50 ms"
         << std::setw(10) << "p99 ms" << std::setw(10) << "max ms" << "\n";
-    for (auto& [call, values] : ms_) {
+    for (auto& [call, times] : ms_) {
+      std::vector<double>& values = times;   // a lambda may not capture a structured binding before C++20 (clang-15)
       std::sort(values.begin(), values.end());
       const auto at = [&](double q) { return values[std::min(values.size() - 1, static_cast<size_t>(q * values.size()))]; };
       out << std::left << std::setw(16) << call << std::right << std::setw(8) << values.size() << std::fixed

@@ -13,11 +13,12 @@
 
 namespace save::client {
 
-bool FetchListing(v1::Planner::Stub& planner, PlannerListing* listing, std::string* error) {
+bool FetchListing(v1::Planner::Stub& planner, PlannerListing* listing, std::string* error, bool* unimplemented) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   v1::ListStrategiesResponse response;
   const grpc::Status status = planner.ListStrategies(&context, v1::ListStrategiesRequest(), &response);
+  if (unimplemented != nullptr) *unimplemented = status.error_code() == grpc::StatusCode::UNIMPLEMENTED;
   if (!status.ok()) {
     *error = "ListStrategies failed: " + std::string(rpc::StatusCodeName(status.error_code())) + ": " +
              status.error_message();

@@ -10,8 +10,9 @@
 
 namespace save::client {
 
-/* The planner's listing; false with `error` when the call fails. */
-bool FetchListing(v1::Planner::Stub& planner, PlannerListing* listing, std::string* error);
+/* The planner's listing; false with `error` when the call fails, and `unimplemented`
+   (may be null) set when the planner predates ListStrategies. */
+bool FetchListing(v1::Planner::Stub& planner, PlannerListing* listing, std::string* error, bool* unimplemented = nullptr);
 
 /* The listing of the save-planner beside this executable, started for the question on a
    free loopback port (its log in `log_dir`) and stopped again. */

@@ -1,9 +1,10 @@
 // FieldError: why a value a caller gave is refused, and which field it was.
 //
-// The core's options validate themselves with it (`bool IsValid(FieldError* error) const`)
-// so that every caller — the gRPC services, the CLI, benchmarks and tests that call the
-// core directly — meets the same rules. A service turns it into INVALID_ARGUMENT naming
-// the field; the CLI into a usage error.
+// The core's options validate themselves with it (`bool IsValid(FieldError* error) const`),
+// so the rules live in one place: the gRPC services call IsValid on every request, and
+// benchmarks and tests that call the core directly can meet the same rules by calling it
+// (the core's functions assume valid options). A service turns it into INVALID_ARGUMENT
+// naming the field.
 #pragma once
 
 #include <cmath>

@@ -29,7 +29,8 @@ std::string FormatListing(const PlannerListing& listing) {
   out << "\nGain metrics (NextBestViewRequest.gain_metric; the first is the default):\n\n"
       << "| name | what it scores |\n|---|---|\n";
   for (const ListedGainMetric& g : listing.gain_metrics) out << "| " << g.name << " | " << g.description << " |\n";
-  out << "\nTunables (NextBestViewRequest fields; a request's 0 stands for the default):\n\n"
+  out << "\nTunables (NextBestViewRequest fields; a request's 0 stands for the default; the value in force\n"
+         "must lie in the range, whichever strategy reads it):\n\n"
       << "| field | range | default | read by | meaning |\n|---|---|---|---|---|\n";
   for (const ListedTunable& t : listing.tunables) {
     std::string readers;

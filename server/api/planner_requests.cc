@@ -34,7 +34,13 @@ grpc::Status ResolveSessionConfig(const v1::CreateSessionRequest& request, Sessi
   c.sensor_model.max_range_m = c.camera.range_max_m;   // unless given
   Set(sm.max_range_m(), &c.sensor_model.max_range_m);
   FieldError error;
-  if (!c.IsValid(&error)) return rpc::ToStatus(error);
+  if (!c.IsValid(&error)) {
+    if (error.field == "sensor_model.max_range_m" && sm.max_range_m() == 0.0) {   // the range came from the camera
+      error.field = "camera.range_max_m";
+      error.problem += " (sensor_model.max_range_m is unset and takes the camera's range)";
+    }
+    return rpc::ToStatus(error);
+  }
   if (request.has_resume()) {
     if (request.resume().octree().empty() != request.resume().semantic_layer().empty()) {
       return InvalidField("resume", "needs both octree and semantic_layer, or neither");

@@ -42,13 +42,35 @@ GainRays::GainRays(const SemanticMap& map, const GainQuery& q) : origin(q.X_WC.t
 
 void RegisterBuiltinGainMetrics(NamedRegistry<GainMetricInfo>* registry);   // gains/builtin.cc
 
-NamedRegistry<GainMetricInfo>& GainMetrics() {
-  static NamedRegistry<GainMetricInfo>* const registry = [] {
-    auto* r = new NamedRegistry<GainMetricInfo>("gain metric");   // never destroyed: serving threads may outlive main
+namespace {
+
+NamedRegistry<GainMetricInfo>& Registry() {
+  // Never destroyed, so no static destructor at exit has to come after its last use.
+  static auto* const registry = [] {
+    auto* r = new NamedRegistry<GainMetricInfo>("gain metric");
     RegisterBuiltinGainMetrics(r);
     return r;
   }();
   return *registry;
+}
+
+}  // namespace
+
+const NamedRegistry<GainMetricInfo>& GainMetrics() { return Registry(); }
+
+bool RegisterGainMetric(GainMetricInfo metric, std::string* error) { return AddGainMetric(&Registry(), std::move(metric), error); }
+
+bool AddGainMetric(NamedRegistry<GainMetricInfo>* registry, GainMetricInfo metric, std::string* error) {
+  if (!CheckPluginName("gain metric", metric.name, error)) return false;
+  if (metric.description.empty()) {
+    *error = "gain metric '" + metric.name + "' needs a description";
+    return false;
+  }
+  if (metric.compute == nullptr || metric.make == nullptr) {
+    *error = "gain metric '" + metric.name + "' needs both its compute and its make function (GainMetricOf makes them)";
+    return false;
+  }
+  return registry->Add(std::move(metric), error);
 }
 
 const GainMetricInfo* FindGainMetric(const std::string& name) { return GainMetrics().Find(name); }

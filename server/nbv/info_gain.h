@@ -122,8 +122,13 @@ struct GainMetricInfo {
 };
 
 /* The planner's gain metrics (gains/builtin.cc adds the built-in ones; the first,
-   unobserved-voxel, is the default). Register more before serving. */
-NamedRegistry<GainMetricInfo>& GainMetrics();
+   unobserved-voxel, is the default), for lookups. */
+const NamedRegistry<GainMetricInfo>& GainMetrics();
+/* Adds a metric to GainMetrics(); false with `error` for a bad or taken name, no
+   description, or a missing compute or make function. Register before serving. */
+bool RegisterGainMetric(GainMetricInfo metric, std::string* error);
+/* The same checks, adding to `registry` (the built-ins' registration). */
+bool AddGainMetric(NamedRegistry<GainMetricInfo>* registry, GainMetricInfo metric, std::string* error);
 /* The metric of that name ("" = the default), or null. */
 const GainMetricInfo* FindGainMetric(const std::string& name);
 

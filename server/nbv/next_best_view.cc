@@ -282,7 +282,9 @@ class Decision {
   bool TryObject(const ObjectRecord& target) {
     ObjectProgress& progress = state_->objects[target.instance_id];
     const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
+    const auto t_circle = std::chrono::steady_clock::now();
     const ViewCircle circle = request_.strategy->ViewsOf(observed, context_);
+    decision_.candidates_ms += MsSince(t_circle);   // the candidates' stage: the circle, then the views on it
     std::vector<ScoredCandidate> scored;
     const std::vector<size_t> passing = Candidates(circle, progress, &scored);
     ScoreAndRank(circle, passing, &scored);

@@ -43,7 +43,7 @@ const std::vector<std::string>& ObjectLoopParameters() {
 
 StrategyRegistry& StrategyRegistry::Global() {
   static StrategyRegistry* const registry = [] {
-    auto* r = new StrategyRegistry;   // never destroyed: serving threads may outlive main
+    auto* r = new StrategyRegistry;   // never destroyed, so no static destructor at exit has to come after its last use
     RegisterBuiltinStrategies(r);
     return r;
   }();

@@ -360,7 +360,8 @@ TEST(BenchmarkCliTest, ASlurmSweepRunTaskByTaskCollectsToTheLocalRunsResults) {
 
   // Task 1 alone: collect names task 0 as missing, with the command that reruns it.
   ASSERT_EQ(RunSave({"benchmark", "--task", sweep.string(), "--index", "1"}, &out), 0) << out;
-  EXPECT_NE(out.find("episode 1 of 2: unit_room S-AvE max-steps=2 r1"), std::string::npos) << out;
+  // A task starts no planner to ask for labels: its log names the strategy as the sweep does.
+  EXPECT_NE(out.find("episode 1 of 2: unit_room s-ave max-steps=2 r1"), std::string::npos) << out;
   EXPECT_EQ(RunSave({"benchmark", "--collect", sweep.string(), "--no-plots"}, &out), 1) << out;
   EXPECT_NE(out.find("collected 1 of 2 episodes"), std::string::npos) << out;
   EXPECT_NE(out.find("episode 0 unit_room S-AvE max-steps=1 r1: FAILED (not run"), std::string::npos) << out;

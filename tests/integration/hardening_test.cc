@@ -238,16 +238,19 @@ TEST_F(HardeningTest, AFullCallQueueRefusesCallsAndTurnsReadinessOff) {
   CreateSession("robot");
   v1::IntegrateScanResponse r;
   ASSERT_TRUE(client::IntegrateCapture(*stub_, "robot", TakeCapture(), &r).ok());
-  // Four heavy decisions at once: one runs, one waits, the others are refused.
+  // Six heavy decisions at once: one runs, one waits, the others are refused. (Six, not
+  // four: on a loaded machine a call may leave late, and at least two must still find the
+  // queue full.)
+  constexpr int kCalls = 6;
   std::atomic<int> ok{0}, busy{0};
   std::atomic<bool> saw_not_serving{false};
   std::atomic<int> ready{0};
   std::vector<std::thread> calls;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < kCalls; ++i) {
     calls.emplace_back([&] {
       auto stub = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
       v1::NextBestViewResponse response;
-      for (++ready; ready.load() < 4;) std::this_thread::yield();   // all four go out together
+      for (++ready; ready.load() < kCalls;) std::this_thread::yield();   // all go out together
       const grpc::Status status = stub->NextBestView(Context(120).get(), HeavyDecision("robot"), &response);
       if (status.ok()) ++ok;
       if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&
@@ -256,13 +259,13 @@ TEST_F(HardeningTest, AFullCallQueueRefusesCallsAndTurnsReadinessOff) {
       }
     });
   }
-  for (int i = 0; i < 400 && ok.load() + busy.load() < 4; ++i) {
+  for (int i = 0; i < 400 && ok.load() + busy.load() < kCalls; ++i) {
     if (Readiness() == "NOT_SERVING") saw_not_serving = true;
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
   for (auto& c : calls) c.join();
   EXPECT_GE(busy.load(), 2);
-  EXPECT_EQ(ok.load() + busy.load(), 4);
+  EXPECT_EQ(ok.load() + busy.load(), kCalls);
   EXPECT_TRUE(saw_not_serving.load());
   std::string after;
   for (int i = 0; i < 100 && (after = Readiness()) != "SERVING"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -38,7 +38,7 @@ planner::GainMetricInfo RaysInBoxGain() {
 
 bool RegisterExamplePlugins(std::string* error) {
   return planner::StrategyRegistry::Global().Register(WideAveStrategy(), error) &&
-         planner::GainMetrics().Add(RaysInBoxGain(), error);
+         planner::RegisterGainMetric(RaysInBoxGain(), error);
 }
 
 }  // namespace save::testing

@@ -42,6 +42,15 @@ TEST(PlannerRequestsTest, CreateSessionRejectsBadFieldsByName) {
   v1::CreateSessionRequest r6;
   r6.mutable_camera()->set_width_px(5);
   EXPECT_NE(ResolveSessionConfig(r6, &config).error_message().find("camera.width_px"), std::string::npos);
+  // Unset, the sensor model's range is the camera's, and a refusal names the camera's field.
+  v1::CreateSessionRequest r7;
+  r7.mutable_camera()->set_range_min_m(0.02);
+  r7.mutable_camera()->set_range_max_m(0.05);
+  EXPECT_EQ(ResolveSessionConfig(r7, &config).error_message(),
+            "field 'camera.range_max_m': must be in [0.1, 100] (got 0.05) (sensor_model.max_range_m is unset and "
+            "takes the camera's range)");
+  r7.mutable_sensor_model()->set_max_range_m(0.05);
+  EXPECT_EQ(ResolveSessionConfig(r7, &config).error_message(), "field 'sensor_model.max_range_m': must be in [0.1, 100] (got 0.05)");
 }
 
 TEST(PlannerRequestsTest, NextBestViewChecks) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "server/session/session.h"
+#include "server/nbv/info_gain.h"
 #include "server/nbv/nbv_parameters.h"
 #include "server/nbv/strategy.h"
 
@@ -75,6 +76,24 @@ TEST(StrategyRegistryTest, RegisteringChecksTheEntry) {
   // X' = 0.5 + 0.1 + 0.6 = 1.2 and Y' = 1.0 + 0.1 + 0.6 = 1.7, so R' = 2.0809.
   const ViewCircle ave = Strategy().ViewsOf(box, StrategyContext{});
   EXPECT_NEAR(ave.radius_m, std::sqrt(1.2 * 1.2 + 1.7 * 1.7), 1e-9);
+}
+
+TEST(GainMetricRegistryTest, RegisteringChecksTheEntry) {
+  std::string error;
+  // Nothing here is registered: the other tests see the built-ins only.
+  EXPECT_FALSE(RegisterGainMetric({"half-made", "no walk", nullptr, nullptr}, &error));
+  EXPECT_EQ(error, "gain metric 'half-made' needs both its compute and its make function (GainMetricOf makes them)");
+  EXPECT_EQ(FindGainMetric("half-made"), nullptr);
+  GainMetricInfo copy = *FindGainMetric("area-factor");
+  copy.description.clear();
+  EXPECT_FALSE(RegisterGainMetric(copy, &error));
+  EXPECT_EQ(error, "gain metric 'area-factor' needs a description");
+  EXPECT_FALSE(RegisterGainMetric(*FindGainMetric("area-factor"), &error));
+  EXPECT_EQ(error, "gain metric 'area-factor' is registered already");
+  copy = *FindGainMetric("area-factor");
+  copy.name = "Area";
+  EXPECT_FALSE(RegisterGainMetric(copy, &error));
+  EXPECT_EQ(GainMetrics().All().size(), 7u);
 }
 
 TEST(NbvParametersTest, TheTableGivesTheStructsDefaultsAndRanges) {

@@ -20,7 +20,7 @@ void RegisterBuiltinGainMetrics(NamedRegistry<GainMetricInfo>* registry) {
   for (GainMetricInfo (*make)() : {UnobservedVoxelGain, AverageEntropyGain, OcclusionAwareGain, RearSideVoxelGain,
                                    RearSideEntropyGain, ProximityCountGain, AreaFactorGain}) {
     std::string error;
-    if (!registry->Add(make(), &error)) {
+    if (!AddGainMetric(registry, make(), &error)) {
       std::cerr << "built-in gain metric refused: " << error << "\n";   // a programming error
       std::abort();
     }
