@@ -35,6 +35,13 @@ std::string Quote(std::string_view value);
 /* A status naming `field`: "field 'F': PROBLEM". */
 grpc::Status FieldError(grpc::StatusCode code, const std::string& field, const std::string& problem);
 grpc::Status InvalidField(const std::string& field, const std::string& problem);
+/* A request's "0 = the default" field: a non-zero `value` replaces `*out`. The core then
+   checks the value in force against its rules. */
+template <class T, class V>
+void SetIfGiven(V value, T* out) {
+  if (value != 0) *out = static_cast<T>(value);
+}
+
 /* The core's refusal (common/field_error.h) as a status: INVALID_ARGUMENT, or
    RESOURCE_EXHAUSTED for kTooMuchWork. */
 grpc::Status ToStatus(const ::save::FieldError& error);

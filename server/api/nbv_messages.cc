@@ -31,12 +31,6 @@ namespace {
 /* A request's count, saturated into an int (the core's range check refuses what is too big). */
 int Count(uint32_t value) { return static_cast<int>(std::min<uint32_t>(value, std::numeric_limits<int>::max())); }
 
-/* A request's "0 = the default" field. */
-template <class T, class V>
-void Set(V value, T* out) {
-  if (value != 0) *out = static_cast<T>(value);
-}
-
 }  // namespace
 
 grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvRequest* out) {
@@ -56,29 +50,29 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   }
   const v1::NextBestViewParameters& in = request.parameters();
   NbvParameters& p = r.parameters;
-  Set(Count(in.num_candidates()), &p.num_candidates);
+  rpc::SetIfGiven(Count(in.num_candidates()), &p.num_candidates);
   p.sphere = in.layout() == v1::CANDIDATE_LAYOUT_SPHERE;
-  Set(Count(in.sphere_rings()), &p.sphere_rings);
-  Set(in.sphere_max_pitch_rad(), &p.sphere_max_pitch_rad);
-  Set(in.offset_m(), &p.ave.offset_m);
-  Set(in.clearance_m(), &p.ave.clearance_m);
-  Set(in.dmax_m(), &p.dmax_m);
-  Set(Count(in.gain_rays_h()), &p.gain_rays_h);
-  Set(Count(in.gain_rays_v()), &p.gain_rays_v);
-  Set(in.gain_threshold(), &p.gain_threshold);
-  Set(Count(in.views_per_object()), &p.views_per_object);
+  rpc::SetIfGiven(Count(in.sphere_rings()), &p.sphere_rings);
+  rpc::SetIfGiven(in.sphere_max_pitch_rad(), &p.sphere_max_pitch_rad);
+  rpc::SetIfGiven(in.offset_m(), &p.ave.offset_m);
+  rpc::SetIfGiven(in.clearance_m(), &p.ave.clearance_m);
+  rpc::SetIfGiven(in.dmax_m(), &p.dmax_m);
+  rpc::SetIfGiven(Count(in.gain_rays_h()), &p.gain_rays_h);
+  rpc::SetIfGiven(Count(in.gain_rays_v()), &p.gain_rays_v);
+  rpc::SetIfGiven(in.gain_threshold(), &p.gain_threshold);
+  rpc::SetIfGiven(Count(in.views_per_object()), &p.views_per_object);
   p.unknown_is_obstacle = in.unknown_is_obstacle();
-  Set(in.box_inflation_m(), &p.box_inflation_m);
+  rpc::SetIfGiven(in.box_inflation_m(), &p.box_inflation_m);
   const v1::FrontierParameters& f = request.frontier();
   FrontierParams& fp = r.frontier;
-  Set(f.min_cluster_cells(), &fp.min_cluster_cells);
-  Set(f.min_distance_m(), &fp.min_distance_m);
-  Set(f.weight_distance(), &fp.weight_distance);
-  Set(f.weight_heading(), &fp.weight_heading);
-  Set(f.weight_clearance(), &fp.weight_clearance);
-  Set(Count(f.look_around_turns()), &fp.look_around_turns);
-  Set(f.look_around_turn_rad(), &fp.look_around_turn_rad);
-  Set(Count(f.max_reached()), &fp.max_reached);
+  rpc::SetIfGiven(f.min_cluster_cells(), &fp.min_cluster_cells);
+  rpc::SetIfGiven(f.min_distance_m(), &fp.min_distance_m);
+  rpc::SetIfGiven(f.weight_distance(), &fp.weight_distance);
+  rpc::SetIfGiven(f.weight_heading(), &fp.weight_heading);
+  rpc::SetIfGiven(f.weight_clearance(), &fp.weight_clearance);
+  rpc::SetIfGiven(Count(f.look_around_turns()), &fp.look_around_turns);
+  rpc::SetIfGiven(f.look_around_turn_rad(), &fp.look_around_turn_rad);
+  rpc::SetIfGiven(Count(f.max_reached()), &fp.max_reached);
   r.budget = {request.budget().max_sim_time_s(), request.budget().max_views(), request.budget().max_path_length_m()};
   r.target_id = request.target_instance_id();
   FieldError error;

@@ -10,29 +10,24 @@ namespace {
 using rpc::CheckInRange;
 using rpc::InvalidField;
 
-/* A request's "0 = the default" field: 0 keeps `*out`. The core checks the value in force. */
-void Set(double value, double* out) {
-  if (value != 0.0) *out = value;
-}
-
 }  // namespace
 
 grpc::Status ResolveSessionConfig(const v1::CreateSessionRequest& request, SessionConfig* config) {
   SessionConfig c;
   SAVE_RETURN_IF_ERROR(rpc::CheckIdentifier("session_id", request.session_id(), true));
-  Set(request.resolution_m(), &c.resolution_m);
+  rpc::SetIfGiven(request.resolution_m(), &c.resolution_m);
   const v1::SensorModel& sm = request.sensor_model();
-  Set(sm.prob_hit(), &c.sensor_model.prob_hit);
-  Set(sm.prob_miss(), &c.sensor_model.prob_miss);
-  Set(sm.clamp_min(), &c.sensor_model.clamp_min);
-  Set(sm.clamp_max(), &c.sensor_model.clamp_max);
-  Set(sm.occupied_threshold(), &c.sensor_model.occupied_threshold);
+  rpc::SetIfGiven(sm.prob_hit(), &c.sensor_model.prob_hit);
+  rpc::SetIfGiven(sm.prob_miss(), &c.sensor_model.prob_miss);
+  rpc::SetIfGiven(sm.clamp_min(), &c.sensor_model.clamp_min);
+  rpc::SetIfGiven(sm.clamp_max(), &c.sensor_model.clamp_max);
+  rpc::SetIfGiven(sm.occupied_threshold(), &c.sensor_model.occupied_threshold);
   c.sensor_model.free_threshold = c.sensor_model.occupied_threshold;   // unless given
-  Set(sm.free_threshold(), &c.sensor_model.free_threshold);
+  rpc::SetIfGiven(sm.free_threshold(), &c.sensor_model.free_threshold);
   SAVE_RETURN_IF_ERROR(rpc::ResolveRobot("robot", request.robot(), &c.robot));
   SAVE_RETURN_IF_ERROR(rpc::ResolveCamera("camera", request.camera(), &c.camera));
   c.sensor_model.max_range_m = c.camera.range_max_m;   // unless given
-  Set(sm.max_range_m(), &c.sensor_model.max_range_m);
+  rpc::SetIfGiven(sm.max_range_m(), &c.sensor_model.max_range_m);
   FieldError error;
   if (!c.IsValid(&error)) {
     if (error.field == "sensor_model.max_range_m" && sm.max_range_m() == 0.0) {   // the range came from the camera

@@ -61,8 +61,7 @@ const NamedRegistry<GainMetricInfo>& GainMetrics() { return Registry(); }
 bool RegisterGainMetric(GainMetricInfo metric, std::string* error) { return AddGainMetric(&Registry(), std::move(metric), error); }
 
 bool AddGainMetric(NamedRegistry<GainMetricInfo>* registry, GainMetricInfo metric, std::string* error) {
-  if (!CheckPluginName("gain metric", metric.name, error)) return false;
-  if (metric.description.empty()) {
+  if (metric.description.empty()) {   // the name: NamedRegistry::Add
     *error = "gain metric '" + metric.name + "' needs a description";
     return false;
   }

@@ -159,7 +159,7 @@ class Decision {
     double best_distance = std::numeric_limits<double>::infinity();
     for (const auto& [id, o] : map_.objects()) {
       if (request_.target_id != 0) {   // the caller chose: that object, processed or not, once
-        if (id == request_.target_id && decision_.candidates.empty() && !tried_requested_) target = &o;
+        if (id == request_.target_id && !tried_requested_) target = &o;
         continue;
       }
       if (o.occupied_voxels == 0 || state_->objects[id].processed) continue;

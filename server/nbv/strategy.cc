@@ -51,8 +51,7 @@ StrategyRegistry& StrategyRegistry::Global() {
 }
 
 bool StrategyRegistry::Register(StrategyInfo info, std::string* error) {
-  const std::string name = info.name;
-  if (!CheckPluginName("strategy", name, error)) return false;
+  const std::string name = info.name;   // NamedRegistry::Add checks it
   if (info.label.empty() || info.description.empty()) {
     *error = "strategy '" + name + "' needs a label and a description";
     return false;

@@ -84,16 +84,17 @@ TEST_F(PluginEpisodeTest, TheCustomStrategyRunsAWholeEpisodeAndTheCustomMetricSc
   request.set_target_instance_id(objects.objects(0).instance_id());
   request.mutable_robot_pose()->set_x(0.0);
   v1::NextBestViewResponse decision;
+  request.mutable_parameters()->set_gain_threshold(1);   // an answer with its candidates, not DONE
   ASSERT_TRUE(planner_stub_->NextBestView(Context().get(), request, &decision).ok());
-  double best = 0;
+  ASSERT_FALSE(decision.done()) << decision.done_detail();
+  ASSERT_GT(decision.candidates_size(), 0);
   for (const v1::Candidate& c : decision.candidates()) {
     EXPECT_EQ(c.gain(), std::floor(c.gain()));
     EXPECT_LE(c.gain(), 320.0 * 240.0);
-    best = std::max(best, c.gain());
   }
-  if (decision.candidates_size() > 0 && decision.candidates(0).reachability() != v1::REACHABILITY_GOAL_IN_COLLISION) {
-    EXPECT_GT(best, 0.0);
-  }
+  // The answer is the best reachable candidate, ranked first: some of its rays meet the box.
+  EXPECT_EQ(decision.candidates(0).reachability(), v1::REACHABILITY_REACHABLE);
+  EXPECT_GT(decision.candidates(0).gain(), 0.0);
 }
 
 TEST_F(PluginEpisodeTest, ThePlainPlannerDoesNotKnowThem) {
