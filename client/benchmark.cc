@@ -202,7 +202,7 @@ std::string StrategyLabel(const std::string& strategy) {
 
 bool WriteResultsCsv(const std::vector<RunRecord>& runs, const std::string& path, std::string* error) {
   std::ofstream out(path);
-  const char* const keys[] = {"ori", "ori_achievable", "oni", "objects_detected", "objects_total", "sim_time_s",
+  const char* const keys[] = {"ori", "ori_achievable", "precision", "oni", "objects_detected", "objects_total", "sim_time_s",
                               "wall_time_s", "views_reached", "views_failed", "path_length_m", "end_reason"};
   out << "world,strategy,params,repeat";
   for (const char* k : keys) out << ',' << k;
@@ -232,17 +232,19 @@ bool WriteSummaryMarkdown(const std::vector<RunRecord>& runs, const std::vector<
   std::ofstream out(path);
   out << "# Benchmark summary\n\n"
          "Final values per episode, averaged over the repeats (min–max in brackets when they differ). "
-         "ORI achievable measures against the voxels some reachable camera pose can see (docs/metrics.md); "
+         "ORI achievable measures against the voxels some reachable camera pose can see, precision is the share "
+         "of the map's occupied voxels within a voxel of a true surface (docs/metrics.md); "
          "speed is sim time over wall time.\n";
   for (const std::string& world : worlds) {
     out << "\n## " << world << "\n\n"
-        << "| strategy | runs | final ORI | ORI achievable | ONI | sim time [s] | views reached | wall time [s] | speed |\n"
-        << "|---|---|---|---|---|---|---|---|---|\n";
+        << "| strategy | runs | final ORI | ORI achievable | precision | ONI | sim time [s] | views reached | wall time [s] | speed |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& strategy : strategies) {
       const auto selected = Select(runs, world, strategy);
       if (selected.empty()) continue;
       out << "| " << StrategyLabel(strategy) << " | " << selected.size() << " | " << Cell(Of(selected, "ori"), 3) << " | "
-          << Cell(Of(selected, "ori_achievable"), 3) << " | " << Cell(Of(selected, "oni"), 2) << " | "
+          << Cell(Of(selected, "ori_achievable"), 3) << " | " << Cell(Of(selected, "precision"), 4) << " | "
+          << Cell(Of(selected, "oni"), 2) << " | "
           << Cell(Of(selected, "sim_time_s"), 0) << " | " << Cell(Of(selected, "views_reached"), 1) << " | "
           << Cell(Of(selected, "wall_time_s"), 1) << " | ";
       double slowest = 0.0;

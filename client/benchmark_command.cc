@@ -20,6 +20,7 @@
 
 #include "client/benchmark.h"
 #include "client/commands.h"
+#include "client/map_profiles.h"
 #include "client/oracle.h"
 #include "client/server_process.h"
 #include "client/strategies.h"
@@ -30,16 +31,6 @@ namespace save::client {
 namespace {
 
 const std::vector<std::string> kPaperWorlds = {"prof_office", "phd_office", "apartment_4", "rococolab", "test_apartment_2"};
-
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 std::string Clock(double seconds) {
   const int s = static_cast<int>(seconds);
@@ -288,6 +279,7 @@ struct BenchmarkFlags {
   int64_t jobs = 2, repeats = 1, max_steps = 200, camera_width = 0, views_per_object = 0, index = -1;
   int64_t task_cpus = 1, task_mem_mib = 0, parallel = 0;
   double budget_sim_s = 0.0, depth_noise_m = 0.0;
+  std::string map_profile;   // empty: the episodes' default
   bool no_plots = false;
 };
 
@@ -312,7 +304,7 @@ FlagParser BenchmarkFlagParser(BenchmarkFlags& f) {
   flags.AddInt("repeats", &f.repeats, "K", "episodes per world and strategy, seeds 1..K (default 1)");
   flags.AddString("grid", &f.grid_flag, "SPEC",
                   "a parameter grid, every combination its own series: 'camera-width=320,640;views-per-object=1,2' "
-                  "(any of budget-sim-s, camera-width, depth-noise-m, max-steps, views-per-object)");
+                  "(any of budget-sim-s, camera-width, depth-noise-m, map-profile, max-steps, views-per-object)");
   flags.AddString("human", &f.human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
   flags.AddString("worlds-dir", &f.worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
   flags.AddString("oracle-cache", &f.oracle_cache, "DIR",
@@ -324,6 +316,9 @@ FlagParser BenchmarkFlagParser(BenchmarkFlags& f) {
   flags.AddDouble("depth-noise-m", &f.depth_noise_m, "M", "depth noise of every episode, so repeats differ (default 0)");
   flags.AddInt("views-per-object", &f.views_per_object, "N",
                "views each episode reaches of an object before moving on, [1, 100] (default 1, as the paper)");
+  flags.AddString("map-profile", &f.map_profile, "NAME",
+                  "the occupancy model every episode maps with: " + MapProfileNames() + " (default " +
+                      DefaultMapProfile() + "; octomap is the paper's)");
   flags.AddBool("no-plots", &f.no_plots, "skip the figures (no gnuplot needed)");
   flags.AddString("emit", &f.emit, "KIND",
                   "write the matrix for a cluster and run nothing: 'slurm' (DIR/sweep.sbatch, a job array) or "
@@ -405,6 +400,7 @@ bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* mat
   if (flags.WasSet("camera-width")) pass("camera-width", std::to_string(f.camera_width));
   if (flags.WasSet("depth-noise-m")) pass("depth-noise-m", FlagText(f.depth_noise_m));
   if (flags.WasSet("views-per-object")) pass("views-per-object", std::to_string(f.views_per_object));
+  if (flags.WasSet("map-profile")) pass("map-profile", f.map_profile);
   for (const auto& [name, value] : settings.common) {
     if (!CheckEpisodeFlag(name, value, error)) return false;
   }
@@ -617,7 +613,7 @@ int RunBenchmark(int argc, const char* const* argv) {
     if (!f.task_dir.empty() && !f.collect_dir.empty()) return flags.UsageError("--task and --collect exclude each other");
     for (const char* matrix_flag : {"out", "worlds", "strategies", "repeats", "grid", "emit", "jobs", "worlds-dir",
                                     "oracle-cache", "budget-sim-s", "max-steps", "camera-width", "depth-noise-m",
-                                    "views-per-object"}) {
+                                    "views-per-object", "map-profile"}) {
       if (flags.WasSet(matrix_flag)) {
         return flags.UsageError("--" + std::string(matrix_flag) + " does not go with --" +
                                 (f.task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");

@@ -21,6 +21,11 @@
 namespace save::client {
 namespace {
 
+// A decision's planning time: longer than any decision of the five worlds takes on a
+// loaded machine (the slowest, s-ave-plus in phd_office, takes a few seconds), shorter
+// than the call's deadline.
+constexpr double kDecisionTimeLimitS = 100.0;
+
 std::unique_ptr<grpc::ClientContext> Context(int seconds = 120) {
   auto context = std::make_unique<grpc::ClientContext>();
   context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
@@ -60,6 +65,9 @@ class Episode {
       request.set_session_id(options_.session_id);
       *request.mutable_robot_pose() = pose_;
       request.set_strategy(options_.strategy);
+      // The planner's own 5 s default is a wall-clock limit: on a busy machine it would end
+      // decisions that an idle one finishes. The call's deadline (120 s) bounds it instead.
+      request.set_planning_time_limit_s(kDecisionTimeLimitS);
       request.mutable_budget()->set_max_sim_time_s(options_.budget_sim_s);
       if (options_.views_per_object > 0) request.mutable_parameters()->set_views_per_object(options_.views_per_object);
       request.set_request_id("decision-" + std::to_string(step));
@@ -73,6 +81,7 @@ class Episode {
         result_.end_detail = decision.done_detail();
         return Finish();
       }
+      const double asked_at = result_.timeline.back().sim_time_s;
       v1::ExecutePathRequest path;
       for (const v1::Pose2D& p : decision.path()) *path.add_path() = p;
       if (options_.budget_sim_s > 0) {   // the budget is a hard stop, also in the middle of a path
@@ -83,8 +92,10 @@ class Episode {
       if (Stopped()) return Finish();
       if (options_.budget_sim_s > 0 && motion.outcome() == v1::MOTION_OUTCOME_ABORTED &&
           motion.sim_time_s() >= options_.budget_sim_s - 0.1) {
-        // Stopped by the budget, not by the goal: not a failure to report against it.
+        // Stopped by the budget, not by the goal: not a failure to report against it, but
+        // the decision under way is the episode's last row.
         if (!Capture() || !Measure(progress)) return false;
+        Record(decision, motion, asked_at);
         result_.end_reason = v1::DoneReason_Name(v1::DONE_REASON_BUDGET_EXHAUSTED);
         result_.end_detail = "the sim-time budget ran out while driving to a goal";
         return Finish();
@@ -103,7 +114,6 @@ class Episode {
       if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.ReportOutcome(c, report, &ack); }), "ReportOutcome")) {
         return false;
       }
-      const double asked_at = result_.timeline.back().sim_time_s;
       if (!Capture() || !Measure(progress)) return false;
       Record(decision, motion, asked_at);
     }
@@ -159,6 +169,7 @@ class Episode {
     v1::CreateSessionRequest create;
     create.set_session_id(options_.session_id);
     create.set_resolution_m(options_.resolution_m);
+    *create.mutable_sensor_model() = options_.sensor_model;
     v1::CreateSessionResponse created;
     bool retried = false;
     grpc::Status status = Planner([&](grpc::ClientContext* c) {
@@ -178,7 +189,7 @@ class Episode {
                                                                     "' exists with another episode's map");
       }
     }
-    if (!Check(status, "CreateSession")) return false;
+    if (!Check(status, "CreateSession") || !StartShadows()) return false;
     scans_sent_ = 0;
     v1::GetGroundTruthRequest truth_request;
     truth_request.set_resolution_m(options_.resolution_m);
@@ -223,7 +234,14 @@ class Episode {
     if (capture.empty()) return Check(grpc::Status(grpc::StatusCode::INTERNAL, "the stream ended without a chunk"), "Capture");
     pose_ = capture.front().robot_pose();
     v1::IntegrateScanResponse r;
-    return Check(IntegrateCapture(planner_, options_.session_id, &capture, NextScanId(), &r, options_.planner_retry),
+    const std::string scan_id = NextScanId();
+    for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
+      if (!Check(IntegrateCapture(planner_, ShadowSession(i), &capture, scan_id, &r, options_.planner_retry),
+                 "IntegrateScan (shadow map)")) {
+        return false;
+      }
+    }
+    return Check(IntegrateCapture(planner_, options_.session_id, &capture, scan_id, &r, options_.planner_retry),
                  "IntegrateScan");
   }
 
@@ -238,6 +256,10 @@ class Episode {
     *result = {};
     // The planner integrates each capture while the simulator renders the next.
     IntegrationQueue integration(planner_, options_.session_id, options_.planner_retry);
+    std::vector<std::unique_ptr<IntegrationQueue>> shadows;
+    for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
+      shadows.push_back(std::make_unique<IntegrationQueue>(planner_, ShadowSession(i), options_.planner_retry));
+    }
     while (reader->Read(&progress)) {
       if (!cancelled && Stopped()) {
         context->TryCancel();
@@ -247,7 +269,9 @@ class Episode {
         const uint32_t num_chunks = progress.capture().chunk().num_chunks();
         capture.emplace_back().Swap(progress.mutable_capture());
         if (capture.size() == num_chunks) {
-          integration.Push(std::move(capture), NextScanId());
+          const std::string scan_id = NextScanId();
+          for (const auto& shadow : shadows) shadow->Push(capture, scan_id);
+          integration.Push(std::move(capture), scan_id);
           capture.clear();
         }
       }
@@ -257,7 +281,10 @@ class Episode {
       }
     }
     const grpc::Status status = reader->Finish();
-    const grpc::Status integrated = integration.Drain();
+    grpc::Status integrated = integration.Drain();
+    for (const auto& shadow : shadows) {
+      if (const grpc::Status s = shadow->Drain(); integrated.ok() && !s.ok()) integrated = s;
+    }
     if (cancelled) return true;   // the loop sees Stopped() next
     if (!Check(status, "ExecutePath") || !Check(integrated, "IntegrateScan")) return false;
     if (!got_result) {
@@ -334,15 +361,16 @@ class Episode {
     return Check(status, "ExportMap") ? bytes : std::string();
   }
 
-  /* The planner's state of every key of query_keys_, one byte each, asked in batches of
-     at most 512 Ki keys (3 MiB: under any message limit a server may have). */
-  bool QueryStates(std::string* states) {
+  /* The planner's state of every packed key of `keys`, one byte each, asked in batches
+     of at most 512 Ki keys (3 MiB: under any message limit a server may have). */
+  bool QueryStates(const std::string& keys, std::string* states) { return QueryStates(options_.session_id, keys, states); }
+  bool QueryStates(const std::string& session, const std::string& keys, std::string* states) {
     constexpr size_t kBatchBytes = 6 * 512 * 1024;
     states->clear();
-    for (size_t offset = 0; offset < query_keys_.size(); offset += kBatchBytes) {
+    for (size_t offset = 0; offset < keys.size(); offset += kBatchBytes) {
       v1::QueryVoxelsRequest query;
-      query.set_session_id(options_.session_id);
-      query.set_keys(query_keys_.substr(offset, kBatchBytes));
+      query.set_session_id(session);
+      query.set_keys(keys.substr(offset, kBatchBytes));
       v1::QueryVoxelsResponse answer;
       if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.QueryVoxels(c, query, &answer); }), "QueryVoxels")) {
         return false;
@@ -361,21 +389,10 @@ class Episode {
      from the planner's objects. */
   bool Measure(const std::function<void(const TimelineRow&)>& progress) {
     std::string states;
-    if (!QueryStates(&states)) return false;
-    v1::ListObjectsRequest list;
-    list.set_session_id(options_.session_id);
-    v1::ListObjectsResponse objects;
-    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.ListObjects(c, list, &objects); }), "ListObjects")) {
-      return false;
-    }
+    if (!QueryStates(query_keys_, &states)) return false;
     std::set<uint32_t> known;
-    std::map<uint32_t, std::string> reasons;
     uint32_t processed = 0;
-    for (const auto& o : objects.objects()) {
-      known.insert(o.instance_id());
-      reasons[o.instance_id()] = o.processed_reason();
-      processed += o.state() == v1::OBJECT_STATE_PROCESSED ? 1 : 0;
-    }
+    if (!ReadObjects(&known, &processed)) return false;
     // The states line up with the keys sent: every object's truth keys, then (with the
     // oracle) every object's visible keys.
     size_t next = 0;
@@ -405,8 +422,6 @@ class Episode {
     row.oni = Oni(scores);
     if (!visible_.empty()) row.ori_achievable = OriAchievable(scores);
     result_.objects = scores;
-    result_.processed.clear();
-    for (const auto& [id, keys] : truth_) result_.processed.push_back(reasons.count(id) ? reasons[id] : "");
     for (const ObjectScore& s : scores) row.objects_detected += s.detected ? 1 : 0;
     row.objects_processed = processed;
     row.views_reached = stats.views_reached();
@@ -417,7 +432,114 @@ class Episode {
     return true;
   }
 
+  /* The planner's objects: which it knows, how many it processed, and per object of
+     truth_ why it was processed (result_.processed). */
+  bool ReadObjects(std::set<uint32_t>* known, uint32_t* processed) {
+    v1::ListObjectsRequest list;
+    list.set_session_id(options_.session_id);
+    v1::ListObjectsResponse objects;
+    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.ListObjects(c, list, &objects); }), "ListObjects")) {
+      return false;
+    }
+    std::map<uint32_t, std::string> reasons;
+    *processed = 0;
+    for (const auto& o : objects.objects()) {
+      known->insert(o.instance_id());
+      reasons[o.instance_id()] = o.processed_reason();
+      *processed += o.state() == v1::OBJECT_STATE_PROCESSED ? 1 : 0;
+    }
+    result_.processed.clear();
+    for (const auto& [id, keys] : truth_) result_.processed.push_back(reasons.count(id) ? reasons[id] : "");
+    return true;
+  }
+
+  /* The final map's precision (EpisodeResult::precision): its occupied voxels against
+     the world's surfaces grown by a voxel. */
+  bool MeasurePrecision(const std::string& session, uint64_t* near_surface, uint64_t* occupied) {
+    if (near_surface_keys_.empty()) {
+      for (const VoxelKey& k : DilateOneVoxel(options_.surfaces)) AppendPackedKey(k, &near_surface_keys_);
+    }
+    std::string states;
+    if (!QueryStates(session, near_surface_keys_, &states)) return false;
+    v1::GetSessionStatsRequest stats_request;
+    stats_request.set_session_id(session);
+    v1::SessionStats stats;
+    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, stats_request, &stats); }),
+               "GetSessionStats")) {
+      return false;
+    }
+    *near_surface =
+        static_cast<uint64_t>(std::count(states.begin(), states.end(), static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
+    *occupied = stats.occupied_voxels();
+    return true;
+  }
+
+  /* The shadow sessions' names, one per EpisodeOptions::shadow_maps entry. */
+  std::string ShadowSession(size_t i) const { return options_.session_id + "-shadow-" + std::to_string(i); }
+
+  /* Replaces each shadow session with a new one of its occupancy model. */
+  bool StartShadows() {
+    for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
+      v1::DeleteSessionRequest del;
+      del.set_session_id(ShadowSession(i));
+      v1::DeleteSessionResponse deleted;
+      const grpc::Status removed = Planner([&](grpc::ClientContext* c) { return planner_.DeleteSession(c, del, &deleted); });
+      if (removed.error_code() != grpc::StatusCode::NOT_FOUND && !Check(removed, "DeleteSession")) return false;
+      v1::CreateSessionRequest create;
+      create.set_session_id(ShadowSession(i));
+      create.set_resolution_m(options_.resolution_m);
+      *create.mutable_sensor_model() = options_.shadow_maps[i].second;
+      v1::CreateSessionResponse created;
+      if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.CreateSession(c, create, &created); }),
+                 "CreateSession (shadow map '" + options_.shadow_maps[i].first + "')")) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /* Each shadow session's ORI, ORI achievable and precision now. */
+  bool ScoreShadows() {
+    result_.shadows.clear();
+    for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
+      std::string states;
+      if (!QueryStates(ShadowSession(i), query_keys_, &states)) return false;
+      size_t next = 0;
+      const auto occupied_of = [&](size_t count) {
+        const uint64_t n = static_cast<uint64_t>(std::count(states.begin() + next, states.begin() + next + count,
+                                                            static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
+        next += count;
+        return n;
+      };
+      std::vector<ObjectScore> scores;
+      for (const auto& [id, keys] : truth_) scores.push_back({id, keys.size(), occupied_of(keys.size()), true});
+      for (size_t j = 0; j < visible_.size(); ++j) {
+        scores[j].visible_voxels = visible_[j]->size();
+        scores[j].perceived_visible = occupied_of(visible_[j]->size());
+      }
+      EpisodeResult::ShadowScore score{options_.shadow_maps[i].first, Ori(scores), -1.0, -1.0};
+      if (!visible_.empty()) score.ori_achievable = OriAchievable(scores);
+      uint64_t near = 0, occupied = 0;
+      if (!options_.surfaces.empty()) {
+        if (!MeasurePrecision(ShadowSession(i), &near, &occupied)) return false;
+        score.precision = MapPrecision(near, occupied);
+      }
+      result_.shadows.push_back(score);
+    }
+    return true;
+  }
+
   bool Finish() {
+    // The last decision (the one that answered DONE) may have processed objects after the
+    // last measurement: their reasons are read again.
+    std::set<uint32_t> known;
+    uint32_t processed = 0;
+    if (error_.empty() && !truth_.empty() && !ReadObjects(&known, &processed)) return false;
+    if (error_.empty() && !options_.surfaces.empty()) {
+      if (!MeasurePrecision(options_.session_id, &result_.near_surface, &result_.occupied_voxels)) return false;
+      result_.precision = MapPrecision(result_.near_surface, result_.occupied_voxels);
+    }
+    if (error_.empty() && !truth_.empty() && !ScoreShadows()) return false;
     result_.map_ot = Export(v1::MAP_FORMAT_OT);
     return error_.empty();
   }
@@ -432,6 +554,7 @@ class Episode {
   // The keys Measure asks the planner about: truth_'s in order, as the simulator packed
   // them, then the oracle's visible ones (UseOracle) in order.
   std::string query_keys_;
+  std::string near_surface_keys_;   // the world's surfaces grown by a voxel, packed (MeasurePrecision)
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
   double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats
@@ -504,6 +627,9 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
           << "  \"ori\": " << last.ori << ",\n"
           << "  \"oni\": " << last.oni << ",\n"
           << "  \"ori_achievable\": " << (last.ori_achievable >= 0 ? achievable(last.ori_achievable) : "null") << ",\n"
+          << "  \"precision\": " << (result.precision >= 0 ? achievable(result.precision) : "null") << ",\n"
+          << "  \"occupied_voxels\": " << result.occupied_voxels << ",\n"
+          << "  \"near_surface_voxels\": " << result.near_surface << ",\n"
           << "  \"sim_time_s\": " << last.sim_time_s << ",\n"
           << "  \"wall_time_s\": " << last.wall_time_s << ",\n"
           << "  \"views_reached\": " << last.views_reached << ",\n"
@@ -512,6 +638,16 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
           << "  \"end_reason\": " << JsonString(result.end_reason) << ",\n"
           << "  \"end_detail\": " << JsonString(result.end_detail);
   if (!result.oracle_note.empty()) summary << ",\n  \"oracle_note\": " << JsonString(result.oracle_note);
+  if (!result.shadows.empty()) {
+    summary << ",\n  \"shadow_maps\": [";
+    for (size_t i = 0; i < result.shadows.size(); ++i) {
+      const EpisodeResult::ShadowScore& s = result.shadows[i];
+      summary << (i ? ",\n" : "\n") << "    {\"name\": " << JsonString(s.name) << ", \"ori\": " << s.ori
+              << ", \"ori_achievable\": " << (s.ori_achievable >= 0 ? achievable(s.ori_achievable) : "null")
+              << ", \"precision\": " << (s.precision >= 0 ? achievable(s.precision) : "null") << "}";
+    }
+    summary << "\n  ]";
+  }
   summary << "\n}\n";
   std::ofstream objects(base / "objects.csv");
   objects << "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"

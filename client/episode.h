@@ -46,6 +46,16 @@ struct EpisodeOptions {
   // is then unknown). When its truth counts differ from the simulator's ground truth the
   // oracle is ignored and EpisodeResult::oracle_note says why.
   std::vector<VisibleVoxels> visible;
+  // Every surface voxel of the world (floor, walls, objects), with the oracle: the truth
+  // of the map's precision (EpisodeResult::precision); empty = precision unknown.
+  std::vector<VoxelKey> surfaces;
+  // The planner session's occupancy model (client/map_profiles.h); unset fields take the
+  // planner's defaults (OctoMap's).
+  v1::SensorModel sensor_model;
+  // Shadow maps: each capture is also integrated into a session of its own per entry
+  // (name, occupancy model), which plans nothing; the episode's end scores each the same
+  // way (EpisodeResult::shadows). The same trajectory, mapped several ways.
+  std::vector<std::pair<std::string, v1::SensorModel>> shadow_maps;
   // Polled between steps and while a path is driven; true ends the episode INTERRUPTED.
   std::function<bool()> stop_requested;
   // How long calls to a planner that went away (restarting) are retried. Every change the
@@ -101,6 +111,16 @@ struct EpisodeResult {
   std::vector<std::string> names, classes;   // of each of `objects`, from the ground truth
   std::vector<std::string> processed;  // the planner's processed_reason of each (empty: unprocessed or unseen)
   std::string oracle_note;             // why ori_achievable is unknown, when it is
+  // The final map's precision: the share of its occupied voxels within one voxel
+  // (Chebyshev) of a true surface, walls and floor included; < 0 when unknown (no oracle).
+  double precision = -1.0;
+  uint64_t occupied_voxels = 0;        // the final map's, of which `near_surface` are near a surface
+  uint64_t near_surface = 0;
+  struct ShadowScore {
+    std::string name;
+    double ori = 0.0, ori_achievable = -1.0, precision = -1.0;
+  };
+  std::vector<ShadowScore> shadows;    // per EpisodeOptions::shadow_maps entry, at the end
 };
 
 /* Runs the episode; false with `error` when an RPC fails (the servers' message), with

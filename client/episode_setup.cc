@@ -55,6 +55,7 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
   if (live && !answer.from_cache) std::cerr << "\n";
   if (!answer.cache_warning.empty()) std::cerr << command << ": " << answer.cache_warning << "\n";
   options->visible.clear();
+  options->surfaces = std::move(answer.surfaces);
   for (const sim::ObjectVisibility& o : answer.result.objects) {
     VisibleVoxels v{o.instance_id, o.truth_voxels, o.visible};
     options->visible.push_back(std::move(v));

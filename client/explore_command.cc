@@ -13,6 +13,7 @@
 #include "client/commands.h"
 #include "client/episode.h"
 #include "client/episode_setup.h"
+#include "client/map_profiles.h"
 #include "client/oracle.h"
 #include "client/sweep.h"
 #include "common/flags.h"
@@ -65,6 +66,13 @@ int RunExplore(int argc, const char* const* argv) {
   int64_t views_per_object = 0;
   flags.AddInt("views-per-object", &views_per_object, "N",
                "views the robot reaches of an object before the planner moves on, [1, 100] (default 1, as the paper)");
+  std::string map_profile = DefaultMapProfile(), shadow_maps;
+  flags.AddString("map-profile", &map_profile, "NAME",
+                  "the planner map's occupancy model: " + MapProfileNames() + " (default " + DefaultMapProfile() +
+                      "; octomap is the paper's; docs/metrics.md)");
+  flags.AddString("shadow-maps", &shadow_maps, "LIST",
+                  "also map the same captures with these profiles, each in a session of its own that plans nothing; "
+                  "summary.json's shadow_maps scores each (ORI, ORI achievable, precision)");
   int64_t compute_threads = 0;
   flags.AddInt("compute-threads", &compute_threads, "N",
                "threads each server it starts computes one call on, [0, 64] (default 0: the cores, at most 2; "
@@ -92,11 +100,18 @@ int RunExplore(int argc, const char* const* argv) {
            {"max-steps", std::to_string(max_steps)},
            {"depth-noise-m", FlagText(options.depth_noise_m)},
            {"camera-width", std::to_string(camera_width)},
-           {"views-per-object", std::to_string(views_per_object)}}) {
+           {"views-per-object", std::to_string(views_per_object)},
+           {"map-profile", map_profile}}) {
     std::string error;
     if (flags.WasSet(name) && !CheckEpisodeFlag(name, value, &error)) return flags.UsageError(error);
   }
   options.camera_width_px = static_cast<uint32_t>(camera_width);
+  if (const MapProfile* profile = FindMapProfile(map_profile); profile != nullptr) options.sensor_model = profile->sensor_model;
+  for (const std::string& name : SplitList(shadow_maps)) {
+    const MapProfile* profile = FindMapProfile(name);
+    if (profile == nullptr) return flags.UsageError("--shadow-maps: no map profile '" + name + "' (" + MapProfileNames() + ")");
+    options.shadow_maps.emplace_back(name, profile->sensor_model);
+  }
   if (seed < 0) return flags.UsageError("--seed must be >= 0");
   if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
   if (!(options.capture_rate_hz >= 0.1 && options.capture_rate_hz <= 30.0)) return flags.UsageError("--capture-rate-hz must be in [0.1, 30]");

@@ -1,5 +1,7 @@
 #include "client/metrics.h"
 
+#include <algorithm>
+
 #include "common/voxel_key.h"
 
 namespace save::client {
@@ -46,6 +48,38 @@ double Oni(const std::vector<ObjectScore>& objects) {
   size_t detected = 0;
   for (const ObjectScore& o : objects) detected += o.detected ? 1 : 0;
   return static_cast<double>(detected) / static_cast<double>(objects.size());
+}
+
+std::vector<VoxelKey> DilateOneVoxel(std::vector<VoxelKey> keys) {
+  const auto unique = [](std::vector<VoxelKey>* v) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  };
+  unique(&keys);
+  for (uint16_t VoxelKey::*axis : {&VoxelKey::x, &VoxelKey::y, &VoxelKey::z}) {
+    std::vector<VoxelKey> grown;
+    grown.reserve(keys.size() * 3);
+    for (const VoxelKey& k : keys) {
+      grown.push_back(k);
+      if (k.*axis > 0) {
+        VoxelKey below = k;
+        --(below.*axis);
+        grown.push_back(below);
+      }
+      if (k.*axis < 0xFFFF) {
+        VoxelKey above = k;
+        ++(above.*axis);
+        grown.push_back(above);
+      }
+    }
+    unique(&grown);
+    keys = std::move(grown);
+  }
+  return keys;
+}
+
+double MapPrecision(uint64_t near_surface, uint64_t occupied) {
+  return occupied == 0 ? 1.0 : static_cast<double>(near_surface) / static_cast<double>(occupied);
 }
 
 }  // namespace save::client

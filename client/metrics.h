@@ -44,4 +44,13 @@ double OriAchievable(const std::vector<ObjectScore>& objects);
 /* ONI = objects detected / objects in the world; 0 for no objects. */
 double Oni(const std::vector<ObjectScore>& objects);
 
+/* Every key within one voxel (Chebyshev: the 3 x 3 x 3 block) of a key of `keys`, sorted
+   and unique; keys past the key range's edge are left out. Three separable passes, one
+   per axis, so the cost is a few sorts of the result rather than 27 per key. */
+std::vector<VoxelKey> DilateOneVoxel(std::vector<VoxelKey> keys);
+
+/* Map precision = occupied voxels within one voxel of a true surface / occupied voxels;
+   1 for a map with no occupied voxel (it claims nothing false). */
+double MapPrecision(uint64_t near_surface, uint64_t occupied);
+
 }  // namespace save::client

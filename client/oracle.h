@@ -12,6 +12,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/truth/visibility_oracle.h"
 
@@ -38,6 +39,9 @@ struct OracleAnswer {
   double seconds = 0.0;      // wall time of the computation (0 when cached)
   std::map<uint32_t, std::string> labels;   // instance id -> "name (class)", from the world file
   std::string cache_warning;                // set when the result could not be cached (it is still valid)
+  // Every surface voxel of the world (floor, walls, objects) at the resolution: the truth
+  // of the map precision metric (sim::WorldSurfaceVoxels; computed each time, not cached).
+  std::vector<VoxelKey> surfaces;
 };
 
 /* Finds the world by name in the world directory, then reads the cache or computes and

@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include "client/map_profiles.h"
+
 namespace save::client {
 namespace {
 
@@ -78,11 +80,24 @@ std::string FlagText(double v) {
 
 std::string Episode::RelativeDir() const { return "runs/" + world + "/" + Series() + "/r" + std::to_string(repeat); }
 
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  for (std::string& item : Split(s, ',')) {
+    if (!item.empty()) out.push_back(std::move(item));
+  }
+  return out;
+}
+
 bool CheckEpisodeFlag(const std::string& name, const std::string& value, std::string* error) {
+  if (name == "map-profile") {   // the one flag that takes a name
+    if (FindMapProfile(value) != nullptr) return true;
+    *error = "--map-profile must be one of " + MapProfileNames() + ", got '" + value + "'";
+    return false;
+  }
   const auto it = EpisodeFlags().find(name);
   if (it == EpisodeFlags().end()) {
-    std::string known;
-    for (const auto& [n, range] : EpisodeFlags()) known += (known.empty() ? "" : ", ") + n;
+    std::string known = "map-profile";
+    for (const auto& [n, range] : EpisodeFlags()) known += ", " + n;
     *error = "'" + name + "' is not a flag an episode takes (" + known + ")";
     return false;
   }

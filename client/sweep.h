@@ -65,6 +65,9 @@ std::string FlagText(double v);
    false with `error` naming the flag and its range. */
 bool CheckEpisodeFlag(const std::string& name, const std::string& value, std::string* error);
 
+/* The non-empty items of a comma-separated list ("a,,b" -> a, b). */
+std::vector<std::string> SplitList(const std::string& s);
+
 /* Parses --grid "name=v1,v2;name=v3,v4": each name once, each a flag CheckEpisodeFlag
    knows, at least one value. */
 bool ParseGrid(const std::string& text, std::vector<std::pair<std::string, std::vector<std::string>>>* grid,

@@ -29,6 +29,14 @@ inline std::string NumberText(double v) {
   return out.str();
 }
 
+/* A number to 4 significant digits, for reasons and logs ("1234", "0.4168"). */
+inline std::string ShortNumberText(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
+
 /* Sets `error` unless `value` is finite; returns whether it was. */
 inline bool CheckFiniteValue(const std::string& field, double value, FieldError* error) {
   if (std::isfinite(value)) return true;

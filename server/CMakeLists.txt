@@ -3,7 +3,7 @@ add_library(save_planner_core STATIC model/exploration_state.cc model/session_co
   map/semantic_map.cc map/nav_grid.cc map/octree_io.cc map/frontiers.cc explore/frontier_goals.cc
   ontology/ontology.cc nbv/view_geometry.cc nbv/info_gain.cc nbv/occlusion_grid.cc nbv/next_best_view.cc
   nbv/nbv_parameters.cc nbv/strategy.cc nbv/strategies/builtin.cc nbv/strategies/save.cc nbv/strategies/ave.cc
-  nbv/strategies/frontier.cc nbv/gains/builtin.cc nbv/gains/unobserved_voxel.cc nbv/gains/occlusion_aware.cc
+  nbv/strategies/frontier.cc nbv/strategies/save_plus.cc nbv/gains/builtin.cc nbv/gains/unobserved_voxel.cc nbv/gains/visible_surface.cc nbv/gains/occlusion_aware.cc
   nbv/gains/average_entropy.cc nbv/gains/rear_side_voxel.cc nbv/gains/rear_side_entropy.cc nbv/gains/proximity_count.cc
   nbv/gains/area_factor.cc
   reach/footprint_checker.cc reach/grid_reach.cc reach/path_planner.cc reach/goal_reacher.cc)

@@ -43,13 +43,14 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   }
   r.strategy = strategy->strategy.get();
   r.strategy_name = strategy->info.name;
-  r.metric = FindGainMetric(request.gain_metric());
+  r.metric = FindGainMetric(request.gain_metric().empty() ? r.strategy->DefaultMetric() : request.gain_metric());
   if (r.metric == nullptr) {
     return rpc::InvalidField("gain_metric", "unknown name " + rpc::Quote(request.gain_metric()) + " (known: " +
                                                 GainMetrics().Names() + ")");
   }
   const v1::NextBestViewParameters& in = request.parameters();
   NbvParameters& p = r.parameters;
+  r.strategy->SetDefaults(&p);
   rpc::SetIfGiven(Count(in.num_candidates()), &p.num_candidates);
   p.sphere = in.layout() == v1::CANDIDATE_LAYOUT_SPHERE;
   rpc::SetIfGiven(Count(in.sphere_rings()), &p.sphere_rings);
@@ -63,6 +64,7 @@ grpc::Status ResolveNbvRequest(const v1::NextBestViewRequest& request, NbvReques
   rpc::SetIfGiven(Count(in.views_per_object()), &p.views_per_object);
   p.unknown_is_obstacle = in.unknown_is_obstacle();
   rpc::SetIfGiven(in.box_inflation_m(), &p.box_inflation_m);
+  rpc::SetIfGiven(in.coverage_share(), &p.coverage_share);
   const v1::FrontierParameters& f = request.frontier();
   FrontierParams& fp = r.frontier;
   rpc::SetIfGiven(f.min_cluster_cells(), &fp.min_cluster_cells);
@@ -94,6 +96,8 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
       case DoneReason::kAllObjectsProcessed: out->set_done_reason(v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER); break;
       case DoneReason::kNoReachableFrontier: out->set_done_reason(v1::DONE_REASON_NO_REACHABLE_FRONTIER); break;
       case DoneReason::kBudgetExhausted: out->set_done_reason(v1::DONE_REASON_BUDGET_EXHAUSTED); break;
+      case DoneReason::kExplored: out->set_done_reason(v1::DONE_REASON_EXPLORED); break;
+      case DoneReason::kCoverageSaturated: out->set_done_reason(v1::DONE_REASON_COVERAGE_SATURATED); break;
       case DoneReason::kNone: break;
     }
     out->set_done_detail(d.done_detail);

@@ -1,5 +1,6 @@
 #include "server/api/planner_requests.h"
 
+#include <algorithm>
 #include <string>
 
 #include "common/rpc/validate.h"
@@ -28,6 +29,8 @@ grpc::Status ResolveSessionConfig(const v1::CreateSessionRequest& request, Sessi
   SAVE_RETURN_IF_ERROR(rpc::ResolveCamera("camera", request.camera(), &c.camera));
   c.sensor_model.max_range_m = c.camera.range_max_m;   // unless given
   rpc::SetIfGiven(sm.max_range_m(), &c.sensor_model.max_range_m);
+  c.sensor_model.endpoint_guard_voxels = static_cast<int>(std::min<uint32_t>(sm.endpoint_guard_voxels(), 1000));
+  c.sensor_model.labelled_prob_miss = sm.labelled_prob_miss();
   FieldError error;
   if (!c.IsValid(&error)) {
     if (error.field == "sensor_model.max_range_m" && sm.max_range_m() == 0.0) {   // the range came from the camera
@@ -55,6 +58,8 @@ void ToProto(const SessionConfig& config, v1::CreateSessionResponse* response) {
   sm->set_occupied_threshold(config.sensor_model.occupied_threshold);
   sm->set_free_threshold(config.sensor_model.free_threshold);
   sm->set_max_range_m(config.sensor_model.max_range_m);
+  sm->set_endpoint_guard_voxels(static_cast<uint32_t>(config.sensor_model.endpoint_guard_voxels));
+  sm->set_labelled_prob_miss(config.sensor_model.labelled_prob_miss);
   rpc::ToProto(config.robot, response->mutable_robot());
   rpc::ToProto(config.camera, response->mutable_camera());
 }

@@ -6,6 +6,10 @@
 namespace save::planner {
 namespace {
 
+// Set-back viewpoints per cluster: every 30 degrees, so that one of them lies within 15
+// degrees of any free direction the cluster is seen from.
+constexpr int kSetBackViews = 12;
+
 /* Distance to the nearest blocked cell, searched within 1 m and at most 20 cells, floored
    at one cell. Keys beyond the key range count as free. */
 double Clearance(const NavGrid& grid, const KeyMath& keys, double x, double y) {
@@ -65,7 +69,8 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
       ++out.blacklisted;
       continue;
     }
-    // The cells nearest the centroid, in turn, until one passes the checks.
+    // Set-back viewpoints facing the centroid (when asked for), then the cells nearest
+    // the centroid, in turn, until one passes the checks.
     std::vector<std::pair<double, Eigen::Vector2d>> cells;
     for (const uint32_t c : cluster.cells) {
       const Eigen::Vector2d p(keys.ToCoord(static_cast<uint16_t>(c >> 16)), keys.ToCoord(static_cast<uint16_t>(c & 0xFFFF)));
@@ -74,23 +79,49 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
     const size_t tries = std::min<size_t>(10, cells.size());
     std::partial_sort(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(tries), cells.end(),
                       [](const auto& a, const auto& b) { return a.first < b.first; });
-    bool found = false;
-    for (size_t i = 0; i < tries && !found; ++i) {
+    std::vector<Pose2D> goals;
+    if (params.view_distance_m > 0) {
+      for (int k = 0; k < kSetBackViews; ++k) {
+        const double a = 2 * M_PI * k / kSetBackViews;
+        const Eigen::Vector2d p = cluster.centroid + params.view_distance_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+        goals.push_back({p.x(), p.y(), std::atan2(cluster.centroid.y() - p.y(), cluster.centroid.x() - p.x())});
+      }
+    }
+    const size_t set_back = goals.size();
+    for (size_t i = 0; i < tries; ++i) {
       const Eigen::Vector2d& p = cells[i].second;
-      const double d = std::hypot(p.x() - robot.x, p.y() - robot.y);
-      if (d < params.min_distance_m) continue;
-      const double heading = std::atan2(p.y() - robot.y, p.x() - robot.x);
-      const Pose2D goal{p.x(), p.y(), heading};
+      goals.push_back({p.x(), p.y(), std::atan2(p.y() - robot.y, p.x() - robot.x)});
+    }
+    bool found = false, by_construction = true;
+    for (size_t i = 0; i < goals.size() && !found; ++i) {
+      const Pose2D& goal = goals[i];
+      const double d = std::hypot(goal.x - robot.x, goal.y - robot.y);
+      if (d < params.min_distance_m) {
+        by_construction = by_construction && i < set_back;
+        continue;
+      }
       std::string detail;
-      if (reacher->Check(goal, {}, &detail) != Reach::kUnchecked) continue;
+      const Reach reach = reacher->Check(goal, {}, &detail);
+      if (reach != Reach::kUnchecked) {
+        // A set-back viewpoint may fail anywhere; the verdict is the cells' own.
+        by_construction = by_construction && (i < set_back || reach == Reach::kGoalInCollision || reach == Reach::kNoPath);
+        continue;
+      }
       found = true;
-      const double h = std::abs(WrapAngle(heading - robot.yaw));
-      const double score = std::pow(d, params.weight_distance) *
-                           std::pow(1.0 / std::max(std::cos(h), 0.1), params.weight_heading) *
-                           std::pow(Clearance(map.nav_grid(), keys, p.x(), p.y()), params.weight_clearance);
+      double score;
+      if (params.cost_aware) {
+        score = double(cluster.size()) / (d + 1.0);
+      } else {
+        const double h = std::abs(WrapAngle(goal.yaw - robot.yaw));
+        score = std::pow(d, params.weight_distance) * std::pow(1.0 / std::max(std::cos(h), 0.1), params.weight_heading) *
+                std::pow(Clearance(map.nav_grid(), keys, goal.x, goal.y), params.weight_clearance);
+      }
       viewpoints.push_back({score, goal, &cluster});
     }
-    if (!found) ++unreachable;
+    if (!found) {
+      ++unreachable;
+      if (by_construction && tries > 0) ++out.unreachable_by_construction;
+    }
   }
   // Highest score first; the first one with a path wins.
   std::stable_sort(viewpoints.begin(), viewpoints.end(), [](const Viewpoint& a, const Viewpoint& b) { return a.score > b.score; });
@@ -113,7 +144,8 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
     return out;
   }
   out.detail = std::to_string(clusters.size()) + " frontier cluster(s): " + std::to_string(out.blacklisted) +
-               " blacklisted, " + std::to_string(unreachable) + " without a reachable viewpoint, " +
+               " blacklisted, " + std::to_string(unreachable) + " without a reachable viewpoint (" +
+               std::to_string(out.unreachable_by_construction) + " of them where no robot fits), " +
                std::to_string(no_path) + " without a path";
   return out;
 }

@@ -9,6 +9,8 @@
 // the viewpoint from the nearest blocked cell (up to 1 m). Viewpoints nearer than
 // min_distance_m are skipped. A frontier is blacklisted (explore_lite's lesson) once a goal
 // to it failed, or after max_reached goals to it were reached without it going away.
+// A strategy may also try viewpoints set back from the cluster, facing it
+// (FrontierParams::view_distance_m), and rank by cells per distance (cost_aware).
 // The path ends with look_around_turns in-place turns of look_around_turn_rad (the
 // original spun four times 0.8 rad/s for 1.8 s = 1.44 rad).
 #pragma once
@@ -34,6 +36,13 @@ struct FrontierParams {
   int look_around_turns = 4;
   double look_around_turn_rad = 1.44;
   int max_reached = 2;
+  // Set by a strategy, not by the request (s-ave-plus, strategies/save_plus.cc):
+  // view_distance_m > 0 also tries viewpoints that stand back from the frontier and face
+  // it, on a ring of that radius around the cluster's centroid, before its cells; and
+  // cost_aware ranks by cluster cells / (distance + 1 m) instead of the FE score, so a
+  // near frontier of the same size wins.
+  double view_distance_m = 0.0;
+  bool cost_aware = false;
 };
 
 struct FrontierChoice {
@@ -44,6 +53,10 @@ struct FrontierChoice {
   size_t cluster_cells = 0;
   size_t clusters = 0;             // clusters considered
   size_t blacklisted = 0;
+  // Clusters no robot can reach by construction: every viewpoint tried on its cells failed
+  // because the footprint does not fit there (a sliver inside the inflation band, a
+  // furniture interior) or the cell is cut off from the robot even through unknown space.
+  size_t unreachable_by_construction = 0;
   bool timed_out = false;          // the deadline or the caller's cancellation came first
   std::string detail;              // why none was found
 };

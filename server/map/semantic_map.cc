@@ -148,6 +148,7 @@ SemanticMap::SemanticMap(double resolution_m, const SensorModel& sensor, const N
     : math_(resolution_m), sensor_(sensor), nav_(math_, nav) {
   hit_ = LogOddsOf(sensor.prob_hit);
   miss_ = LogOddsOf(sensor.prob_miss);
+  labelled_miss_ = LogOddsOf(sensor.LabelledProbMiss());
   clamp_min_ = LogOddsOf(sensor.clamp_min);
   clamp_max_ = LogOddsOf(sensor.clamp_max);
   occupied_thres_ = LogOddsOf(sensor.occupied_threshold);
@@ -190,7 +191,15 @@ namespace {
 struct RayFrame {
   float ox, oy, oz;
   double max_range;
+  int guard = 0;   // SensorModel::endpoint_guard_voxels
 };
+
+/* Whether a free update of `k` is spared because it lies within `guard` voxels of the
+   ray's endpoint `end` (SensorModel::endpoint_guard_voxels). */
+inline bool Guarded(const VoxelKey& k, const VoxelKey& end, int guard) {
+  return std::abs(int(k.x) - int(end.x)) <= guard && std::abs(int(k.y) - int(end.y)) <= guard &&
+         std::abs(int(k.z) - int(end.z)) <= guard;
+}
 
 /* Step 1: validates the points and deduplicates their endpoints per voxel (changing
    nothing). False with `error` and `bad_point` for a point within range outside the key
@@ -301,7 +310,10 @@ void MarkRaysInSets(const KeyMath& math, const RayFrame& f, Scratch& s) {
   }
   s.free_set.Reset(m * 16);
   for (size_t j = 0; j < m; ++j) {
+    const bool guarded = f.guard > 0 && s.has_endpoint[j];
+    const VoxelKey& end = s.unique_endpoints[j];
     ForEachRayKey(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
+      if (guarded && Guarded(k, end, f.guard)) return;
       const uint64_t packed = k.Pack();
       const uint32_t next = static_cast<uint32_t>(s.free_keys.size());
       if (!occupied.Contains(packed) && s.free_set.Insert(packed, next) == next) s.free_keys.push_back(k);
@@ -327,7 +339,10 @@ void MarkRaysInGrid(const KeyMath& math, const RayFrame& f, const VoxelKey& lo, 
   }
   const auto cast_rays = [&](size_t begin, size_t end, std::vector<VoxelKey>* free_keys) {
     for (size_t j = begin; j < end; ++j) {
+      const bool guarded = f.guard > 0 && s.has_endpoint[j];
+      const VoxelKey& endpoint = s.unique_endpoints[j];
       ForEachRayKey(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
+        if (guarded && Guarded(k, endpoint, f.guard)) return;
         uint8_t& mark = s.marks.At(k);
         // Most voxels near the sensor are claimed already: read before writing, so the
         // cache lines they share stay shared between the cores.
@@ -353,7 +368,7 @@ bool SemanticMap::Prepare(const LabelledCloud& cloud, PreparedCloud* prepared, s
   prepared->state_ = std::make_unique<PreparedCloud::State>();
   Scratch& s = *prepared->state_->lease;
   const RayFrame f{static_cast<float>(cloud.p_WS.x()), static_cast<float>(cloud.p_WS.y()),
-                   static_cast<float>(cloud.p_WS.z()), sensor_.max_range_m};
+                   static_cast<float>(cloud.p_WS.z()), sensor_.max_range_m, sensor_.endpoint_guard_voxels};
   VoxelKey& origin_key = prepared->state_->origin_key;
   VoxelKey lo, hi;
   if (!math_.ToKey(f.ox, f.oy, f.oz, &origin_key)) {
@@ -397,7 +412,16 @@ void SemanticMap::UpdateOccupancy(const std::vector<VoxelKey>& free_keys, const 
       OnStateChange(k, before, after);
     }
   };
-  for (const VoxelKey& k : free_keys) update(k, miss_);
+  if (labelled_miss_ == miss_) {
+    for (const VoxelKey& k : free_keys) update(k, miss_);
+  } else {
+    // An occupied voxel an object owns takes the gentler miss (SensorModel::
+    // labelled_prob_miss); the ownership is looked up only for occupied voxels.
+    for (const VoxelKey& k : free_keys) {
+      const float v = store_.Get(k);
+      update(k, v >= occupied_thres_ && owner_.count(k.Pack()) ? labelled_miss_ : miss_);
+    }
+  }
   for (const VoxelKey& k : occupied_keys) update(k, hit_);
 }
 

@@ -169,7 +169,7 @@ class SemanticMap {
 
   KeyMath math_;
   SensorModel sensor_;
-  float hit_, miss_, clamp_min_, clamp_max_, occupied_thres_, free_thres_;
+  float hit_, miss_, labelled_miss_, clamp_min_, clamp_max_, occupied_thres_, free_thres_;
   VoxelStore store_;
   std::unordered_map<uint64_t, LabelVotes> votes_;
   std::unordered_map<uint64_t, uint32_t> owner_;                     // voxel -> owning object

@@ -14,6 +14,12 @@ struct SensorModel {
   double occupied_threshold = 0.5;   // p >= this: occupied
   double free_threshold = 0.5;       // p <= this (and below occupied): free; else unknown
   double max_range_m = 5.0;          // rays integrated up to this
+  // Beyond OctoMap's model (both off by default, which is OctoMap's):
+  int endpoint_guard_voxels = 0;     // free updates spare voxels this close (Chebyshev) to the ray's endpoint
+  double labelled_prob_miss = 0.0;   // traversed-voxel update of an occupied object voxel; 0 = prob_miss
+
+  /* The miss probability of an occupied voxel labelled with an object. */
+  double LabelledProbMiss() const { return labelled_prob_miss > 0 ? labelled_prob_miss : prob_miss; }
 
   /* Probabilities strictly inside their halves, free_threshold <= occupied_threshold,
      clamping enclosing [prob_miss, prob_hit], max_range_m in [0.1, 100]. Fields are
@@ -26,7 +32,10 @@ struct SensorModel {
         !CheckOpenRange(f + "clamp_max", clamp_max, 0.5, 1.0, error) ||
         !CheckOpenRange(f + "occupied_threshold", occupied_threshold, 0.0, 1.0, error) ||
         !CheckOpenRange(f + "free_threshold", free_threshold, 0.0, 1.0, error) ||
-        !CheckRange(f + "max_range_m", max_range_m, 0.1, 100.0, error)) {
+        !CheckRange(f + "max_range_m", max_range_m, 0.1, 100.0, error) ||
+        !CheckRange(f + "endpoint_guard_voxels", endpoint_guard_voxels, 0, 3, error) ||
+        (labelled_prob_miss != 0.0 &&
+         !CheckOpenRange(f + "labelled_prob_miss", labelled_prob_miss, 0.0, 0.5, error))) {
       return false;
     }
     if (free_threshold > occupied_threshold) {
@@ -35,6 +44,10 @@ struct SensorModel {
     }
     if (clamp_min > prob_miss || clamp_max < prob_hit) {
       *error = {f + "clamp_min", "clamping must enclose [prob_miss, prob_hit]"};
+      return false;
+    }
+    if (clamp_min > LabelledProbMiss()) {
+      *error = {f + "labelled_prob_miss", "must not be below clamp_min"};
       return false;
     }
     return true;

@@ -40,6 +40,8 @@ const std::vector<Row<NbvParameters>>& ParameterRows() {
        [](const P& p) { return double(p.views_per_object); }},
       {{"parameters.box_inflation_m", 0, 2, 0, "the target box's growth for the gain"},
        [](const P& p) { return p.box_inflation_m; }},
+      {{"parameters.coverage_share", 1e-6, 1, 0, "share of the predicted visible surface below which a view adds too little"},
+       [](const P& p) { return p.coverage_share; }},
   };
   return rows;
 }

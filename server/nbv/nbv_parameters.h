@@ -32,6 +32,7 @@ struct NbvParameters {
   int views_per_object = 1;
   bool unknown_is_obstacle = false;
   double box_inflation_m = 0.1;
+  double coverage_share = 0.005;
 
   /* Gain rays one object's candidates cost: candidates x rings x rays. */
   double RaysPerObject() const;

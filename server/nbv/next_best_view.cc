@@ -19,12 +19,7 @@ double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string Format(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
-}
+std::string Format(double v) { return ShortNumberText(v); }
 
 /* Why an object has no reachable view, counted by how its candidates failed, e.g.
    "unreachable: none of its 8 candidates can be reached (3 in collision, 5 on unseen floor)". */
@@ -106,7 +101,8 @@ class Decision {
         p_(request.parameters),
         camera_(config.camera),
         camera_W_(request.robot.x, request.robot.y, config.camera.height_m),
-        context_{&ontology, config.camera, camera_W_.head<2>(), p_.ave, p_.dmax_m},
+        context_{&ontology,     config.camera, camera_W_.head<2>(), p_.ave, p_.dmax_m,
+                 request.robot, config.robot,  config.resolution_m},
         pitches_(CandidatePitches(config.camera, p_)),
         reacher_(map, config.robot, request.robot, p_.unknown_is_obstacle) {}
 
@@ -175,15 +171,20 @@ class Decision {
   /* The best-scoring reachable frontier as the goal, or why there is none. */
   NbvDecision ExploreFrontier() {
     const auto t_frontier = std::chrono::steady_clock::now();
+    FrontierParams params = request_.frontier;
+    request_.strategy->FrontierStyle(context_, &params);
     const FrontierChoice f =
-        ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, request_.frontier, request_.deadline, request_.cancelled);
+        ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, params, request_.deadline, request_.cancelled);
     decision_.reachability_ms += MsSince(t_frontier);
     if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
     if (!f.found) {
-      if (f.clusters == 0) {
-        return Finish(DoneReason::kAllObjectsProcessed, request_.strategy->ViewsObjects()
-                                                            ? "every known object is processed and no frontier is left"
-                                                            : "no frontier is left");
+      const DoneReason end = request_.strategy->EndReason();
+      const std::string objects = request_.strategy->ViewsObjects() ? "every known object is processed and " : "";
+      if (f.clusters == 0) return Finish(end, objects + "no frontier is left");
+      // What is left no robot can ever stand at: the space is explored.
+      if (f.unreachable_by_construction == f.clusters) {
+        return Finish(end == DoneReason::kAllObjectsProcessed ? DoneReason::kExplored : end,
+                      objects + "the frontiers left are unreachable by construction: " + f.detail);
       }
       return Finish(DoneReason::kNoReachableFrontier, f.detail);
     }
@@ -203,15 +204,17 @@ class Decision {
     return Done();
   }
 
-  /* The target's candidates on its strategy's circle, each through the cheap
+  /* The target's candidates on its strategy's circles, each through the cheap
      reachability checks; returns the indices of those that pass. */
-  std::vector<size_t> Candidates(const ViewCircle& circle, const ObjectProgress& progress,
+  std::vector<size_t> Candidates(const std::vector<ViewCircle>& circles, const ObjectProgress& progress,
                                  std::vector<ScoredCandidate>* scored) {
     const auto t_candidates = std::chrono::steady_clock::now();
-    for (const CandidateView& v : CandidatesOnCircle(circle, p_.num_candidates, camera_, pitches_)) {
-      ScoredCandidate c;
-      c.view = v;
-      scored->push_back(c);
+    for (const ViewCircle& circle : circles) {
+      for (const CandidateView& v : CandidatesOnCircle(circle, p_.num_candidates, camera_, pitches_)) {
+        ScoredCandidate c;
+        c.view = v;
+        scored->push_back(c);
+      }
     }
     decision_.candidates_ms += MsSince(t_candidates);
     // Only the views that pass get a gain (an unreachable view reveals nothing); the path
@@ -228,7 +231,8 @@ class Decision {
   }
 
   /* The information gain of the passing candidates, on ComputeThreads() threads, then
-     the ranking: the scored candidates by gain, the unreachable ones after them. */
+     the ranking: the scored candidates by the strategy's utility, the unreachable ones
+     after them. */
   void ScoreAndRank(const ViewCircle& circle, const std::vector<size_t>& passing, std::vector<ScoredCandidate>* scored) {
     const auto t_gain = std::chrono::steady_clock::now();
     if (!occluders_ && !passing.empty()) occluders_ = std::make_unique<OcclusionGrid>(map_);
@@ -248,10 +252,14 @@ class Decision {
       q.occluders = occluders_.get();
       c.gain = ComputeGain(map_, q, *request_.metric);
     });
+    for (const size_t i : passing) {
+      ScoredCandidate& c = (*scored)[i];
+      c.utility = request_.strategy->Utility(c.gain, {c.view.x, c.view.y, c.view.yaw}, context_);
+    }
     std::stable_sort(scored->begin(), scored->end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
       const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
       if (a_open != b_open) return a_open;
-      return a.gain > b.gain;
+      return a.utility > b.utility;
     });
     decision_.gain_ms += MsSince(t_gain);
   }
@@ -283,10 +291,11 @@ class Decision {
     ObjectProgress& progress = state_->objects[target.instance_id];
     const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
     const auto t_circle = std::chrono::steady_clock::now();
-    const ViewCircle circle = request_.strategy->ViewsOf(observed, context_);
-    decision_.candidates_ms += MsSince(t_circle);   // the candidates' stage: the circle, then the views on it
+    const std::vector<ViewCircle> circles = request_.strategy->CirclesOf(observed, context_);
+    decision_.candidates_ms += MsSince(t_circle);   // the candidates' stage: the circles, then the views on them
+    const ViewCircle& circle = circles.front();
     std::vector<ScoredCandidate> scored;
-    const std::vector<size_t> passing = Candidates(circle, progress, &scored);
+    const std::vector<size_t> passing = Candidates(circles, progress, &scored);
     ScoreAndRank(circle, passing, &scored);
     if (OutOfTime()) return false;   // some gains are missing: do not judge the object on them
     if (passing.empty()) {
@@ -294,10 +303,13 @@ class Decision {
       progress.reason = UnreachableReason(scored);
       return false;
     }
-    if (scored.front().gain < p_.gain_threshold) {
+    double best_gain = 0.0;
+    for (const ScoredCandidate& c : scored) {
+      if (c.reach == Reach::kUnchecked) best_gain = std::max(best_gain, c.gain);
+    }
+    if (std::string why; request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) {
       progress.processed = true;
-      progress.reason = "reconstructed: best reachable gain " + Format(scored.front().gain) + " below the threshold " +
-                        Format(p_.gain_threshold);
+      progress.reason = why;
       return false;
     }
     PlannedPath path;

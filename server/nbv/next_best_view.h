@@ -38,11 +38,10 @@
 
 namespace save::planner {
 
-enum class DoneReason { kNone, kAllObjectsProcessed, kNoReachableFrontier, kBudgetExhausted };
-
 struct ScoredCandidate {
   CandidateView view;
   double gain = 0.0;
+  double utility = 0.0;   // what it was ranked by (Strategy::Utility; the gain by default)
   Reach reach = Reach::kUnchecked;
   std::string detail;
 };

@@ -9,6 +9,16 @@ ViewCircle Strategy::ViewsOf(const ObservedObject& object, const StrategyContext
   return AveCircle(object, context.ave);
 }
 
+double Strategy::Utility(double gain, const Pose2D&, const StrategyContext&) const { return gain; }
+
+bool Strategy::Saturated(double best_gain, const ViewCircle&, const NbvParameters& p, const StrategyContext&,
+                         std::string* why) const {
+  if (best_gain >= p.gain_threshold) return false;
+  *why = "reconstructed: best reachable gain " + ShortNumberText(best_gain) + " below the threshold " +
+         ShortNumberText(p.gain_threshold);
+  return true;
+}
+
 std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;

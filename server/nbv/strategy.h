@@ -1,11 +1,19 @@
 // Strategies: how the planner chooses what to look at next, registered by name.
 //
-// A strategy is a class with two decisions to make (both have defaults):
+// A strategy is a class whose members each decide one step (all have defaults, the
+// paper's AVE):
 //   - ViewsObjects(): whether it plans views of the objects on the map at all; a strategy
 //     that does not (the frontier baseline) only ever answers frontier goals;
-//   - ViewsOf(): the circle of candidate views around the target object; the decision
-//     loop (next_best_view.h) generates the candidates on it, checks their reachability,
-//     scores them by information gain and answers with the best one it can reach.
+//   - ViewsOf() / CirclesOf(): the circle(s) of candidate views around the target object;
+//     the decision loop (next_best_view.h) generates the candidates on them, checks their
+//     reachability, scores them by information gain and answers with the best-ranked one
+//     it can reach;
+//   - Utility(): what candidates are ranked by (default: the gain);
+//   - Saturated(): whether the best gain leaves the object processed (default: below the
+//     absolute parameters.gain_threshold);
+//   - SetDefaults(), DefaultMetric(), FrontierStyle(), EndReason(): its defaults for the
+//     request's tunables and gain metric, how it looks at frontiers, and the DONE reason
+//     when nothing is left.
 // The registry holds, per strategy, its name (what NextBestView's `strategy` field and
 // `save explore --strategy` take), the label the benchmark's tables and figures show,
 // a one-line description and the request fields it reads (server/nbv/nbv_parameters.h
@@ -31,19 +39,34 @@
 
 #include "common/named_registry.h"
 #include "common/planner_listing.h"
+#include "common/pose2d.h"
 #include "common/robot_models.h"
+#include "server/nbv/nbv_parameters.h"
 #include "server/nbv/view_geometry.h"
 #include "server/ontology/ontology.h"
 
 namespace save::planner {
 
-/* The inputs a strategy may use to place its views. */
+/* Why a decision ended the episode (NbvDecision::done_reason). */
+enum class DoneReason {
+  kNone,
+  kAllObjectsProcessed,
+  kNoReachableFrontier,
+  kBudgetExhausted,
+  kExplored,            // every object processed; the frontiers left are unreachable by construction
+  kCoverageSaturated,   // a saturating strategy's end (Strategy::EndReason)
+};
+
+/* The inputs a strategy may use to place and rank its views. */
 struct StrategyContext {
   const Ontology* ontology = nullptr;
   CameraModel camera;
   Eigen::Vector2d camera_xy = Eigen::Vector2d::Zero();   // where the robot's camera is now
   AveParams ave;
   double dmax_m = 2.5;
+  Pose2D robot;                 // the robot's base pose now
+  RobotModel robot_model;       // its footprint and speed limits
+  double resolution_m = 0.05;   // the map's voxel edge
 };
 
 class Strategy {
@@ -54,6 +77,26 @@ class Strategy {
   /* The circle of candidate views around `object`. Default: AVE's circle around the
      observed box. */
   virtual ViewCircle ViewsOf(const ObservedObject& object, const StrategyContext& context) const;
+  /* Every circle candidates are generated on; the first one's box is the gain's target and
+     its geometry is what the answer reports. Default: ViewsOf's. */
+  virtual std::vector<ViewCircle> CirclesOf(const ObservedObject& object, const StrategyContext& context) const {
+    return {ViewsOf(object, context)};
+  }
+  /* The ranking score of a candidate that passed the cheap checks, from its gain. Default:
+     the gain itself. */
+  virtual double Utility(double gain, const Pose2D& view, const StrategyContext& context) const;
+  /* Whether the best gain of the object's reachable candidates leaves nothing worth a view
+     (the object is processed, `why` says why). Default: below parameters.gain_threshold. */
+  virtual bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p,
+                         const StrategyContext& context, std::string* why) const;
+  /* Its defaults for the request's tunables, applied before the request's own values. */
+  virtual void SetDefaults(NbvParameters*) const {}
+  /* The gain metric when the request names none ("" = the registry's first). */
+  virtual std::string DefaultMetric() const { return ""; }
+  /* How it looks at frontiers: the fields FrontierParams keeps for strategies. */
+  virtual void FrontierStyle(const StrategyContext&, FrontierParams*) const {}
+  /* The DONE reason when every object is processed and no frontier is left. */
+  virtual DoneReason EndReason() const { return DoneReason::kAllObjectsProcessed; }
 };
 
 struct StrategyInfo {

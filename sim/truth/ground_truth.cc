@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace save::sim {
 namespace {
 
@@ -79,7 +81,33 @@ void SampleMesh(const Part& part, double spacing, KeyCollector* out) {
   }
 }
 
+/* The six faces of a static box (rotated by its yaw about z). */
+void SampleStaticBox(const StaticBox& box, double spacing, KeyCollector* out) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d h = box.half_extents;
+  const Eigen::Vector3d lo = box.centre_W + R * -h;
+  const Eigen::Vector3d ex = R * Eigen::Vector3d(2 * h.x(), 0, 0), ey = R * Eigen::Vector3d(0, 2 * h.y(), 0),
+                        ez = R * Eigen::Vector3d(0, 0, 2 * h.z());
+  SampleQuad(lo, ex, ey, spacing, out);
+  SampleQuad(lo + ez, ex, ey, spacing, out);
+  SampleQuad(lo, ex, ez, spacing, out);
+  SampleQuad(lo + ey, ex, ez, spacing, out);
+  SampleQuad(lo, ey, ez, spacing, out);
+  SampleQuad(lo + ex, ey, ez, spacing, out);
+}
+
 }  // namespace
+
+std::vector<VoxelKey> WorldSurfaceVoxels(const WorldSpec& world, double resolution) {
+  KeyCollector statics(PlacedPose{}, resolution);
+  SampleStaticBox(world.floor, 0.25 * resolution, &statics);
+  for (const StaticBox& wall : world.walls) SampleStaticBox(wall, 0.25 * resolution, &statics);
+  std::vector<VoxelKey> keys = statics.Take();
+  for (const ObjectSurface& o : SurfaceVoxels(world, resolution, {})) keys.insert(keys.end(), o.keys.begin(), o.keys.end());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
 
 std::vector<ObjectSurface> SurfaceVoxels(const WorldSpec& world, double resolution, const std::vector<uint32_t>& ids) {
   const double spacing = 0.25 * resolution;

@@ -25,4 +25,8 @@ struct ObjectSurface {
    id. Unknown ids are skipped. Requires resolution > 0. */
 std::vector<ObjectSurface> SurfaceVoxels(const WorldSpec& world, double resolution, const std::vector<uint32_t>& ids);
 
+/* The surface voxels of everything in the world: the floor, the walls and every object,
+   sorted and unique (the truth of the map precision metric, docs/metrics.md). */
+std::vector<VoxelKey> WorldSurfaceVoxels(const WorldSpec& world, double resolution);
+
 }  // namespace save::sim

@@ -27,10 +27,10 @@ TEST_F(PluginEpisodeTest, TheCustomStrategyRunsAWholeEpisodeAndTheCustomMetricSc
   // The planner lists both, after the built-ins; the CLI prints the same table.
   v1::ListStrategiesResponse listing;
   ASSERT_TRUE(planner_stub_->ListStrategies(Context().get(), v1::ListStrategiesRequest(), &listing).ok());
-  ASSERT_EQ(listing.strategies_size(), 4);
+  ASSERT_EQ(listing.strategies_size(), 5);
   EXPECT_EQ(listing.strategies(0).name(), "s-ave");
-  EXPECT_EQ(listing.strategies(3).name(), "wide-ave");
-  EXPECT_EQ(listing.strategies(3).label(), "Wide AVE");
+  EXPECT_EQ(listing.strategies(4).name(), "wide-ave");
+  EXPECT_EQ(listing.strategies(4).label(), "Wide AVE");
   EXPECT_EQ(listing.gain_metrics(listing.gain_metrics_size() - 1).name(), "rays-in-box");
   std::string out;
   ASSERT_EQ(RunSave({"strategies", "--planner", planner_->address()}, &out), 0) << out;

@@ -17,3 +17,8 @@ set_tests_properties(strategies_doc_current PROPERTIES LABELS unit)
 # No #include runs from a lower layer back up (docs/architecture.md, "Layers").
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
 set_tests_properties(layers PROPERTIES LABELS unit)
+
+# A seeded episode gives the same results alone and under two CPU hogs (no wall-clock limit
+# decides a path or a score). Serial, so that "alone" means it.
+add_test(NAME reproducible_under_load COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-reproducible $<TARGET_FILE:save>)
+set_tests_properties(reproducible_under_load PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)

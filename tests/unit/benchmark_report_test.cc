@@ -78,17 +78,17 @@ TEST_F(BenchmarkReportTest, ResultsAndSummaryAverageRepeatsAndNameTheBest) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line,
-            "world,strategy,params,repeat,ori,ori_achievable,oni,objects_detected,objects_total,sim_time_s,wall_time_s,"
+            "world,strategy,params,repeat,ori,ori_achievable,precision,oni,objects_detected,objects_total,sim_time_s,wall_time_s,"
             "views_reached,views_failed,path_length_m,end_reason,speed,dir");
   std::getline(csv, line);
-  EXPECT_EQ(line.rfind("w1,s-ave,,1,0.5,,1,,,100,5,4,,,DONE_REASON_X,20.0,", 0), 0u) << line;
+  EXPECT_EQ(line.rfind("w1,s-ave,,1,0.5,,,1,,,100,5,4,,,DONE_REASON_X,20.0,", 0), 0u) << line;
   int rows = 1;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);
 
   ASSERT_TRUE(WriteSummaryMarkdown(runs, {"w1", "w2"}, {"s-ave", "ave"}, (dir_ / "summary.md").string(), &error)) << error;
   const std::string md = Read("summary.md");
-  EXPECT_NE(md.find("| S-AvE | 2 | 0.600 (0.500–0.700) | – | 1.00 | 100 | 4.0 | 4.5 (4.0–5.0) | 20.0x |"), std::string::npos)
+  EXPECT_NE(md.find("| S-AvE | 2 | 0.600 (0.500–0.700) | – | – | 1.00 | 100 | 4.0 | 4.5 (4.0–5.0) | 20.0x |"), std::string::npos)
       << md;
   EXPECT_NE(md.find("| w1 | 0.600 | 0.650 | AVE |"), std::string::npos) << md;
   EXPECT_NE(md.find("| w2 | – | 0.300 | AVE |"), std::string::npos) << md;

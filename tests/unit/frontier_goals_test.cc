@@ -117,7 +117,10 @@ TEST_F(FrontierGoalsTest, ViewpointsNearerThanTheMinimumDistanceAreSkipped) {
   far.min_distance_m = 1.5;   // the ten cells nearest the centroid are all 0.975 m away
   const FrontierChoice c = Choose({}, far);
   EXPECT_FALSE(c.found);
-  EXPECT_NE(c.detail.find("1 without a reachable viewpoint, 0 without a path"), std::string::npos) << c.detail;
+  EXPECT_NE(c.detail.find("1 without a reachable viewpoint (0 of them where no robot fits), 0 without a path"),
+            std::string::npos)
+      << c.detail;
+  EXPECT_EQ(c.unreachable_by_construction, 0u);   // too near is no verdict on the frontier
 }
 
 TEST_F(FrontierGoalsTest, ARunOutDeadlineEndsTheChoiceAsTimedOut) {

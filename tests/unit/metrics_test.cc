@@ -1,6 +1,8 @@
 // ORI and ONI on hand-built voxel sets.
 #include "client/metrics.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace save::client {
@@ -57,6 +59,26 @@ TEST(MetricsTest, OriAchievableDividesByTheVisibleVoxelsAndSkipsUnseeableObjects
   EXPECT_DOUBLE_EQ(Ori(objects), (0.3 + 0.5 + 0.0) / 3.0);
   // Without any visible voxels (no oracle) the index is 0, not a division by zero.
   EXPECT_DOUBLE_EQ(OriAchievable({{1, 5, 5, true}}), 0.0);
+}
+
+TEST(MetricsTest, DilationGrowsEveryKeyToItsThreeByThreeByThreeBlock) {
+  const std::vector<VoxelKey> one = DilateOneVoxel({{10, 10, 10}});
+  EXPECT_EQ(one.size(), 27u);
+  EXPECT_TRUE(std::binary_search(one.begin(), one.end(), VoxelKey{9, 9, 9}));
+  EXPECT_TRUE(std::binary_search(one.begin(), one.end(), VoxelKey{11, 11, 11}));
+  EXPECT_FALSE(std::binary_search(one.begin(), one.end(), VoxelKey{12, 10, 10}));
+  // Two keys two apart along x: two blocks sharing their middle plane, 27 + 27 - 9.
+  EXPECT_EQ(DilateOneVoxel({{10, 10, 10}, {12, 10, 10}}).size(), 45u);
+  // A duplicate changes nothing; the key range's corner has 2 x 2 x 2.
+  EXPECT_EQ(DilateOneVoxel({{10, 10, 10}, {10, 10, 10}}).size(), 27u);
+  EXPECT_EQ(DilateOneVoxel({{0, 0, 0}}).size(), 8u);
+  EXPECT_EQ(DilateOneVoxel({{65535, 65535, 65535}}).size(), 8u);
+}
+
+TEST(MetricsTest, PrecisionIsTheShareOfOccupiedVoxelsNearASurface) {
+  EXPECT_DOUBLE_EQ(MapPrecision(99, 100), 0.99);
+  EXPECT_DOUBLE_EQ(MapPrecision(100, 100), 1.0);
+  EXPECT_DOUBLE_EQ(MapPrecision(0, 0), 1.0);   // an empty map claims nothing false
 }
 
 }  // namespace

@@ -188,6 +188,34 @@ TEST(AreaFactorTest, PeaksAtAlphaAndVanishesAtTheEnds) {
   EXPECT_NEAR(AreaFactor(0.8, 0.8), 1.0, 1e-12);
 }
 
+TEST(VisibleSurfaceGainTest, CountsTheUnknownVoxelsTheRaysMeetFirst) {
+  // An unknown box 10 x 4 x 4 voxels, 1 m ahead of a level camera 0.6 m up; every ray meets
+  // its front layer first, and rays 1.8 cm apart reach all 4 x 4 of its voxels.
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  GainQuery q;
+  q.X_WC.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
+  q.rays_h = 64;
+  q.rays_v = 48;
+  q.box_min = {1.01, -0.09, 0.51};
+  q.box_max = {1.49, 0.09, 0.69};
+  const GainMetricInfo& surface = *FindGainMetric("visible-surface");
+  EXPECT_EQ(ComputeGain(map, q, surface), 16.0);
+  // The front layer seen free: the rays go on to the next one, 16 again.
+  KeyMath keys(0.05);
+  const auto key = [&](double x, double y, double z) {
+    VoxelKey k;
+    keys.ToKey(float(x), float(y), float(z), &k);
+    return k;
+  };
+  for (double y = -0.075; y < 0.1; y += 0.05) {
+    for (double z = 0.525; z < 0.7; z += 0.05) map.RestoreVoxel(key(1.025, y, z), -1.0f);
+  }
+  EXPECT_EQ(ComputeGain(map, q, surface), 16.0);
+  // One voxel of the second layer occupied: the rays into it reveal nothing, 15.
+  map.RestoreVoxel(key(1.075, 0.025, 0.625), 2.0f);
+  EXPECT_EQ(ComputeGain(map, q, surface), 15.0);
+}
+
 TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   // A hand-built scene: a 1 m block of unknown voxels behind a wall of free and occupied ones.
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
@@ -211,7 +239,7 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   q.box_max = {2.6, 0.6, 1.2};
   // Every registered metric, through the interface a walk made elsewhere uses.
   ASSERT_EQ(GainMetrics().Names(), "unobserved-voxel, average-entropy, occlusion-aware, rear-side-voxel, "
-                                   "rear-side-entropy, proximity-count, area-factor");
+                                   "rear-side-entropy, proximity-count, area-factor, visible-surface");
   for (const GainMetricInfo* m : GainMetrics().All()) {
     const std::unique_ptr<RayScorer> reference = m->make(map, q);
     const GainRays& rays = reference->rays();

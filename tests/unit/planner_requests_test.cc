@@ -76,12 +76,12 @@ TEST(PlannerRequestsTest, NextBestViewNamesAndTunablesMeetTheCoreRules) {
   EXPECT_EQ(nbv.parameters.num_candidates, 8);
   r.set_strategy("greedy");
   EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
-            "field 'strategy': unknown name 'greedy' (known: s-ave, ave, frontier)");
+            "field 'strategy': unknown name 'greedy' (known: s-ave, ave, frontier, s-ave-plus)");
   r.set_strategy("ave");
   r.set_gain_metric("volume");
   EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(),
             "field 'gain_metric': unknown name 'volume' (known: unobserved-voxel, average-entropy, occlusion-aware, "
-            "rear-side-voxel, rear-side-entropy, proximity-count, area-factor)");
+            "rear-side-voxel, rear-side-entropy, proximity-count, area-factor, visible-surface)");
   r.clear_gain_metric();
   r.mutable_parameters()->set_offset_m(-1.0);
   EXPECT_EQ(ResolveNbvRequest(r, &nbv).error_message(), "field 'parameters.offset_m': must be in [0, 5] (got -1)");

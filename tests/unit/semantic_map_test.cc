@@ -464,5 +464,45 @@ TEST(SemanticMapLimitsTest, CloudsFarApartCostTilesNotTheAreaBetween) {
   EXPECT_LT(map.memory_bytes(), size_t{4} << 20);   // a dense grid over the 800 m gap would be 256 M cells
 }
 
+TEST(SemanticMapTest, TheEndpointGuardSparesTheVoxelsNextToARaysEnd) {
+  SensorModel guarded;
+  guarded.endpoint_guard_voxels = 1;
+  SemanticMap map(0.05, guarded, NavGridConfig{});
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{0.525f, 0.025f, 0.025f}}, {3}));
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(map.State({uint16_t(k0 + i), k0, k0}), VoxelState::kFree) << i;
+  EXPECT_EQ(map.State({uint16_t(k0 + 9), k0, k0}), VoxelState::kUnknown);   // next to the end: spared
+  EXPECT_EQ(map.State({uint16_t(k0 + 10), k0, k0}), VoxelState::kOccupied);
+  // A ray past it that ends farther on clears it: the guard is each ray's own.
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{1.025f, 0.025f, 0.025f}}, {0}));
+  EXPECT_EQ(map.State({uint16_t(k0 + 9), k0, k0}), VoxelState::kFree);
+}
+
+TEST(SemanticMapTest, AnObjectsOccupiedVoxelTakesTheLabelledMiss) {
+  SensorModel sticky;
+  sticky.labelled_prob_miss = 0.49;
+  ASSERT_TRUE([&] { FieldError e; return sticky.IsValid(&e); }());
+  SemanticMap map(0.05, sticky, NavGridConfig{});
+  // Voxel k0 + 10 hit by object 3, voxel k0 + 10 one row over (y + 1) hit by the background.
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{0.525f, 0.025f, 0.025f}}, {3}));
+  Integrate(map, Cloud({0.025, 0.075, 0.025}, {{0.525f, 0.075f, 0.025f}}, {0}));
+  // Rays through both, ending two voxels farther.
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {{0.625f, 0.025f, 0.025f}}, {0}));
+  Integrate(map, Cloud({0.025, 0.075, 0.025}, {{0.625f, 0.075f, 0.025f}}, {0}));
+  // log(0.7/0.3) + log(0.49/0.51) = 0.847298 - 0.040005; the background's takes 0.4's -0.405465.
+  EXPECT_NEAR(map.LogOdds({uint16_t(k0 + 10), k0, k0}), 0.807293, 1e-5);
+  EXPECT_NEAR(map.LogOdds({uint16_t(k0 + 10), uint16_t(k0 + 1), k0}), 0.441833, 1e-5);
+  // Free voxels take the ordinary miss: two of them.
+  EXPECT_NEAR(map.LogOdds({uint16_t(k0 + 5), k0, k0}), -0.810930, 1e-5);
+  SensorModel bad = sticky;
+  bad.labelled_prob_miss = 0.1;   // under clamp_min 0.12
+  FieldError e;
+  EXPECT_FALSE(bad.IsValid(&e));
+  EXPECT_EQ(e.field, "sensor_model.labelled_prob_miss");
+  bad = sticky;
+  bad.endpoint_guard_voxels = 4;
+  EXPECT_FALSE(bad.IsValid(&e));
+  EXPECT_EQ(e.field, "sensor_model.endpoint_guard_voxels");
+}
+
 }  // namespace
 }  // namespace save::planner

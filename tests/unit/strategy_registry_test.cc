@@ -93,7 +93,7 @@ TEST(GainMetricRegistryTest, RegisteringChecksTheEntry) {
   copy = *FindGainMetric("area-factor");
   copy.name = "Area";
   EXPECT_FALSE(RegisterGainMetric(copy, &error));
-  EXPECT_EQ(GainMetrics().All().size(), 7u);
+  EXPECT_EQ(GainMetrics().All().size(), 8u);
 }
 
 TEST(NbvParametersTest, TheTableGivesTheStructsDefaultsAndRanges) {
@@ -153,6 +153,83 @@ TEST(SessionConfigTest, TheRulesOfAMap) {
   c.sensor_model.max_range_m = 20.02;   // 2,002
   EXPECT_FALSE(c.IsValid(&error));
   EXPECT_EQ(error.field, "sensor_model.max_range_m");
+}
+
+}  // namespace
+}  // namespace save::planner
+
+namespace save::planner {
+namespace {
+
+TEST(SavePlusTest, RingsFromTheObjectsEdgeOutToDmaxBesideSavesCircle) {
+  const Strategy* plus = FindStrategy("s-ave-plus");
+  ASSERT_NE(plus, nullptr);
+  const Ontology none;   // an unknown class: S-AvE falls back to AVE's circle
+  StrategyContext c;
+  c.ontology = &none;
+  const ObservedObject box{{0, 0, 0}, {1, 1, 1}, {0.5, 0.5, 0.5}, "crate"};
+  const std::vector<ViewCircle> circles = plus->CirclesOf(box, c);
+  // AVE's radius hypot(0.5 + 0.1 + 0.6, same) = 1.6971 first; then from the box's half
+  // diagonal 0.7071 + the robot's 0.25 + 0.35 = 1.3071 in 0.35 m steps up to
+  // 0.7071 + Dmax 2.5 = 3.2071, leaving out 1.6571 (within half a step of 1.6971).
+  ASSERT_EQ(circles.size(), 6u);
+  const double expected[] = {1.697056, 1.307107, 2.007107, 2.357107, 2.707107, 3.057107};
+  for (size_t i = 0; i < circles.size(); ++i) {
+    EXPECT_NEAR(circles[i].radius_m, expected[i], 1e-6) << i;
+    EXPECT_EQ(circles[i].centre, circles[0].centre);
+  }
+}
+
+TEST(SavePlusTest, UtilityIsGainPerSecondOfTravelPlusAMetresDrive) {
+  const Strategy* plus = FindStrategy("s-ave-plus");
+  StrategyContext c;
+  c.robot = {0, 0, 0};
+  // 5 m at 0.12 m/s plus the 1 m overhead: 50 s; the turn to face (3, 4), 0.927295 rad at
+  // 2 rad/s, 0.463648 s; no turn at the goal.
+  const double heading = std::atan2(4.0, 3.0);
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, c), 1000.0 / 50.463648, 1e-4);
+  // The default ranks by gain alone.
+  EXPECT_DOUBLE_EQ(FindStrategy("s-ave")->Utility(1000.0, {3, 4, heading}, c), 1000.0);
+}
+
+TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {
+  const Strategy* plus = FindStrategy("s-ave-plus");
+  NbvParameters p;
+  plus->SetDefaults(&p);
+  EXPECT_EQ(p.num_candidates, 16);
+  EXPECT_EQ(p.views_per_object, 6);
+  EXPECT_EQ(p.gain_rays_h, 160);
+  EXPECT_EQ(p.gain_rays_v, 120);
+  EXPECT_EQ(plus->DefaultMetric(), "visible-surface");
+  EXPECT_EQ(plus->EndReason(), DoneReason::kCoverageSaturated);
+  StrategyContext c;   // 5 cm voxels
+  ViewCircle cube;
+  cube.box_max = {1, 1, 1};
+  // Top 1 m^2 and four sides 4 m^2: 2000 voxels; 0.005 of them is 10 (over the 5-voxel floor).
+  std::string why;
+  EXPECT_TRUE(plus->Saturated(9.9, cube, p, c, &why));
+  EXPECT_NE(why.find("below 10 (0.005 of the predicted 2000)"), std::string::npos) << why;
+  EXPECT_FALSE(plus->Saturated(10.0, cube, p, c, &why));
+  // A 20 cm cube: 0.2 m^2, 80 voxels, 0.4 of a voxel: the floor of 0.0125 m^2 (5 voxels) holds.
+  ViewCircle small;
+  small.box_max = {0.2, 0.2, 0.2};
+  EXPECT_TRUE(plus->Saturated(4.9, small, p, c, &why));
+  EXPECT_FALSE(plus->Saturated(5.0, small, p, c, &why));
+  // The paper's strategies: the absolute threshold.
+  EXPECT_TRUE(FindStrategy("s-ave")->Saturated(999.0, cube, p, c, &why));
+  EXPECT_EQ(why, "reconstructed: best reachable gain 999 below the threshold 1000");
+}
+
+TEST(SavePlusTest, FrontierViewpointsStandWhereTheCameraSeesTheFloor) {
+  StrategyContext c;   // camera 0.6 m up, level, 60 x 46.8 degrees: tan(23.4 deg) = 0.433013
+  FrontierParams f;
+  FindStrategy("s-ave-plus")->FrontierStyle(c, &f);
+  EXPECT_NEAR(f.view_distance_m, 0.6 / 0.433013 + 0.5, 1e-5);
+  EXPECT_TRUE(f.cost_aware);
+  FrontierParams fe;
+  FindStrategy("frontier")->FrontierStyle(c, &fe);
+  EXPECT_EQ(fe.view_distance_m, 0.0);
+  EXPECT_FALSE(fe.cost_aware);
 }
 
 }  // namespace

@@ -15,10 +15,12 @@ GainMetricInfo RearSideVoxelGain();      // rear_side_voxel.cc
 GainMetricInfo RearSideEntropyGain();    // rear_side_entropy.cc
 GainMetricInfo ProximityCountGain();     // proximity_count.cc
 GainMetricInfo AreaFactorGain();         // area_factor.cc
+GainMetricInfo VisibleSurfaceGain();     // visible_surface.cc
 
 void RegisterBuiltinGainMetrics(NamedRegistry<GainMetricInfo>* registry) {
   for (GainMetricInfo (*make)() : {UnobservedVoxelGain, AverageEntropyGain, OcclusionAwareGain, RearSideVoxelGain,
-                                   RearSideEntropyGain, ProximityCountGain, AreaFactorGain}) {
+                                   RearSideEntropyGain, ProximityCountGain, AreaFactorGain,
+                                   VisibleSurfaceGain}) {
     std::string error;
     if (!AddGainMetric(registry, make(), &error)) {
       std::cerr << "built-in gain metric refused: " << error << "\n";   // a programming error

@@ -11,9 +11,10 @@ namespace save::planner {
 StrategyInfo SaveStrategy();       // save.cc
 StrategyInfo AveStrategy();        // ave.cc
 StrategyInfo FrontierStrategy();   // frontier.cc
+StrategyInfo SavePlusStrategy();   // save_plus.cc
 
 void RegisterBuiltinStrategies(StrategyRegistry* registry) {
-  for (StrategyInfo (*make)() : {SaveStrategy, AveStrategy, FrontierStrategy}) {
+  for (StrategyInfo (*make)() : {SaveStrategy, AveStrategy, FrontierStrategy, SavePlusStrategy}) {
     std::string error;
     if (!registry->Register(make(), &error)) {
       std::cerr << "built-in strategy refused: " << error << "\n";   // a programming error

@@ -1,0 +1,33 @@
+// visible-surface: the distinct unknown voxels of the box that the view's rays meet first
+// (each ray, through free voxels, to its first voxel in the box that is not free). A ray
+// reveals at most one surface point, so this counts the surface a view can add, in voxels,
+// rather than the depth of unknown air behind it; an object's hidden interior, shut in
+// by its seen surface, adds nothing. s-ave-plus judges saturation on it.
+#include <unordered_set>
+
+#include "server/nbv/gain_walk.h"
+
+namespace save::planner {
+namespace {
+
+struct VisibleSurface {
+  static constexpr bool kNeedsEntropy = false;
+  bool ray_done = false;
+  std::unordered_set<uint64_t> voxels;
+  void InBox(const InBoxVoxel& v, const SemanticMap&) {
+    if (ray_done || v.state == VoxelState::kFree) return;
+    ray_done = true;   // the first voxel that is not free ends what this ray can reveal
+    if (v.state == VoxelState::kUnknown) voxels.insert(v.key.Pack());
+  }
+  void EndRay(const RayOutcome&) { ray_done = false; }
+  double Result() const { return static_cast<double>(voxels.size()); }
+};
+
+}  // namespace
+
+GainMetricInfo VisibleSurfaceGain() {
+  return GainMetricOf<VisibleSurface>("visible-surface",
+                                      "distinct unknown voxels of the box the rays meet first: surface a view can add");
+}
+
+}  // namespace save::planner

@@ -1,0 +1,134 @@
+// "s-ave-plus": S-AvE's semantic views (the circle's centre and size from the object's
+// typical size in the ontology), plus what a study of the five worlds found missing
+// (docs/algorithms.md, "s-ave-plus", has the measurements behind each choice):
+//   - rings of candidates from just outside the object out to S-AvE's radius, so that an
+//     object in a small room still has views the robot can stand at;
+//   - gain counted as the object surface a view can reveal ("visible-surface": the
+//     distinct unknown voxels the rays meet first in the object's box), not the air
+//     behind it;
+//   - views of an object until its coverage saturates: it is processed once the best
+//     reachable view would add less than parameters.coverage_share of its predicted
+//     visible surface, so a monitor and a wardrobe are judged on their own scale;
+//   - re-visits (up to 6 reached views per object);
+//   - views ranked by utility = gain / (travel time + the time of a 1 m drive);
+//   - frontier viewpoints set back from the frontier so the camera sees it, ranked by
+//     size per distance;
+//   - DONE_REASON_COVERAGE_SATURATED when every object is saturated and nothing is left.
+#include <algorithm>
+#include <cmath>
+
+#include "server/nbv/strategy.h"
+
+namespace save::planner {
+namespace {
+
+// Ring spacing: 0.35 m, a little more than a robot radius, so that a wall or a chair that
+// blocks one ring's views leaves the next ring's free.
+constexpr double kRingStepM = 0.35;
+// At most this many rings besides S-AvE's own circle: from the object's edge plus the
+// robot out to Dmax beyond the object's edge (2.5 m by default, 7 rings).
+constexpr int kMaxRings = 8;
+// Between a view and the object's box, beyond the robot's own radius: the inflation of
+// the navigation grid and the 0.1 m a goal may be missed by.
+constexpr double kViewClearanceM = 0.35;
+// Every view costs at least the time of a 1 m drive (the turn and the stop at the goal,
+// the pose error on arrival), so a view next to the robot with a sliver of gain does not
+// outrank a view that sees a whole side a few metres away.
+constexpr double kViewOverheadM = 1.0;
+// Below this area (0.0125 m^2, five 5 cm voxels) a view's new surface is within what depth
+// noise and pose error can fake.
+constexpr double kMinNewSurfaceM2 = 0.0125;
+// Reached views of one object before it counts as visited: six views 60 degrees apart
+// go all round it.
+constexpr int kViewsPerObject = 6;
+// Frontier viewpoints stand this far beyond where the camera starts to see the floor.
+constexpr double kFrontierViewMarginM = 0.5;
+
+class SavePlus final : public Strategy {
+ public:
+  std::vector<ViewCircle> CirclesOf(const ObservedObject& object, const StrategyContext& c) const override {
+    const ViewCircle outer = SaveCircle(object, c.ontology->Find(object.class_name), c.camera, c.camera_xy, c.ave, c.dmax_m);
+    // The innermost ring clears the (corrected) box by the robot's radius and the clearance.
+    const Eigen::Vector2d half = 0.5 * (outer.box_max - outer.box_min).head<2>();
+    const double inner = half.norm() + c.robot_model.footprint.CircumscribedRadiusM() + kViewClearanceM;
+    // The outermost ring: the farthest S-AvE would view from (Dmax past the object's edge).
+    const double far = std::max(outer.radius_m, half.norm() + c.dmax_m);
+    std::vector<ViewCircle> circles = {outer};
+    for (int k = 0; k < kMaxRings; ++k) {
+      const double r = inner + k * kRingStepM;
+      if (r > far) break;
+      if (std::abs(r - outer.radius_m) < 0.5 * kRingStepM) continue;   // S-AvE's circle is there already
+      ViewCircle ring = outer;
+      ring.radius_m = r;
+      circles.push_back(ring);
+    }
+    return circles;
+  }
+
+  double Utility(double gain, const Pose2D& view, const StrategyContext& c) const override {
+    const RobotModel& r = c.robot_model;
+    const double distance = std::hypot(view.x - c.robot.x, view.y - c.robot.y);
+    const double heading = distance > 1e-6 ? std::atan2(view.y - c.robot.y, view.x - c.robot.x) : c.robot.yaw;
+    const double turns = std::abs(WrapAngle(heading - c.robot.yaw)) + std::abs(WrapAngle(view.yaw - heading));
+    const double seconds = (distance + kViewOverheadM) / r.max_linear_speed_mps + turns / r.max_angular_speed_radps;
+    return gain / seconds;
+  }
+
+  bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p, const StrategyContext& c,
+                 std::string* why) const override {
+    const double voxels = PredictedSurfaceVoxels(circle, c.resolution_m);
+    const double threshold = std::max(p.coverage_share * voxels, kMinNewSurfaceM2 / (c.resolution_m * c.resolution_m));
+    if (best_gain >= threshold) return false;
+    *why = "saturated: the best reachable view adds " + ShortNumberText(best_gain) + " surface voxels, below " +
+           ShortNumberText(threshold) + " (" + ShortNumberText(p.coverage_share) + " of the predicted " +
+           ShortNumberText(voxels) + ")";
+    return true;
+  }
+
+  void SetDefaults(NbvParameters* p) const override {
+    p->num_candidates = 16;   // 22.5 degrees apart: a view within 11 degrees of any direction
+    p->views_per_object = kViewsPerObject;
+    // Rays 0.375 degrees apart over the default 60-degree field: 3.3 cm apart at the
+    // camera's 5 m range, under a 5 cm voxel, so every voxel in view still gets a ray
+    // (visible-surface counts voxels, not rays), at a quarter of 320 x 240's cost.
+    p->gain_rays_h = 160;
+    p->gain_rays_v = 120;
+  }
+
+  std::string DefaultMetric() const override { return "visible-surface"; }
+
+  void FrontierStyle(const StrategyContext& c, FrontierParams* f) const override {
+    // Where the camera's lower edge meets the floor: nearer floor is not in the image.
+    const double angle = std::clamp(0.5 * c.camera.FovVRad() + c.camera.pitch_rad, 0.05, 1.5);
+    f->view_distance_m = c.camera.height_m / std::tan(angle) + kFrontierViewMarginM;
+    f->cost_aware = true;
+  }
+
+  DoneReason EndReason() const override { return DoneReason::kCoverageSaturated; }
+
+ private:
+  /* The box's top and four sides, in voxels: what a robot's camera can see of it. */
+  static double PredictedSurfaceVoxels(const ViewCircle& circle, double resolution) {
+    const Eigen::Vector3d size = (circle.box_max - circle.box_min).cwiseMax(resolution);
+    const double area = size.x() * size.y() + 2.0 * (size.x() + size.y()) * size.z();
+    return area / (resolution * resolution);
+  }
+};
+
+}  // namespace
+
+StrategyInfo SavePlusStrategy() {
+  // The loop's fields but the absolute gain threshold: saturation is relative here.
+  std::vector<std::string> fields = {"parameters.offset_m", "parameters.clearance_m", "parameters.dmax_m",
+                                     "parameters.coverage_share"};
+  for (const std::string& f : ObjectLoopParameters()) {
+    if (f != "parameters.gain_threshold") fields.push_back(f);
+  }
+  return {"s-ave-plus", "S-AvE+",
+          "S-AvE's semantic views on rings out to Dmax, re-visited until each object's visible surface saturates "
+          "(coverage_share), ranked by new surface per second of travel; its defaults: 16 candidates per ring, 6 views "
+          "per object, 160 x 120 gain rays, gain metric visible-surface",
+          std::move(fields), [] { return std::make_unique<SavePlus>(); }};
+}
+
+}  // namespace save::planner
