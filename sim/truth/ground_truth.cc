@@ -39,15 +39,20 @@ void SampleQuad(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const E
   }
 }
 
-void SampleBox(const Part& part, double spacing, KeyCollector* out) {
-  const Eigen::Vector3d lo = part.box_min_M, hi = part.box_max_M, size = hi - lo;
-  const Eigen::Vector3d ex(size.x(), 0, 0), ey(0, size.y(), 0), ez(0, 0, size.z());
+/* The six faces of the box spanned by the edges ex, ey, ez from its corner lo. */
+void SampleBoxFaces(const Eigen::Vector3d& lo, const Eigen::Vector3d& ex, const Eigen::Vector3d& ey,
+                    const Eigen::Vector3d& ez, double spacing, KeyCollector* out) {
   SampleQuad(lo, ex, ey, spacing, out);
   SampleQuad(lo + ez, ex, ey, spacing, out);
   SampleQuad(lo, ex, ez, spacing, out);
   SampleQuad(lo + ey, ex, ez, spacing, out);
   SampleQuad(lo, ey, ez, spacing, out);
   SampleQuad(lo + ex, ey, ez, spacing, out);
+}
+
+void SampleBox(const Part& part, double spacing, KeyCollector* out) {
+  const Eigen::Vector3d lo = part.box_min_M, size = part.box_max_M - part.box_min_M;
+  SampleBoxFaces(lo, {size.x(), 0, 0}, {0, size.y(), 0}, {0, 0, size.z()}, spacing, out);
 }
 
 void SampleCylinder(const Part& part, double spacing, KeyCollector* out) {
@@ -86,14 +91,8 @@ void SampleStaticBox(const StaticBox& box, double spacing, KeyCollector* out) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d h = box.half_extents;
   const Eigen::Vector3d lo = box.centre_W + R * -h;
-  const Eigen::Vector3d ex = R * Eigen::Vector3d(2 * h.x(), 0, 0), ey = R * Eigen::Vector3d(0, 2 * h.y(), 0),
-                        ez = R * Eigen::Vector3d(0, 0, 2 * h.z());
-  SampleQuad(lo, ex, ey, spacing, out);
-  SampleQuad(lo + ez, ex, ey, spacing, out);
-  SampleQuad(lo, ex, ez, spacing, out);
-  SampleQuad(lo + ey, ex, ez, spacing, out);
-  SampleQuad(lo, ey, ez, spacing, out);
-  SampleQuad(lo + ex, ey, ez, spacing, out);
+  SampleBoxFaces(lo, R * Eigen::Vector3d(2 * h.x(), 0, 0), R * Eigen::Vector3d(0, 2 * h.y(), 0),
+                 R * Eigen::Vector3d(0, 0, 2 * h.z()), spacing, out);
 }
 
 }  // namespace

@@ -107,6 +107,7 @@ TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
   EXPECT_LE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 + 0.05);   // cut in the middle of a path
   EXPECT_GE(std::stod(JsonValue(summary, "sim_time_s")), 25.0 - 0.1);
   EXPECT_EQ(JsonValue(summary, "ori_achievable"), "null");   // --no-oracle
+  EXPECT_EQ(JsonValue(summary, "precision"), "null");        // it needs the world file too
 }
 
 /* The CLI runs with its own servers; the fixture's simulator provides the ground truth
@@ -193,6 +194,11 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   const double achievable = std::stod(JsonValue(summary, "ori_achievable"));
   EXPECT_GE(achievable, std::stod(JsonValue(summary, "ori")));
   EXPECT_LE(achievable, 1.0);
+  // Every occupied voxel of a noise-free map lies on a surface of the world, floor and
+  // walls included (the simulator's poses are exact): precision is exactly 1.
+  EXPECT_EQ(JsonValue(summary, "precision"), "1");
+  EXPECT_GT(std::stoull(JsonValue(summary, "occupied_voxels")), 1000u);
+  EXPECT_EQ(JsonValue(summary, "near_surface_voxels"), JsonValue(summary, "occupied_voxels"));
   std::istringstream objects(ReadAll(dir / "objects.csv"));
   std::getline(objects, line);
   EXPECT_EQ(line, "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
