@@ -26,7 +26,7 @@ namespace {
 // blocks one ring's views leaves the next ring's free.
 constexpr double kRingStepM = 0.35;
 // At most this many rings besides S-AvE's own circle: from the object's edge plus the
-// robot out to Dmax beyond the object's edge (2.5 m by default, 7 rings).
+// robot out to Dmax beyond the object's edge (6 rings with the default 2.5 m).
 constexpr int kMaxRings = 8;
 // Between a view and the object's box, beyond the robot's own radius: the inflation of
 // the navigation grid and the 0.1 m a goal may be missed by.
