@@ -307,7 +307,9 @@ class Episode {
     row.goal_y = d.goal().y();
     row.goal_yaw = d.goal().yaw();
     row.candidates = static_cast<uint32_t>(d.candidates_size());
-    row.best_gain = d.candidates_size() > 0 ? d.candidates(0).gain() : 0.0;
+    // The candidates are ranked by the strategy's utility: the best gain need not be first.
+    row.best_gain = 0.0;
+    for (const v1::Candidate& c : d.candidates()) row.best_gain = std::max(row.best_gain, c.gain());
     if (d.has_correction()) {
       const v1::TargetCorrection& c = d.correction();
       row.ontology_used = c.ontology_used();
@@ -393,28 +395,9 @@ class Episode {
     std::set<uint32_t> known;
     uint32_t processed = 0;
     if (!ReadObjects(&known, &processed)) return false;
-    // The states line up with the keys sent: every object's truth keys, then (with the
-    // oracle) every object's visible keys.
-    size_t next = 0;
-    const auto occupied_of = [&](size_t count) {
-      const uint64_t n = static_cast<uint64_t>(
-          std::count(states.begin() + next, states.begin() + next + count, static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
-      next += count;
-      return n;
-    };
-    std::vector<ObjectScore> scores;
-    for (const auto& [id, keys] : truth_) scores.push_back({id, keys.size(), occupied_of(keys.size()), known.count(id) > 0});
-    for (size_t i = 0; i < visible_.size(); ++i) {
-      scores[i].visible_voxels = visible_[i]->size();
-      scores[i].perceived_visible = occupied_of(visible_[i]->size());
-    }
-    v1::GetSessionStatsRequest stats_request;
-    stats_request.set_session_id(options_.session_id);
+    const std::vector<ObjectScore> scores = ScoresOf(states, &known);
     v1::SessionStats stats;
-    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, stats_request, &stats); }),
-               "GetSessionStats")) {
-      return false;
-    }
+    if (!Stats(options_.session_id, &stats)) return false;
     TimelineRow row;
     row.sim_time_s = stats.last_sim_time_s();
     row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -430,6 +413,36 @@ class Episode {
     result_.timeline.push_back(row);
     if (progress) progress(row);
     return true;
+  }
+
+  /* Per object of truth_, its counts from `states`, the planner's states of query_keys_
+     (which line up: every object's truth keys, then with the oracle every object's
+     visible keys); detected when `known` (null: all) holds its id. */
+  std::vector<ObjectScore> ScoresOf(const std::string& states, const std::set<uint32_t>* known) const {
+    size_t next = 0;
+    const auto occupied_of = [&](size_t count) {
+      const uint64_t n = static_cast<uint64_t>(
+          std::count(states.begin() + next, states.begin() + next + count, static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
+      next += count;
+      return n;
+    };
+    std::vector<ObjectScore> scores;
+    for (const auto& [id, keys] : truth_) {
+      scores.push_back({id, keys.size(), occupied_of(keys.size()), known == nullptr || known->count(id) > 0});
+    }
+    for (size_t i = 0; i < visible_.size(); ++i) {
+      scores[i].visible_voxels = visible_[i]->size();
+      scores[i].perceived_visible = occupied_of(visible_[i]->size());
+    }
+    return scores;
+  }
+
+  /* GetSessionStats of `session`. */
+  bool Stats(const std::string& session, v1::SessionStats* stats) {
+    v1::GetSessionStatsRequest request;
+    request.set_session_id(session);
+    return Check(Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, request, stats); }),
+                 "GetSessionStats");
   }
 
   /* The planner's objects: which it knows, how many it processed, and per object of
@@ -461,13 +474,8 @@ class Episode {
     }
     std::string states;
     if (!QueryStates(session, near_surface_keys_, &states)) return false;
-    v1::GetSessionStatsRequest stats_request;
-    stats_request.set_session_id(session);
     v1::SessionStats stats;
-    if (!Check(Planner([&](grpc::ClientContext* c) { return planner_.GetSessionStats(c, stats_request, &stats); }),
-               "GetSessionStats")) {
-      return false;
-    }
+    if (!Stats(session, &stats)) return false;
     *near_surface =
         static_cast<uint64_t>(std::count(states.begin(), states.end(), static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
     *occupied = stats.occupied_voxels();
@@ -504,19 +512,7 @@ class Episode {
     for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
       std::string states;
       if (!QueryStates(ShadowSession(i), query_keys_, &states)) return false;
-      size_t next = 0;
-      const auto occupied_of = [&](size_t count) {
-        const uint64_t n = static_cast<uint64_t>(std::count(states.begin() + next, states.begin() + next + count,
-                                                            static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
-        next += count;
-        return n;
-      };
-      std::vector<ObjectScore> scores;
-      for (const auto& [id, keys] : truth_) scores.push_back({id, keys.size(), occupied_of(keys.size()), true});
-      for (size_t j = 0; j < visible_.size(); ++j) {
-        scores[j].visible_voxels = visible_[j]->size();
-        scores[j].perceived_visible = occupied_of(visible_[j]->size());
-      }
+      const std::vector<ObjectScore> scores = ScoresOf(states, nullptr);
       EpisodeResult::ShadowScore score{options_.shadow_maps[i].first, Ori(scores), -1.0, -1.0};
       if (!visible_.empty()) score.ori_achievable = OriAchievable(scores);
       uint64_t near = 0, occupied = 0;

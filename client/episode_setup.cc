@@ -42,6 +42,7 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
   request.worlds_dir = worlds_dir;
   request.cache_dir = cache_dir;
   request.resolution_m = options->resolution_m;
+  request.with_surfaces = true;   // the episode's precision
   OracleAnswer answer;
   std::string error;
   const auto progress = [&](uint64_t done, uint64_t total) {

@@ -43,7 +43,8 @@ bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(
   }
   answer->labels.clear();
   for (const sim::ObjectSpec& o : world.objects) answer->labels[o.id] = o.name + " (" + o.class_name + ")";
-  answer->surfaces = sim::WorldSurfaceVoxels(world, request.resolution_m);
+  answer->surfaces.clear();
+  if (request.with_surfaces) answer->surfaces = sim::WorldSurfaceVoxels(world, request.resolution_m);
   const uint64_t fingerprint = sim::VisibilityFingerprint(world, request.resolution_m, request.options);
   const std::string cache_dir = request.cache_dir.empty() ? DefaultOracleCacheDir() : request.cache_dir;
   char name[64];

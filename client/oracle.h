@@ -30,6 +30,7 @@ struct OracleRequest {
   double resolution_m = 0.05;
   sim::VisibilityOptions options;
   bool recompute = false;    // ignore a cached result (and replace it)
+  bool with_surfaces = false;   // also fill OracleAnswer::surfaces (0.1-0.4 s and 20-45 MB a world)
 };
 
 struct OracleAnswer {
@@ -39,8 +40,9 @@ struct OracleAnswer {
   double seconds = 0.0;      // wall time of the computation (0 when cached)
   std::map<uint32_t, std::string> labels;   // instance id -> "name (class)", from the world file
   std::string cache_warning;                // set when the result could not be cached (it is still valid)
-  // Every surface voxel of the world (floor, walls, objects) at the resolution: the truth
-  // of the map precision metric (sim::WorldSurfaceVoxels; computed each time, not cached).
+  // With OracleRequest::with_surfaces, every surface voxel of the world (floor, walls,
+  // objects) at the resolution: the truth of the map precision metric
+  // (sim::WorldSurfaceVoxels; computed each time, not cached).
   std::vector<VoxelKey> surfaces;
 };
 

@@ -115,6 +115,7 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
     ToProto(Pose2D{c.view.x, c.view.y, c.view.yaw}, candidate->mutable_base_pose());
     ToProto(c.view.X_WC, candidate->mutable_camera_pose());
     candidate->set_gain(c.gain);
+    candidate->set_utility(c.utility);
     candidate->set_reachability(ToProto(c.reach));
     candidate->set_detail(c.detail);
   }

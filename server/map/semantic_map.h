@@ -8,7 +8,10 @@
 // from the sensor origin to the centre of each endpoint voxel, the voxels before it are
 // updated as free and the endpoint voxel as occupied (occupied wins over free within one
 // cloud); points farther than max_range clear their ray up to max_range and mark no
-// endpoint. Labels are voted by every point, not by the deduplicated ones.
+// endpoint. Labels are voted by every point, not by the deduplicated ones. Two options of
+// the sensor model go beyond OctoMap (both off by default): endpoint_guard_voxels spares
+// a ray's free update near its own endpoint, labelled_prob_miss gives an occupied voxel
+// an object owns a gentler miss.
 //
 // NaN or infinite points are skipped and counted. A point within max_range outside the
 // key range rejects the whole cloud before anything changes.
