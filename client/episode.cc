@@ -420,9 +420,11 @@ class Episode {
      visible keys); detected when `known` (null: all) holds its id. */
   std::vector<ObjectScore> ScoresOf(const std::string& states, const std::set<uint32_t>* known) const {
     size_t next = 0;
+    const auto count_of = [&](size_t count, v1::VoxelState state) {
+      return static_cast<uint64_t>(std::count(states.begin() + next, states.begin() + next + count, static_cast<char>(state)));
+    };
     const auto occupied_of = [&](size_t count) {
-      const uint64_t n = static_cast<uint64_t>(
-          std::count(states.begin() + next, states.begin() + next + count, static_cast<char>(v1::VOXEL_STATE_OCCUPIED)));
+      const uint64_t n = count_of(count, v1::VOXEL_STATE_OCCUPIED);
       next += count;
       return n;
     };
@@ -432,6 +434,7 @@ class Episode {
     }
     for (size_t i = 0; i < visible_.size(); ++i) {
       scores[i].visible_voxels = visible_[i]->size();
+      scores[i].visible_free = count_of(visible_[i]->size(), v1::VOXEL_STATE_FREE);
       scores[i].perceived_visible = occupied_of(visible_[i]->size());
     }
     return scores;
@@ -647,13 +650,14 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
   summary << "\n}\n";
   std::ofstream objects(base / "objects.csv");
   objects << "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
-             "achievable_reconstruction,detected,processed_reason\n"
+             "visible_free,achievable_reconstruction,detected,processed_reason\n"
           << std::setprecision(6);
   for (size_t i = 0; i < result.objects.size(); ++i) {
     const ObjectScore& o = result.objects[i];
     objects << o.instance_id << ',' << CsvField(i < result.names.size() ? result.names[i] : "") << ','
             << CsvField(i < result.classes.size() ? result.classes[i] : "") << ',' << o.truth_voxels << ','
             << o.perceived_voxels << ',' << o.Reconstruction() << ',' << o.visible_voxels << ',' << o.perceived_visible << ','
+            << (o.visible_voxels ? std::to_string(o.visible_free) : "") << ','
             << (o.visible_voxels ? achievable(o.AchievableReconstruction()) : "") << ',' << (o.detected ? 1 : 0) << ','
             << CsvField(i < result.processed.size() ? result.processed[i] : "") << '\n';
   }

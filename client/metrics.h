@@ -28,6 +28,7 @@ struct ObjectScore {
   // Against the visibility oracle (docs/metrics.md); both 0 when there is none.
   uint64_t visible_voxels = 0;     // A_n: truth voxels some reachable camera pose sees
   uint64_t perceived_visible = 0;  // |pv(n) within A_n|
+  uint64_t visible_free = 0;       // of A_n, those the map holds as free: seen through or erased
 
   /* pv(n) / V_n; 0 for an object without ground-truth voxels. */
   double Reconstruction() const;

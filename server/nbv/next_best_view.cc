@@ -206,13 +206,20 @@ class Decision {
 
   /* The target's candidates on its strategy's circles, each through the cheap
      reachability checks; returns the indices of those that pass. */
-  std::vector<size_t> Candidates(const std::vector<ViewCircle>& circles, const ObjectProgress& progress,
-                                 std::vector<ScoredCandidate>* scored) {
+  std::vector<size_t> Candidates(const std::vector<ViewCircle>& circles, const std::vector<Pose2D>& beside,
+                                 const ObjectProgress& progress, std::vector<ScoredCandidate>* scored) {
     const auto t_candidates = std::chrono::steady_clock::now();
     for (const ViewCircle& circle : circles) {
       for (const CandidateView& v : CandidatesOnCircle(circle, p_.num_candidates, camera_, pitches_)) {
         ScoredCandidate c;
         c.view = v;
+        scored->push_back(c);
+      }
+    }
+    for (const double pitch : pitches_) {
+      for (const Pose2D& base : beside) {
+        ScoredCandidate c;
+        c.view = ViewFrom(base, camera_, pitch);
         scored->push_back(c);
       }
     }
@@ -292,10 +299,11 @@ class Decision {
     const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
     const auto t_circle = std::chrono::steady_clock::now();
     const std::vector<ViewCircle> circles = request_.strategy->CirclesOf(observed, context_);
+    const std::vector<Pose2D> beside = request_.strategy->ViewsBeside(observed, context_);
     decision_.candidates_ms += MsSince(t_circle);   // the candidates' stage: the circles, then the views on them
     const ViewCircle& circle = circles.front();
     std::vector<ScoredCandidate> scored;
-    const std::vector<size_t> passing = Candidates(circles, progress, &scored);
+    const std::vector<size_t> passing = Candidates(circles, beside, progress, &scored);
     ScoreAndRank(circle, passing, &scored);
     if (OutOfTime()) return false;   // some gains are missing: do not judge the object on them
     if (passing.empty()) {

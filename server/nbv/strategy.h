@@ -4,8 +4,8 @@
 // paper's AVE):
 //   - ViewsObjects(): whether it plans views of the objects on the map at all; a strategy
 //     that does not (the frontier baseline) only ever answers frontier goals;
-//   - ViewsOf() / CirclesOf(): the circle(s) of candidate views around the target object;
-//     the decision loop (next_best_view.h) generates the candidates on them, checks their
+//   - ViewsOf() / CirclesOf(): the circle(s) of candidate views around the target object,
+//     and ViewsBeside(): views off the circles; the decision loop (next_best_view.h) generates the candidates on them, checks their
 //     reachability, scores them by information gain and answers with the best-ranked one
 //     it can reach;
 //   - Utility(): what candidates are ranked by (default: the gain);
@@ -82,6 +82,9 @@ class Strategy {
   virtual std::vector<ViewCircle> CirclesOf(const ObservedObject& object, const StrategyContext& context) const {
     return {ViewsOf(object, context)};
   }
+  /* Base poses scored beside the circles' candidates (each at every candidate pitch),
+     e.g. views close to the object's sides that no circle passes. Default: none. */
+  virtual std::vector<Pose2D> ViewsBeside(const ObservedObject&, const StrategyContext&) const { return {}; }
   /* The ranking score of a candidate that passed the cheap checks, from its gain. Default:
      the gain itself. */
   virtual double Utility(double gain, const Pose2D& view, const StrategyContext& context) const;

@@ -74,19 +74,25 @@ ViewCircle SaveCircle(const ObservedObject& object, const TypicalSize* typical, 
   return c;
 }
 
+CandidateView ViewFrom(const Pose2D& base, const CameraModel& camera, double pitch_rad) {
+  CandidateView v;
+  v.x = base.x;
+  v.y = base.y;
+  v.yaw = base.yaw;
+  v.pitch_rad = pitch_rad;
+  v.X_WC = CameraPoseW(base, camera.height_m, pitch_rad);
+  return v;
+}
+
 std::vector<CandidateView> CandidatesOnCircle(const ViewCircle& circle, int n, const CameraModel& camera,
                                               const std::vector<double>& pitches_rad) {
   std::vector<CandidateView> views;
   for (const double pitch : pitches_rad) {
     for (int i = 0; i < n; ++i) {
       const double angle = 2.0 * kPi * i / n;
-      CandidateView v;
-      v.x = circle.centre.x() + circle.radius_m * std::cos(angle);
-      v.y = circle.centre.y() + circle.radius_m * std::sin(angle);
-      v.yaw = std::atan2(circle.centre.y() - v.y, circle.centre.x() - v.x);
-      v.pitch_rad = pitch;
-      v.X_WC = CameraPoseW({v.x, v.y, v.yaw}, camera.height_m, pitch);
-      views.push_back(v);
+      const double x = circle.centre.x() + circle.radius_m * std::cos(angle);
+      const double y = circle.centre.y() + circle.radius_m * std::sin(angle);
+      views.push_back(ViewFrom({x, y, std::atan2(circle.centre.y() - y, circle.centre.x() - x)}, camera, pitch));
     }
   }
   return views;

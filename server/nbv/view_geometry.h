@@ -26,6 +26,7 @@
 
 #include <Eigen/Geometry>
 
+#include "common/pose2d.h"
 #include "common/robot_models.h"
 #include "server/ontology/ontology.h"
 
@@ -70,6 +71,9 @@ struct CandidateView {
   double pitch_rad = 0.0;               // camera pitch (positive down)
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
 };
+
+/* The view from base pose `base`, the camera at its mount height pitched `pitch_rad`. */
+CandidateView ViewFrom(const Pose2D& base, const CameraModel& camera, double pitch_rad);
 
 /* N views on the circle, the first on its +x side, counter-clockwise, each facing the
    centre, the camera at its mount height with `pitches_rad` (one ring per pitch). */

@@ -202,20 +202,21 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   std::istringstream objects(ReadAll(dir / "objects.csv"));
   std::getline(objects, line);
   EXPECT_EQ(line, "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
-                  "achievable_reconstruction,detected,processed_reason");
+                  "visible_free,achievable_reconstruction,detected,processed_reason");
   uint64_t perceived_all = 0, perceived_visible_all = 0;
   int object_rows = 0;
   while (std::getline(objects, line)) {
     char name[64] = {}, cls[64] = {};
     unsigned id = 0;
-    unsigned long long truth_n = 0, perceived = 0, visible = 0, perceived_visible = 0;
+    unsigned long long truth_n = 0, perceived = 0, visible = 0, perceived_visible = 0, visible_free = 0;
     double rec = 0;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%63[^,],%63[^,],%llu,%llu,%lf,%llu,%llu", &id, name, cls, &truth_n, &perceived,
-                          &rec, &visible, &perceived_visible),
-              8)
+    ASSERT_EQ(std::sscanf(line.c_str(), "%u,%63[^,],%63[^,],%llu,%llu,%lf,%llu,%llu,%llu", &id, name, cls, &truth_n,
+                          &perceived, &rec, &visible, &perceived_visible, &visible_free),
+              9)
         << line;
     EXPECT_LE(visible, truth_n);
     EXPECT_LE(perceived_visible, perceived);
+    EXPECT_LE(perceived_visible + visible_free, visible);   // a voxel is occupied, free or unknown
     perceived_all += perceived;
     perceived_visible_all += perceived_visible;
     ++object_rows;

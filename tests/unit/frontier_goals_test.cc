@@ -215,5 +215,53 @@ TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
   EXPECT_FALSE(DecideNextBestView(map_, config, counters, ontology, &state, request).done);
 }
 
+/* A walled room whose one frontier lies along a 15 cm sliver of floor leading out of it,
+   beside a wall: no robot's centre fits on any of its cells, so with every object
+   processed the decision says EXPLORED rather than NO_REACHABLE_FRONTIER. */
+TEST(FrontierDoneTest, FrontiersNoRobotFitsOnEndTheEpisodeAsExplored) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const auto floor = [&](int x, int y) { map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f); };
+  const auto wall = [&](int x, int y) { map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), uint16_t(k0 + 4)}, 2.0f); };
+  for (int x = -1; x <= 40; ++x) {
+    for (int y = -1; y <= 40; ++y) {
+      floor(x, y);
+      const bool gap = x == 40 && y >= 19 && y <= 21;   // the sliver's mouth
+      if ((x == -1 || x == 40 || y == -1 || y == 40) && !gap) wall(x, y);
+    }
+  }
+  // The sliver: x 2.0-2.6 m, y 0.95-1.1 m; a wall along its south side (y 0.9 m), unknown
+  // floor north of it (y >= 1.1 m) and past its end (x >= 2.6 m).
+  for (int x = 41; x < 52; ++x) {
+    for (int y = 19; y <= 21; ++y) floor(x, y);
+    wall(x, 18);
+  }
+  map.FinishRestore(0);
+  const SessionConfig config;
+  const Ontology ontology;
+  NbvRequest request;
+  request.robot = {1.0, 1.0, 0.0};
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  request.cancelled = [] { return false; };
+  ExplorationState state;
+  SessionCounters counters;
+  for (const char* name : {"s-ave", "frontier"}) {
+    request.strategy = FindStrategy(name);
+    const NbvDecision d = DecideNextBestView(map, config, counters, ontology, &state, request);
+    ASSERT_TRUE(d.done) << name;
+    EXPECT_EQ(d.done_reason, DoneReason::kExplored) << name << ": " << d.done_detail;
+    EXPECT_NE(d.done_detail.find("1 frontier cluster(s): 0 blacklisted, 1 without a reachable viewpoint (1 of them where "
+                                 "no robot fits)"),
+              std::string::npos)
+        << d.done_detail;
+  }
+  // s-ave-plus looks at frontiers from set back, where the camera sees the floor: from
+  // inside the room it can still look down the sliver, so that is its goal.
+  request.strategy = FindStrategy("s-ave-plus");
+  const NbvDecision d = DecideNextBestView(map, config, counters, ontology, &state, request);
+  EXPECT_FALSE(d.done) << d.done_detail;
+  EXPECT_TRUE(d.frontier_goal);
+  EXPECT_LT(d.goal.x, 2.0 - 0.25);   // in the room, clear of its east wall
+}
+
 }  // namespace
 }  // namespace save::planner

@@ -381,6 +381,28 @@ TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   EXPECT_EQ(grid.State(32768 - 40, y0), CellState::kUnknown);
 }
 
+TEST(NavGridTest, AVoxelWhoseBottomIsAtTheRobotsTopDoesNotBlock) {
+  NavGridConfig nav;
+  nav.band_max_m = 0.7;   // the robot's height, on a voxel boundary at 5 cm
+  SemanticMap map(0.05, SensorModel{}, nav);
+  // Floor seen along x 1.0-2.0 m; a desk top's underside at 0.727 m over x 1.5-1.55 m (the
+  // voxel [0.70, 0.75)) and an apron at 0.69 m over x 1.8-1.85 m (the voxel [0.65, 0.70)).
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> ids;
+  for (float x = 1.0f; x < 2.0f; x += 0.01f) {
+    points.emplace_back(x, 0.01f, 0.0f);
+    ids.push_back(0);
+  }
+  points.emplace_back(1.525f, 0.025f, 0.727f);
+  points.emplace_back(1.825f, 0.025f, 0.69f);
+  ids.insert(ids.end(), {7, 7});
+  Integrate(map, Cloud({0.025, 0.025, 0.6}, points, ids));
+  const NavGrid& grid = map.nav_grid();
+  const uint16_t y0 = 32768;
+  EXPECT_EQ(grid.State(32768 + 30, y0), CellState::kFree);       // under the top: the robot fits
+  EXPECT_EQ(grid.State(32768 + 36, y0), CellState::kOccupied);   // the apron reaches into the band
+}
+
 TEST(NavGridTest, ABumpBlocksAroundTheCellAheadForGoodAndLeavesTheVoxelsAlone) {
   NavGridConfig nav;
   nav.inflation_radius_m = 0.2;

@@ -180,6 +180,36 @@ TEST(SavePlusTest, RingsFromTheObjectsEdgeOutToDmaxBesideSavesCircle) {
   }
 }
 
+TEST(SavePlusTest, ViewsBesideEachSideAndCornerOnThreeLines) {
+  const Strategy* plus = FindStrategy("s-ave-plus");
+  StrategyContext c;   // the default robot: radius 0.25 m
+  // A 1.0 x 0.5 m box around the origin.
+  const ObservedObject box{{-0.5, -0.25, 0}, {0.5, 0.25, 1}, {0, 0, 0.5}, "crate"};
+  const std::vector<Pose2D> views = plus->ViewsBeside(box, c);
+  // Per line: ceil(1.0 / 0.3) = 4 views along each long side, ceil(0.5 / 0.3) = 2 along
+  // each short one, and 4 corners: 16; lines at 0.25, 0.35 and 0.70 m from the box.
+  ASSERT_EQ(views.size(), 48u);
+  // The first line starts along the south side (y = -0.25 - 0.25), facing north, at the
+  // quarter points' centres x = -0.375, -0.125, 0.125, 0.375.
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(views[i].x, -0.375 + 0.25 * i, 1e-12) << i;
+    EXPECT_NEAR(views[i].y, -0.5, 1e-12) << i;
+    EXPECT_NEAR(views[i].yaw, M_PI / 2, 1e-12) << i;
+  }
+  // Then the south-west corner, 0.25 m out on the diagonal, facing the centre.
+  EXPECT_NEAR(views[4].x, -0.5 - 0.25 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(views[4].y, -0.25 - 0.25 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(views[4].yaw, std::atan2(0.25 + 0.25 / std::sqrt(2.0), 0.5 + 0.25 / std::sqrt(2.0)), 1e-12);
+  // The east side (x = 0.5 + 0.25) faces west, at y = -0.125 and 0.125.
+  EXPECT_NEAR(views[5].x, 0.75, 1e-12);
+  EXPECT_NEAR(views[5].y, -0.125, 1e-12);
+  EXPECT_NEAR(std::abs(views[5].yaw), M_PI, 1e-12);
+  // The third line's first view: 0.70 m south of the box.
+  EXPECT_NEAR(views[32].y, -0.25 - 0.70, 1e-12);
+  // The baselines have none.
+  EXPECT_TRUE(FindStrategy("s-ave")->ViewsBeside(box, c).empty());
+}
+
 TEST(SavePlusTest, UtilityIsGainPerSecondOfTravelPlusAMetresDrive) {
   const Strategy* plus = FindStrategy("s-ave-plus");
   StrategyContext c;

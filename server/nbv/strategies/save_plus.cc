@@ -2,7 +2,8 @@
 // typical size in the ontology), plus what a study of the five worlds found missing
 // (docs/algorithms.md, "s-ave-plus", has the measurements behind each choice):
 //   - rings of candidates from just outside the object out to S-AvE's radius, so that an
-//     object in a small room still has views the robot can stand at;
+//     object in a small room still has views the robot can stand at, and views close to
+//     each side of the observed box, for what only shows from near (under a desk top);
 //   - gain counted as the object surface a view can reveal ("visible-surface": the
 //     distinct unknown voxels the rays meet first in the object's box), not the air
 //     behind it;
@@ -41,6 +42,16 @@ constexpr double kMinNewSurfaceM2 = 0.0125;
 // Reached views of one object before it counts as visited: six views 60 degrees apart
 // go all round it.
 constexpr int kViewsPerObject = 6;
+// Views beside the object's sides stand on lines this far beyond the robot's radius from
+// its observed box: at the radius itself, where only an overhang the robot fits under (a
+// desk top above its height) lets it stand, and the camera sees under the top past the
+// aprons; one voxel further out than the navigation grid's inflation (radius + a voxel),
+// the nearest it may stand beside a side that goes down to the floor; and one ring step
+// beyond that, for when a chair stands in the way.
+constexpr double kSideLinesM[] = {0.0, 0.1, 0.1 + kRingStepM};
+// Spacing of the views along a side: at the first line's 0.35 m the camera's 60-degree
+// field covers 0.4 m of the side, so neighbouring views overlap a little.
+constexpr double kSideStepM = 0.3;
 // Frontier viewpoints stand this far beyond where the camera starts to see the floor.
 constexpr double kFrontierViewMarginM = 0.5;
 
@@ -63,6 +74,39 @@ class SavePlus final : public Strategy {
       circles.push_back(ring);
     }
     return circles;
+  }
+
+  /* Views close to each side of the object's observed box, facing the side square on, and
+     one off each corner facing the centre: what is under a desk top, on a shelf's boards
+     or on a side next to a wall is seen from near, where no ring around the corrected
+     (square) box passes. */
+  std::vector<Pose2D> ViewsBeside(const ObservedObject& object, const StrategyContext& c) const override {
+    const Eigen::Vector2d lo = object.box_min.head<2>(), hi = object.box_max.head<2>();
+    const Eigen::Vector2d centre = 0.5 * (lo + hi);
+    const double robot = c.robot_model.footprint.CircumscribedRadiusM();
+    std::vector<Pose2D> views;
+    for (const double line : kSideLinesM) {
+      const double offset = robot + line;
+      // Each side: from corner `a` along `along` for `length`, outward normal `out`.
+      const struct { Eigen::Vector2d a, along, out; double length; } sides[] = {
+          {{lo.x(), lo.y()}, {1, 0}, {0, -1}, hi.x() - lo.x()},
+          {{hi.x(), lo.y()}, {0, 1}, {1, 0}, hi.y() - lo.y()},
+          {{hi.x(), hi.y()}, {-1, 0}, {0, 1}, hi.x() - lo.x()},
+          {{lo.x(), hi.y()}, {0, -1}, {-1, 0}, hi.y() - lo.y()},
+      };
+      for (const auto& side : sides) {
+        const int n = std::max(1, static_cast<int>(std::ceil(side.length / kSideStepM)));
+        const double facing = std::atan2(-side.out.y(), -side.out.x());
+        for (int i = 0; i < n; ++i) {
+          const Eigen::Vector2d p = side.a + side.along * (side.length * (i + 0.5) / n) + offset * side.out;
+          views.push_back({p.x(), p.y(), facing});
+        }
+        // Off the corner the side starts at, on the diagonal.
+        const Eigen::Vector2d corner = side.a + offset * (side.out - side.along).normalized();
+        views.push_back({corner.x(), corner.y(), std::atan2(centre.y() - corner.y(), centre.x() - corner.x())});
+      }
+    }
+    return views;
   }
 
   double Utility(double gain, const Pose2D& view, const StrategyContext& c) const override {
@@ -125,7 +169,8 @@ StrategyInfo SavePlusStrategy() {
     if (f != "parameters.gain_threshold") fields.push_back(f);
   }
   return {"s-ave-plus", "S-AvE+",
-          "S-AvE's semantic views on rings out to Dmax, re-visited until each object's visible surface saturates "
+          "S-AvE's semantic views on rings out to Dmax and beside the object's sides, re-visited until each "
+          "object's visible surface saturates "
           "(coverage_share), ranked by new surface per second of travel; its defaults: 16 candidates per ring, 6 views "
           "per object, 160 x 120 gain rays, gain metric visible-surface",
           std::move(fields), [] { return std::make_unique<SavePlus>(); }};
