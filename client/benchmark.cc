@@ -61,13 +61,13 @@ std::string Cell(const Stats& s, int digits) {
   return text;
 }
 
+}  // namespace
+
 std::string Quote(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
-
-}  // namespace
 
 double RunRecord::Number(const std::string& key, double fallback) const {
   const auto it = summary.find(key);
@@ -254,6 +254,20 @@ bool WriteSummaryMarkdown(const std::vector<RunRecord>& runs, const std::vector<
       }
       out << (slowest > 0 ? Fixed(slowest, 1) + "x" : "–") << " |\n";
     }
+    // The top views drawn of its episodes (client/episode_map.h).
+    std::string maps;
+    for (const std::string& strategy : strategies) {
+      for (const RunRecord* r : Select(runs, world, strategy)) {
+        const std::filesystem::path png = std::filesystem::path(r->dir) / "map.png";
+        if (!std::filesystem::exists(png)) continue;
+        std::error_code ec;
+        std::filesystem::path link = std::filesystem::relative(png, std::filesystem::path(path).parent_path(), ec);
+        if (ec || link.empty()) link = png;
+        maps += (maps.empty() ? "" : ", ") + std::string("[") + StrategyLabel(strategy) + " r" + std::to_string(r->repeat) +
+                "](" + link.string() + ")";
+      }
+    }
+    if (!maps.empty()) out << "\nMaps (map.png: the final map from above, objects coloured by reconstruction): " << maps << "\n";
   }
   out << "\n## Final ORI\n\n| world |";
   for (const std::string& s : strategies) out << ' ' << StrategyLabel(s) << " |";
@@ -309,6 +323,17 @@ std::vector<PlotScript> PlotScripts(const std::vector<RunRecord>& runs, const st
     }
     return plot;
   };
+  // The world's bound (summary.json's ori_bound, the ORI of every visible voxel), as a
+  // dashed line, when its episodes had the oracle.
+  const auto bound = [&](const std::string& world, bool with_key) {
+    double b = -1.0;
+    for (const RunRecord& r : runs) {
+      if (r.ok && r.world == world) b = std::max(b, r.Number("ori_bound"));
+    }
+    if (b <= 0) return std::string();
+    return ", \\\n     " + Fixed(b, 4) + " with lines dt 2 lw 1.5 lc rgb '#000000' " +
+           (with_key ? "title " + Quote("bound " + Fixed(b, 3) + ": every visible voxel") : std::string("notitle"));
+  };
   const std::string style =
       "set datafile separator ','\nset xlabel 'sim time [s]'\nset ylabel 'ORI'\nset yrange [0:1]\nset grid\n"
       "set key bottom right\n";
@@ -320,7 +345,7 @@ std::vector<PlotScript> PlotScripts(const std::vector<RunRecord>& runs, const st
     p.name = "ori_" + world;
     p.output = "ori_" + world + ".png";
     p.text = "set terminal pngcairo noenhanced size 900,600 font ',11'\nset output " + Quote(p.output) + "\n" + style + "set title " +
-             Quote(world + ": object reconstruction index over time") + "\nplot " + plot + "\n";
+             Quote(world + ": object reconstruction index over time") + "\nplot " + plot + bound(world, true) + "\n";
     scripts.push_back(std::move(p));
   }
   // The overview: the worlds in a grid, then the final ORI as clustered bars.
@@ -350,7 +375,7 @@ std::vector<PlotScript> PlotScripts(const std::vector<RunRecord>& runs, const st
   for (const std::string& world : worlds) {
     const std::string plot = curves(world, true);
     if (plot.empty()) continue;
-    o << "set title " << Quote(world) << "\nplot " << plot << "\n";
+    o << "set title " << Quote(world) << "\nplot " << plot << bound(world, false) << "\n";
   }
   o << "set title 'final ORI'\nunset xlabel\nset datafile separator whitespace\nset style data histograms\n"
     << "set style histogram clustered gap 1\nset style fill solid 0.8 border -1\nset xtics rotate by -30\n"

@@ -78,6 +78,13 @@ std::vector<PlotScript> PlotScripts(const std::vector<RunRecord>& runs, const st
                                     const std::vector<std::string>& strategies, const std::string& base_dir,
                                     std::string* final_ori_data);
 
+/* `s` as a gnuplot single-quoted string (a quote doubled). */
+std::string Quote(const std::string& s);
+
+/* Runs gnuplot on `script` in `cwd`, its output in `log`. False with `error` when it cannot
+   start or fails. */
+bool RunGnuplot(const std::string& script, const std::string& log, const std::string& cwd, std::string* error);
+
 /* Writes the scripts under base_dir/plots/ and runs gnuplot on each in base_dir; the PNGs
    land in base_dir. `with_overview` false draws the per-world figures only. False with
    `error` naming the failed script (the others are still drawn); `pngs` gets the paths of

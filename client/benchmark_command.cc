@@ -101,18 +101,18 @@ bool Report(std::vector<RunRecord> runs, const Matrix& matrix, const std::string
     runs.insert(runs.end(), human.begin(), human.end());
   }
   const std::vector<std::string>& worlds = matrix.settings.worlds;
+  // The figures first: the summary links the episodes' map.png that were drawn.
+  bool plots_ok = true;
+  std::vector<std::string> figures;
+  std::string plot_error;
+  if (!no_plots && !DrawFigures(runs, worlds, shown, base, true, &figures, &plot_error)) plots_ok = false;
   std::string error;
   if (!WriteResultsCsv(runs, base + "/results.csv", &error) ||
       !WriteSummaryMarkdown(runs, worlds, shown, base + "/summary.md", &error)) {
     std::cerr << "save benchmark: " << error << "\n";
     return false;
   }
-  bool plots_ok = true;
-  std::vector<std::string> figures;
-  if (!no_plots && !DrawFigures(runs, worlds, shown, base, true, &figures, &error)) {
-    std::cerr << "save benchmark: " << error << "\n";
-    plots_ok = false;
-  }
+  if (!plots_ok) std::cerr << "save benchmark: " << plot_error << "\n";
   std::cout << "results: " << base << "/results.csv\nsummary: " << base << "/summary.md\n";
   if (!figures.empty()) std::cout << "figures:";
   for (const std::string& f : figures) std::cout << "\n  " << f;

@@ -76,9 +76,13 @@ class Episode {
                  "NextBestView")) {
         return false;
       }
+      RecordUnreachable(decision);
       if (decision.done()) {
         result_.end_reason = v1::DoneReason_Name(decision.done_reason());
         result_.end_detail = decision.done_detail();
+        for (const v1::FrontierLeft& f : decision.frontiers_left()) {
+          result_.map.frontiers_left.push_back({f.x(), f.y(), f.cells(), FrontierWhy(f.why())});
+        }
         return Finish();
       }
       const double asked_at = result_.timeline.back().sim_time_s;
@@ -275,6 +279,7 @@ class Episode {
           capture.clear();
         }
       }
+      if (progress.has_pose()) Drove(progress.pose());
       if (progress.has_result()) {
         *result = progress.result();
         got_result = true;
@@ -294,7 +299,37 @@ class Episode {
       return false;
     }
     pose_ = result->final_pose();
+    Drove(pose_);
     return true;
+  }
+
+  /* A pose the robot passed through, for map.png's path (repeats left out). */
+  void Drove(const v1::Pose2D& p) {
+    std::vector<Pose2D>& path = result_.map.trajectory;
+    if (!path.empty() && std::hypot(path.back().x - p.x(), path.back().y - p.y()) < 1e-3 &&
+        std::abs(path.back().yaw - p.yaw()) < 1e-3) {
+      return;
+    }
+    path.push_back({p.x(), p.y(), p.yaw()});
+  }
+
+  /* Every candidate of a decision that failed a reachability check, for map.png. */
+  void RecordUnreachable(const v1::NextBestViewResponse& d) {
+    for (const v1::Candidate& c : d.candidates()) {
+      const v1::Reachability r = c.reachability();
+      if (r == v1::REACHABILITY_UNSPECIFIED || r == v1::REACHABILITY_REACHABLE) continue;
+      result_.map.unreachable.push_back({c.base_pose().x(), c.base_pose().y(), c.base_pose().yaw()});
+    }
+  }
+
+  static std::string FrontierWhy(v1::FrontierLeft::Why why) {
+    switch (why) {
+      case v1::FrontierLeft::WHY_BLACKLISTED: return "blacklisted";
+      case v1::FrontierLeft::WHY_NO_VIEWPOINT: return "no viewpoint";
+      case v1::FrontierLeft::WHY_NO_ROBOT_FITS: return "no robot fits";
+      case v1::FrontierLeft::WHY_NO_PATH: return "no path";
+      default: return "?";
+    }
   }
 
   void Record(const v1::NextBestViewResponse& d, const v1::MotionResult& motion, double asked_at) {
@@ -322,6 +357,10 @@ class Episode {
       row.observed_z = c.observed_size().z();
     }
     row.outcome = v1::MotionOutcome_Name(motion.outcome());
+    if (motion.outcome() == v1::MOTION_OUTCOME_REACHED) {
+      (d.goal_kind() == v1::GOAL_KIND_FRONTIER ? result_.map.frontier_goals : result_.map.object_views)
+          .push_back({motion.final_pose().x(), motion.final_pose().y(), motion.final_pose().yaw()});
+    }
     row.outcome_detail = motion.detail();
     row.final_x = motion.final_pose().x();
     row.final_y = motion.final_pose().y();
@@ -471,12 +510,22 @@ class Episode {
 
   /* The final map's precision (EpisodeResult::precision): its occupied voxels against
      the world's surfaces grown by a voxel. */
-  bool MeasurePrecision(const std::string& session, uint64_t* near_surface, uint64_t* occupied) {
+  bool MeasurePrecision(const std::string& session, uint64_t* near_surface, uint64_t* occupied,
+                        std::vector<VoxelKey>* occupied_keys = nullptr) {
     if (near_surface_keys_.empty()) {
       for (const VoxelKey& k : DilateOneVoxel(options_.surfaces)) AppendPackedKey(k, &near_surface_keys_);
     }
     std::string states;
     if (!QueryStates(session, near_surface_keys_, &states)) return false;
+    if (occupied_keys != nullptr) {
+      std::vector<VoxelKey> keys;
+      std::string unpack_error;
+      if (UnpackKeys(near_surface_keys_, &keys, &unpack_error)) {
+        for (size_t i = 0; i < keys.size(); ++i) {
+          if (states[i] == static_cast<char>(v1::VOXEL_STATE_OCCUPIED)) occupied_keys->push_back(keys[i]);
+        }
+      }
+    }
     v1::SessionStats stats;
     if (!Stats(session, &stats)) return false;
     *near_surface =
@@ -535,10 +584,21 @@ class Episode {
     uint32_t processed = 0;
     if (error_.empty() && !truth_.empty() && !ReadObjects(&known, &processed)) return false;
     if (error_.empty() && !options_.surfaces.empty()) {
-      if (!MeasurePrecision(options_.session_id, &result_.near_surface, &result_.occupied_voxels)) return false;
+      if (!MeasurePrecision(options_.session_id, &result_.near_surface, &result_.occupied_voxels, &result_.map.occupied)) {
+        return false;
+      }
       result_.precision = MapPrecision(result_.near_surface, result_.occupied_voxels);
     }
     if (error_.empty() && !truth_.empty() && !ScoreShadows()) return false;
+    result_.map.resolution_m = options_.resolution_m;
+    result_.map.objects.clear();
+    for (size_t i = 0; i < truth_.size(); ++i) {
+      EpisodeMap::Object o;
+      o.label = i < result_.names.size() ? result_.names[i] : std::to_string(truth_[i].first);
+      o.reconstruction = i < result_.objects.size() ? result_.objects[i].Reconstruction() : 0.0;
+      o.truth = truth_[i].second;
+      result_.map.objects.push_back(std::move(o));
+    }
     result_.map_ot = Export(v1::MAP_FORMAT_OT);
     return error_.empty();
   }
@@ -626,6 +686,7 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
           << "  \"ori\": " << last.ori << ",\n"
           << "  \"oni\": " << last.oni << ",\n"
           << "  \"ori_achievable\": " << (last.ori_achievable >= 0 ? achievable(last.ori_achievable) : "null") << ",\n"
+          << "  \"ori_bound\": " << (last.ori_achievable >= 0 ? achievable(OriBound(result.objects)) : "null") << ",\n"
           << "  \"precision\": " << (result.precision >= 0 ? achievable(result.precision) : "null") << ",\n"
           << "  \"occupied_voxels\": " << result.occupied_voxels << ",\n"
           << "  \"near_surface_voxels\": " << result.near_surface << ",\n"
@@ -680,7 +741,17 @@ bool WriteEpisodeFiles(const EpisodeResult& result, const std::string& dir, std:
     *error = "cannot write the episode files in " + dir;
     return false;
   }
-  return true;
+  EpisodeMap picture = result.map;
+  std::ostringstream title;
+  title << std::fixed << std::setprecision(3) << result.world << ", " << result.strategy << ": ORI "
+        << (result.timeline.empty() ? 0.0 : result.timeline.back().ori);
+  if (!result.timeline.empty() && result.timeline.back().ori_achievable >= 0) {
+    title << ", ORI achievable " << result.timeline.back().ori_achievable;
+  }
+  title << std::setprecision(0) << ", " << (result.timeline.empty() ? 0.0 : result.timeline.back().sim_time_s)
+        << " s, " << result.end_reason;
+  picture.title = title.str();
+  return WriteEpisodeMap(picture, dir, error);
 }
 
 }  // namespace save::client

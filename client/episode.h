@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "client/episode_map.h"
 #include "client/metrics.h"
 #include "client/channel.h"
 #include "save/v1/planner.grpc.pb.h"
@@ -121,6 +122,9 @@ struct EpisodeResult {
     double ori = 0.0, ori_achievable = -1.0, precision = -1.0;
   };
   std::vector<ShadowScore> shadows;    // per EpisodeOptions::shadow_maps entry, at the end
+  // What map.png draws (client/episode_map.h); its occupied voxels are those within a voxel
+  // of a true surface (all of them when precision is 1), none without the oracle.
+  EpisodeMap map;
 };
 
 /* Runs the episode; false with `error` when an RPC fails (the servers' message), with

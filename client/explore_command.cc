@@ -39,9 +39,9 @@ int RunExplore(int argc, const char* const* argv) {
                    "Runs one exploration episode: capture, IntegrateScan, NextBestView, ExecutePath,\n"
                    "ReportOutcome until the planner answers DONE. Without --planner/--sim it starts\n"
                    "save-planner and save-sim itself on free loopback ports and stops them at the end.\n"
-                   "Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv, DIR/decisions.csv and\n"
-                   "DIR/map.ot "
-                   "(docs/metrics.md). ori_achievable comes from the visibility oracle of the world\n"
+                   "Writes DIR/timeline.csv, DIR/summary.json, DIR/objects.csv, DIR/decisions.csv,\n"
+                   "DIR/map.ot and the layers of map.png in DIR/map/ (docs/metrics.md, docs/benchmark.md);\n"
+                   "--plot draws DIR/map.png with the ORI figure. ori_achievable comes from the visibility oracle of the world\n"
                    "(save oracle), computed on first use and cached.");
   flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
   flags.AddString("strategy", &options.strategy, "NAME", "a strategy the planner knows (save strategies lists them; default s-ave)");
@@ -53,7 +53,7 @@ int RunExplore(int argc, const char* const* argv) {
                   "(default: " + DefaultWorldsDir() + ")");
   flags.AddString("oracle-cache", &oracle_cache, "DIR", "visibility oracle cache (default: " + DefaultOracleCacheDir() + ")");
   flags.AddBool("no-oracle", &no_oracle, "skip the visibility oracle: ori_achievable is written as null");
-  flags.AddBool("plot", &plot, "draw DIR/ori_WORLD.png, ORI over sim time, with gnuplot");
+  flags.AddBool("plot", &plot, "draw DIR/ori_WORLD.png, ORI over sim time, and DIR/map.png, the final map from above, with gnuplot");
   flags.AddString("session", &options.session_id, "ID", "planner session to use; replaced if it exists (default explore)");
   flags.AddDouble("budget-sim-s", &budget_sim_s, "S", "stop after this much simulated time (default: no limit)");
   flags.AddInt("seed", &seed, "N", "seed of the simulated depth noise (default: the simulator's)");
@@ -178,7 +178,7 @@ int RunExplore(int argc, const char* const* argv) {
             << (last.ori_achievable >= 0 ? Rounded(last.ori_achievable) : std::string("unknown")) << ", "
             << last.views_reached << " views, " << std::setprecision(1) << last.path_length_m << " m, sim "
             << last.sim_time_s << " s, wall " << last.wall_time_s << " s; ended " << result.end_reason << ": "
-            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot}\n";
+            << result.end_detail << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot,map/}\n";
   if (!result.oracle_note.empty()) std::cerr << "save explore: " << result.oracle_note << "\n";
   if (plot) {
     RunRecord run;

@@ -1,13 +1,26 @@
-// DrawFigures: the one place that runs gnuplot (save benchmark, save explore --plot).
+// RunGnuplot, the one place that runs gnuplot, and DrawFigures (save benchmark, save explore
+// --plot).
 #include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "client/benchmark.h"
+#include "client/episode_map.h"
 #include "client/server_process.h"
 
 namespace save::client {
+
+bool RunGnuplot(const std::string& script, const std::string& log, const std::string& cwd, std::string* error) {
+  std::string spawn_error;
+  const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", script}, log, cwd, &spawn_error);
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || DecodeExitStatus(status) != 0) {
+    *error = "gnuplot failed on " + script + " (see " + log + "; scripts/bootstrap installs gnuplot-nox)";
+    return false;
+  }
+  return true;
+}
 
 bool DrawFigures(const std::vector<RunRecord>& runs, const std::vector<std::string>& worlds,
                  const std::vector<std::string>& strategies, const std::string& base_dir, bool with_overview,
@@ -22,16 +35,24 @@ bool DrawFigures(const std::vector<RunRecord>& runs, const std::vector<std::stri
     if (!with_overview && p.name == "overview") continue;
     const std::string script = base_dir + "/plots/" + p.name + ".gp";
     std::ofstream(script) << p.text;
-    const std::string log = base_dir + "/plots/" + p.name + ".log";
-    std::string spawn_error;
-    const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", script}, log, base_dir, &spawn_error);
-    int status = 0;
-    if (pid < 0 || ::waitpid(pid, &status, 0) != pid || DecodeExitStatus(status) != 0) {
-      if (ok) *error = "gnuplot failed on " + script + " (see " + log + "; scripts/bootstrap installs gnuplot-nox)";
+    std::string failed;
+    if (!RunGnuplot(script, base_dir + "/plots/" + p.name + ".log", base_dir, &failed)) {
+      if (ok) *error = failed;
       ok = false;
       continue;
     }
     pngs->push_back(base_dir + "/" + p.output);
+  }
+  // Each episode's map.png, from the files it wrote (older runs have none).
+  for (const RunRecord& run : runs) {
+    if (!std::filesystem::exists(std::filesystem::path(run.dir) / "map" / "map.gp")) continue;
+    std::string failed;
+    if (!DrawEpisodeMap(run.dir, &failed)) {
+      if (ok) *error = failed;
+      ok = false;
+      continue;
+    }
+    pngs->push_back(run.dir + "/map.png");
   }
   return ok;
 }

@@ -43,6 +43,15 @@ double OriAchievable(const std::vector<ObjectScore>& objects) {
   return counted == 0 ? 0.0 : sum / static_cast<double>(counted);
 }
 
+double OriBound(const std::vector<ObjectScore>& objects) {
+  if (objects.empty()) return 0.0;
+  double sum = 0.0;
+  for (const ObjectScore& o : objects) {
+    if (o.truth_voxels > 0) sum += static_cast<double>(o.visible_voxels) / static_cast<double>(o.truth_voxels);
+  }
+  return sum / static_cast<double>(objects.size());
+}
+
 double Oni(const std::vector<ObjectScore>& objects) {
   if (objects.empty()) return 0.0;
   size_t detected = 0;

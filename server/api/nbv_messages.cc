@@ -101,6 +101,18 @@ void ToProto(const NbvDecision& d, const CameraModel& camera, const std::string&
       case DoneReason::kNone: break;
     }
     out->set_done_detail(d.done_detail);
+    for (const FrontierLeft& f : d.frontiers_left) {
+      v1::FrontierLeft* left = out->add_frontiers_left();
+      left->set_x(f.centroid.x());
+      left->set_y(f.centroid.y());
+      left->set_cells(static_cast<uint32_t>(f.cells));
+      switch (f.why) {
+        case FrontierLeft::Why::kBlacklisted: left->set_why(v1::FrontierLeft::WHY_BLACKLISTED); break;
+        case FrontierLeft::Why::kNoViewpoint: left->set_why(v1::FrontierLeft::WHY_NO_VIEWPOINT); break;
+        case FrontierLeft::Why::kNoRobotFits: left->set_why(v1::FrontierLeft::WHY_NO_ROBOT_FITS); break;
+        case FrontierLeft::Why::kNoPath: left->set_why(v1::FrontierLeft::WHY_NO_PATH); break;
+      }
+    }
     return;
   }
   out->set_decision_id(d.decision_id);

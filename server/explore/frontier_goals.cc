@@ -67,6 +67,7 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
     if (out_of_time()) return out;
     if (FrontierBlacklisted(state, cluster.centroid.x(), cluster.centroid.y(), params)) {
       ++out.blacklisted;
+      out.left.push_back({cluster.centroid, cluster.size(), FrontierLeft::Why::kBlacklisted});
       continue;
     }
     // Set-back viewpoints facing the centroid (when asked for), then the cells nearest
@@ -120,7 +121,10 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
     }
     if (!found) {
       ++unreachable;
-      if (by_construction && tries > 0) ++out.unreachable_by_construction;
+      const bool no_robot_fits = by_construction && tries > 0;
+      if (no_robot_fits) ++out.unreachable_by_construction;
+      out.left.push_back({cluster.centroid, cluster.size(),
+                          no_robot_fits ? FrontierLeft::Why::kNoRobotFits : FrontierLeft::Why::kNoViewpoint});
     }
   }
   // Highest score first; the first one with a path wins.
@@ -131,9 +135,11 @@ FrontierChoice ChooseFrontierGoal(const SemanticMap& map, const std::vector<Fron
     const PlannedPath path = reacher->Plan(v.goal, deadline, cancelled);
     if (!path.found) {
       ++no_path;
+      out.left.push_back({v.cluster->centroid, v.cluster->size(), FrontierLeft::Why::kNoPath});   // its one viewpoint
       continue;
     }
     out.found = true;
+    out.left.clear();
     out.goal = v.goal;
     out.centroid = v.cluster->centroid;
     out.cluster_cells = v.cluster->size();

@@ -45,6 +45,14 @@ struct FrontierParams {
   bool cost_aware = false;
 };
 
+/* A cluster no goal was chosen at, and why: what a DONE answer leaves. */
+struct FrontierLeft {
+  enum class Why { kBlacklisted, kNoViewpoint, kNoRobotFits, kNoPath };
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  size_t cells = 0;
+  Why why = Why::kNoViewpoint;
+};
+
 struct FrontierChoice {
   bool found = false;
   Pose2D goal;
@@ -59,6 +67,7 @@ struct FrontierChoice {
   size_t unreachable_by_construction = 0;
   bool timed_out = false;          // the deadline or the caller's cancellation came first
   std::string detail;              // why none was found
+  std::vector<FrontierLeft> left;  // when none was found: every cluster, and why
 };
 
 /* Whether `state` has written off the frontier at (x, y). */

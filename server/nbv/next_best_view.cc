@@ -178,6 +178,7 @@ class Decision {
     decision_.reachability_ms += MsSince(t_frontier);
     if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
     if (!f.found) {
+      decision_.frontiers_left = f.left;
       const DoneReason end = request_.strategy->EndReason();
       const std::string objects = request_.strategy->ViewsObjects() ? "every known object is processed and " : "";
       if (f.clusters == 0) return Finish(end, objects + "no frontier is left");

@@ -61,6 +61,7 @@ struct NbvDecision {
   uint32_t target_id = 0;
   std::string target_class;
   std::vector<ScoredCandidate> candidates;   // of the target answered with, ranked
+  std::vector<FrontierLeft> frontiers_left;  // done: the frontier clusters no goal went to, and why
   ViewCircle circle;
   double candidates_ms = 0.0, gain_ms = 0.0, reachability_ms = 0.0, total_ms = 0.0;
 };

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -204,6 +205,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   EXPECT_EQ(line, "instance_id,name,class,truth_voxels,perceived_voxels,reconstruction,visible_voxels,perceived_visible,"
                   "visible_free,achievable_reconstruction,detected,processed_reason");
   uint64_t perceived_all = 0, perceived_visible_all = 0;
+  std::vector<double> reconstructions;
   int object_rows = 0;
   while (std::getline(objects, line)) {
     char name[64] = {}, cls[64] = {};
@@ -217,6 +219,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     EXPECT_LE(visible, truth_n);
     EXPECT_LE(perceived_visible, perceived);
     EXPECT_LE(perceived_visible + visible_free, visible);   // a voxel is occupied, free or unknown
+    reconstructions.push_back(rec);
     perceived_all += perceived;
     perceived_visible_all += perceived_visible;
     ++object_rows;
@@ -235,7 +238,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
                outcome_col = column("outcome"), detail_col = column("outcome_detail");
   ASSERT_TRUE(gain_col && reach_col && total_col && outcome_col && detail_col) << line;
   EXPECT_EQ(detail_col, header.size() - 1);
-  int decision_rows = 0;
+  int decision_rows = 0, object_views_reached = 0, frontier_goals_reached = 0;
   while (std::getline(decisions, line)) {
     EXPECT_TRUE(line.find(",GOAL_KIND_") != std::string::npos && line.find(",MOTION_OUTCOME_") != std::string::npos) << line;
     const std::vector<std::string> f = client::CsvSplit(line);
@@ -248,10 +251,47 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
     EXPECT_LE(gain + reach, total * 1.001 + 0.01) << line;
     // A goal reached needs no words; anything else says what happened.
     EXPECT_EQ(f[outcome_col] == "MOTION_OUTCOME_REACHED", f[detail_col].empty()) << line;
+    if (f[outcome_col] == "MOTION_OUTCOME_REACHED") {
+      ++(line.find(",GOAL_KIND_FRONTIER,") != std::string::npos ? frontier_goals_reached : object_views_reached);
+    }
     ++decision_rows;
   }
   EXPECT_EQ(decision_rows, std::stoi(JsonValue(summary, "views_reached")) + std::stoi(JsonValue(summary, "views_failed")));
   EXPECT_GE(double(perceived_visible_all), 0.98 * double(perceived_all));
+  // map.png and the layers it was drawn from: every object column carries its object's
+  // reconstruction from objects.csv, an arrow per view reached, a path from the spawn.
+  EXPECT_EQ(ReadAll(dir / "map.png").substr(1, 3), "PNG");
+  const auto data_lines = [&](const char* file) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(ReadAll(dir / "map" / file));
+    std::string row;
+    while (std::getline(in, row)) {
+      if (row.empty() || row[0] == '#') continue;
+      std::istringstream fields(row);
+      std::vector<double> v;
+      for (double x; fields >> x;) v.push_back(x);
+      rows.push_back(v);
+    }
+    return rows;
+  };
+  const auto objects_dat = data_lines("objects.dat");
+  EXPECT_GT(objects_dat.size(), 100u);
+  std::set<double> drawn;
+  for (const auto& r : objects_dat) {
+    ASSERT_EQ(r.size(), 3u);
+    drawn.insert(r[2]);
+    EXPECT_TRUE(std::any_of(reconstructions.begin(), reconstructions.end(), [&](double x) { return std::abs(x - r[2]) < 1e-6; }))
+        << r[2];
+  }
+  EXPECT_EQ(drawn.size(), 3u);   // three objects, three different shares
+  EXPECT_EQ(data_lines("object_views.dat").size(), size_t(object_views_reached));
+  EXPECT_EQ(data_lines("frontier_goals.dat").size(), size_t(frontier_goals_reached));
+  const auto path = data_lines("path.dat");
+  ASSERT_FALSE(path.empty());
+  EXPECT_NEAR(path[0][0], 0.0, 0.05);   // unit_room's spawn
+  EXPECT_NEAR(path[0][1], 0.0, 0.05);
+  EXPECT_GT(data_lines("walls.dat").size(), 100u);   // the room's four walls
+  EXPECT_NE(ReadAll(dir / "map" / "map.gp").find("'map/objects.dat'"), std::string::npos);
 }
 
 TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures) {
@@ -297,6 +337,10 @@ TEST(BenchmarkCliTest, RunsTheMatrixInParallelAndWritesResultsSummaryAndFigures)
   EXPECT_NE(summary.find("| FE | 1 |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| Human | 1 |"), std::string::npos) << summary;
   EXPECT_NE(ReadAll(dir / "plots/ori_unit_room.gp").find("title 'Human'"), std::string::npos);
+  // The world's bound as a dashed line, and a link to each episode's map.png.
+  EXPECT_NE(ReadAll(dir / "plots/ori_unit_room.gp").find("every visible voxel"), std::string::npos);
+  EXPECT_NE(summary.find("[S-AvE r1](runs/unit_room/s-ave/r1/map.png)"), std::string::npos) << summary;
+  EXPECT_EQ(ReadAll(dir / "runs/unit_room/s-ave/r1/map.png").substr(1, 3), "PNG");
   // gnuplot drew the figures: PNG files.
   for (const char* png : {"ori_unit_room.png", "overview.png"}) {
     const std::string bytes = ReadAll(dir / png);

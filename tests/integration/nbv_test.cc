@@ -2,6 +2,8 @@
 // reachable and the simulator drives their paths to REACHED; ReportOutcome feeds back;
 // bad requests get their codes and change nothing.
 #include <cmath>
+#include <regex>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -274,8 +276,21 @@ TEST_F(NbvTest, FrontierStrategyExploresAndEndsWithAReason) {
   EXPECT_EQ(frontier_goals, steps);   // the FE baseline never plans object views
   ASSERT_TRUE(last.done()) << "no DONE after 40 frontier goals in a 4 m room";
   EXPECT_TRUE(last.done_reason() == v1::DONE_REASON_ALL_OBJECTS_PROCESSED_AND_NO_FRONTIER ||
-              last.done_reason() == v1::DONE_REASON_NO_REACHABLE_FRONTIER)
+              last.done_reason() == v1::DONE_REASON_NO_REACHABLE_FRONTIER ||
+              last.done_reason() == v1::DONE_REASON_EXPLORED)
       << last.done_detail();
+  // The frontiers the answer leaves are the clusters its detail counts, each with a reason.
+  std::smatch counted;
+  const std::string& detail = last.done_detail();
+  const int clusters =
+      std::regex_search(detail, counted, std::regex("([0-9]+) frontier cluster\\(s\\)")) ? std::stoi(counted[1].str()) : 0;
+  EXPECT_EQ(last.frontiers_left_size(), clusters) << last.done_detail();
+  for (const v1::FrontierLeft& f : last.frontiers_left()) {
+    EXPECT_NE(f.why(), v1::FrontierLeft::WHY_UNSPECIFIED);
+    EXPECT_GE(f.cells(), 10u);   // the default smallest cluster
+    EXPECT_LT(std::abs(f.x()), 3.0);   // in the 4 m room, around the origin
+    EXPECT_LT(std::abs(f.y()), 3.0);
+  }
   v1::GetSessionStatsRequest stats_request;
   stats_request.set_session_id("robot");
   v1::SessionStats stats;

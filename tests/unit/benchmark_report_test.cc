@@ -2,6 +2,7 @@
 // summary.md and the gnuplot scripts, on hand-made episode directories.
 #include "client/benchmark.h"
 #include "client/csv.h"
+#include "client/episode_map.h"
 
 #include <unistd.h>
 
@@ -139,6 +140,51 @@ TEST_F(BenchmarkReportTest, HumanRunsAreFoundByTheirStrategy) {
   EXPECT_EQ(StrategyLabel(human[0].strategy), "Human");
   EXPECT_TRUE(FindHumanRuns((dir_ / "nothing").string(), &error).empty());
   EXPECT_NE(error.find("not a directory"), std::string::npos);
+}
+
+/* map.png's layers on a hand-made episode: 5 cm voxels, key 32768 the cell [0, 0.05). */
+TEST(EpisodeMapTest, LayersHoldWallsObjectsAndPosesAndTheScriptDrawsOnlyWhatIsThere) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("map_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  EpisodeMap map;
+  map.title = "room, s-ave: ORI 0.5";
+  const uint16_t k = 32768;
+  // Occupied: a floor voxel (left out), a wall voxel at column (+10, 0), and a voxel in the
+  // object's column (drawn as the object, not as wall).
+  map.occupied = {{k, k, k}, {uint16_t(k + 10), k, uint16_t(k + 3)}, {uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 5)}};
+  // The object: two voxels in one column (one square) and one beside it; 0.25 reconstructed.
+  map.objects = {{"crate (box)", 0.25, {{uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 1)},
+                                        {uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 5)},
+                                        {uint16_t(k + 3), uint16_t(k + 2), uint16_t(k + 1)}}}};
+  map.trajectory = {{0, 0, 0}, {1, 0, 0}};
+  map.object_views = {{1, 0, 1.5}};
+  // Two candidates at one spot (two decisions of one object), one elsewhere.
+  map.unreachable = {{3, 3, 0}, {3.001, 3.002, 1}, {-1, 2, 0}};
+  map.frontiers_left = {{0.5, 0.5, 12, "no robot fits"}};
+  std::string error;
+  ASSERT_TRUE(WriteEpisodeMap(map, dir.string(), &error)) << error;
+  const auto read = [&](const char* file) {
+    std::ifstream in(dir / "map" / file);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  EXPECT_EQ(read("walls.dat"), "# x y\n0.525 0.025\n");
+  EXPECT_EQ(read("objects.dat"), "# x y reconstruction\n0.125 0.125 0.25\n0.175 0.125 0.25\n");
+  EXPECT_EQ(read("unreachable.dat"), "# x y yaw\n3 3 0\n-1 2 0\n");
+  EXPECT_EQ(read("frontiers.dat"), "# x y cells why\n0.5 0.5 12 \"no robot fits\"\n");
+  EXPECT_EQ(read("frontier_goals.dat"), "# x y yaw\n");
+  const std::string gp = read("map.gp");
+  EXPECT_NE(gp.find("set output 'map.png'"), std::string::npos);
+  EXPECT_NE(gp.find("set title 'room, s-ave: ORI 0.5'"), std::string::npos);
+  for (const char* layer : {"walls", "objects", "path", "object_views", "unreachable", "frontiers"}) {
+    EXPECT_NE(gp.find("'map/" + std::string(layer) + ".dat'"), std::string::npos) << layer;
+  }
+  EXPECT_EQ(gp.find("frontier_goals.dat"), std::string::npos);   // empty: not plotted
+  // The frame: walls, objects, poses and frontiers (x 0 to 1, y 0 to 0.5) and 0.5 m round
+  // them, not the candidates at x 3.
+  EXPECT_NE(gp.find("set xrange [-0.5:1.5]\nset yrange [-0.5:1]"), std::string::npos) << gp;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

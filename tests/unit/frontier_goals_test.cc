@@ -195,6 +195,9 @@ TEST_F(FrontierGoalsTest, EveryDoneReasonHasItsCase) {
   EXPECT_TRUE(d.done);
   EXPECT_EQ(d.done_reason, DoneReason::kNoReachableFrontier);
   EXPECT_NE(d.done_detail.find("1 frontier cluster(s)"), std::string::npos) << d.done_detail;
+  ASSERT_EQ(d.frontiers_left.size(), 1u);   // the border, near the robot, not beyond its reach
+  EXPECT_EQ(d.frontiers_left[0].why, FrontierLeft::Why::kNoViewpoint);
+  EXPECT_EQ(d.frontiers_left[0].cells, 156u);
 
   // Clusters of at least 200 cells only: the 156-cell border is none, nothing is left.
   request.frontier = {};
@@ -253,6 +256,14 @@ TEST(FrontierDoneTest, FrontiersNoRobotFitsOnEndTheEpisodeAsExplored) {
                                  "no robot fits)"),
               std::string::npos)
         << d.done_detail;
+    // The answer lists it, in the sliver (x 2.05-2.6 m, y 0.95-1.1 m).
+    ASSERT_EQ(d.frontiers_left.size(), 1u);
+    EXPECT_EQ(d.frontiers_left[0].why, FrontierLeft::Why::kNoRobotFits);
+    EXPECT_GT(d.frontiers_left[0].centroid.x(), 2.0);
+    EXPECT_LT(d.frontiers_left[0].centroid.x(), 2.6);
+    EXPECT_GT(d.frontiers_left[0].centroid.y(), 0.95);
+    EXPECT_LT(d.frontiers_left[0].centroid.y(), 1.1);
+    EXPECT_GE(d.frontiers_left[0].cells, 10u);
   }
   // s-ave-plus looks at frontiers from set back, where the camera sees the floor: from
   // inside the room it can still look down the sliver, so that is its goal.

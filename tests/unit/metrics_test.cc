@@ -59,6 +59,9 @@ TEST(MetricsTest, OriAchievableDividesByTheVisibleVoxelsAndSkipsUnseeableObjects
   EXPECT_DOUBLE_EQ(Ori(objects), (0.3 + 0.5 + 0.0) / 3.0);
   // Without any visible voxels (no oracle) the index is 0, not a division by zero.
   EXPECT_DOUBLE_EQ(OriAchievable({{1, 5, 5, true}}), 0.0);
+  // The bound: a map holding every visible voxel, 10 / 20, 4 / 8 and 0 / 12 over all three.
+  EXPECT_DOUBLE_EQ(OriBound(objects), (0.5 + 0.5 + 0.0) / 3.0);
+  EXPECT_DOUBLE_EQ(OriBound({}), 0.0);
 }
 
 TEST(MetricsTest, DilationGrowsEveryKeyToItsThreeByThreeByThreeBlock) {
