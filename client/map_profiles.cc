@@ -25,6 +25,9 @@ const std::vector<MapProfile>& MapProfiles() {
       {"guard-2", "OctoMap's, the voxels within 2 of a ray's endpoint spared its free update", Model(0.4, 2, 0)},
       {"sticky-0.45", "OctoMap's, an object's occupied voxels taking a miss of 0.45", Model(0.4, 0, 0.45)},
       {"sticky-0.49", "OctoMap's, an object's occupied voxels taking a miss of 0.49", Model(0.4, 0, 0.49)},
+      {"miss-0.495", "OctoMap's with a miss probability of 0.495: 42 misses clear a hit", Model(0.495, 0, 0)},
+      {"thin-guard-1", "keep-thin's, the voxels within 1 of a ray's endpoint spared its free update", Model(0.49, 1, 0)},
+      {"thin-sticky-0.495", "keep-thin's, an object's occupied voxels taking a miss of 0.495", Model(0.49, 0, 0.495)},
   };
   return profiles;
 }

@@ -76,6 +76,12 @@ std::string BudgetSpent(const Budget& budget, const SessionCounters& counters) {
   return "";
 }
 
+/* Sim time the budget leaves (infinity without one). */
+double TimeLeft(const Budget& budget, const SessionCounters& counters) {
+  if (budget.max_sim_time_s <= 0) return std::numeric_limits<double>::infinity();
+  return std::max(budget.max_sim_time_s - counters.last_sim_time_s, 0.0);
+}
+
 /* The camera pitches candidates are generated at: the camera's own, or the sphere's rings. */
 std::vector<double> CandidatePitches(const CameraModel& camera, const NbvParameters& p) {
   if (!p.sphere) return {camera.pitch_rad};
@@ -102,7 +108,7 @@ class Decision {
         camera_(config.camera),
         camera_W_(request.robot.x, request.robot.y, config.camera.height_m),
         context_{&ontology,     config.camera, camera_W_.head<2>(), p_.ave, p_.dmax_m,
-                 request.robot, config.robot,  config.resolution_m},
+                 request.robot, config.robot,  config.resolution_m, TimeLeft(request.budget, counters)},
         pitches_(CandidatePitches(config.camera, p_)),
         reacher_(map, config.robot, request.robot, p_.unknown_is_obstacle) {}
 
@@ -111,19 +117,35 @@ class Decision {
       return Finish(DoneReason::kBudgetExhausted, spent);
     }
     int objects_tried = 0;
+    const size_t weighed = request_.target_id != 0 ? 1 : std::max(1, request_.strategy->TargetsWeighed());
     while (true) {
       if (OutOfTime()) return TimedOut("the planning time ran out after " + std::to_string(objects_tried) + " object(s)");
-      ++objects_tried;
-      const ObjectRecord* target = ChooseTarget();
+      const std::vector<const ObjectRecord*> targets = ChooseTargets(weighed);
+      objects_tried += static_cast<int>(targets.size());
       if (request_.target_id != 0) {
-        if (target == nullptr) {
+        if (targets.empty()) {
           return Finish(DoneReason::kAllObjectsProcessed, "no view of object " + std::to_string(request_.target_id) +
                                                               " passed the gain and reachability checks");
         }
         tried_requested_ = true;
       }
-      if (target == nullptr) return ExploreFrontier();   // no object to look at (or the FE baseline)
-      if (TryObject(*target)) return Done();
+      if (targets.empty()) return ExploreFrontier();   // no object to look at (or the FE baseline)
+      // Each target's candidates, scored; those left open compete by their best utility.
+      // Only the nearest is judged (processed when saturated or unreachable): the floor
+      // around the others may not be seen yet, so few of their candidates pass today.
+      std::vector<Evaluation> open;
+      for (const ObjectRecord* target : targets) {
+        Evaluation e = Evaluate(*target, target == targets.front());
+        if (OutOfTime()) break;   // some gains are missing: judge no object on them
+        if (e.open) open.push_back(std::move(e));
+      }
+      if (OutOfTime()) continue;   // answered at the top of the loop
+      std::stable_sort(open.begin(), open.end(), [](const Evaluation& a, const Evaluation& b) {
+        return a.scored.front().utility > b.scored.front().utility;
+      });
+      for (Evaluation& e : open) {
+        if (Commit(&e)) return Done();
+      }
     }
   }
 
@@ -147,25 +169,24 @@ class Decision {
     return Done();
   }
 
-  /* The nearest object not processed yet (camera to the centre of its box), or the
-     requested one, once; null when there is none. */
-  const ObjectRecord* ChooseTarget() {
-    if (!request_.strategy->ViewsObjects()) return nullptr;
-    const ObjectRecord* target = nullptr;
-    double best_distance = std::numeric_limits<double>::infinity();
+  /* The `n` nearest objects not processed yet (camera to the centre of its box), nearest
+     first, or the requested one, once; empty when there is none. */
+  std::vector<const ObjectRecord*> ChooseTargets(size_t n) {
+    if (!request_.strategy->ViewsObjects()) return {};
+    std::vector<std::pair<double, const ObjectRecord*>> open;
     for (const auto& [id, o] : map_.objects()) {
       if (request_.target_id != 0) {   // the caller chose: that object, processed or not, once
-        if (id == request_.target_id && !tried_requested_) target = &o;
+        if (id == request_.target_id && !tried_requested_) return {&o};
         continue;
       }
       if (o.occupied_voxels == 0 || state_->objects[id].processed) continue;
-      const double d = (0.5 * (o.box_min + o.box_max) - camera_W_).norm();
-      if (d < best_distance) {
-        best_distance = d;
-        target = &o;
-      }
+      open.emplace_back((0.5 * (o.box_min + o.box_max) - camera_W_).norm(), &o);
     }
-    return target;
+    // Nearest first; ties keep the map's order (by instance id), as the single choice did.
+    std::stable_sort(open.begin(), open.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<const ObjectRecord*> targets;
+    for (size_t i = 0; i < open.size() && i < n; ++i) targets.push_back(open[i].second);
+    return targets;
   }
 
   /* The best-scoring reachable frontier as the goal, or why there is none. */
@@ -262,7 +283,7 @@ class Decision {
     });
     for (const size_t i : passing) {
       ScoredCandidate& c = (*scored)[i];
-      c.utility = request_.strategy->Utility(c.gain, {c.view.x, c.view.y, c.view.yaw}, context_);
+      c.utility = request_.strategy->Utility(c.gain, {c.view.x, c.view.y, c.view.yaw}, circle, context_);
     }
     std::stable_sort(scored->begin(), scored->end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
       const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
@@ -293,47 +314,73 @@ class Decision {
     return answer;
   }
 
-  /* One object: true with the decision made, false when the object was processed (or the
-     time ran out) and the next one is to be tried. */
-  bool TryObject(const ObjectRecord& target) {
+  /* One target's candidates, scored and ranked. */
+  struct Evaluation {
+    const ObjectRecord* target = nullptr;
+    std::vector<ViewCircle> circles;
+    std::vector<ScoredCandidate> scored;   // ranked: the first is the best reachable utility
+    bool open = false;                     // false: processed (saturated, unreachable) or out of time
+    bool judge = false;                    // a failure processes the object (Evaluate's `judge`)
+  };
+
+  /* Scores one object's candidates. With `judge`, processes it when none is reachable or
+     it is saturated; else those leave it closed for this decision only. Open: for Commit. */
+  Evaluation Evaluate(const ObjectRecord& target, bool judge) {
+    Evaluation e;
+    e.target = &target;
+    e.judge = judge;
     ObjectProgress& progress = state_->objects[target.instance_id];
     const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
     const auto t_circle = std::chrono::steady_clock::now();
-    const std::vector<ViewCircle> circles = request_.strategy->CirclesOf(observed, context_);
+    e.circles = request_.strategy->CirclesOf(observed, context_);
     const std::vector<Pose2D> beside = request_.strategy->ViewsBeside(observed, context_);
     decision_.candidates_ms += MsSince(t_circle);   // the candidates' stage: the circles, then the views on them
-    const ViewCircle& circle = circles.front();
-    std::vector<ScoredCandidate> scored;
-    const std::vector<size_t> passing = Candidates(circles, beside, progress, &scored);
-    ScoreAndRank(circle, passing, &scored);
-    if (OutOfTime()) return false;   // some gains are missing: do not judge the object on them
+    const ViewCircle& circle = e.circles.front();
+    const std::vector<size_t> passing = Candidates(e.circles, beside, progress, &e.scored);
+    ScoreAndRank(circle, passing, &e.scored);
+    if (OutOfTime()) return e;   // some gains are missing: do not judge the object on them
     if (passing.empty()) {
-      progress.processed = true;
-      progress.reason = UnreachableReason(scored);
-      return false;
+      if (judge) {
+        progress.processed = true;
+        progress.reason = UnreachableReason(e.scored);
+      }
+      return e;
     }
     double best_gain = 0.0;
-    for (const ScoredCandidate& c : scored) {
+    for (const ScoredCandidate& c : e.scored) {
       if (c.reach == Reach::kUnchecked) best_gain = std::max(best_gain, c.gain);
     }
     if (std::string why; request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) {
-      progress.processed = true;
-      progress.reason = why;
-      return false;
+      if (judge) {
+        progress.processed = true;
+        progress.reason = why;
+      }
+      return e;
     }
+    e.open = true;
+    return e;
+  }
+
+  /* Paths for an open evaluation's candidates in ranked order: true with the decision
+     made, false when none has a path (a judged object is then processed as unreachable). */
+  bool Commit(Evaluation* e) {
+    const ObjectRecord& target = *e->target;
+    ObjectProgress& progress = state_->objects[target.instance_id];
     PlannedPath path;
-    const ScoredCandidate* answer = FirstWithPath(&scored, &path);
+    const ScoredCandidate* answer = FirstWithPath(&e->scored, &path);
     if (answer == nullptr) {
-      progress.processed = true;
-      progress.reason = UnreachableReason(scored);
+      if (e->judge) {
+        progress.processed = true;
+        progress.reason = UnreachableReason(e->scored);
+      }
       return false;
     }
     decision_.goal = answer->view;
     decision_.path = path.waypoints;
     decision_.target_id = target.instance_id;
     decision_.target_class = target.class_name;
-    decision_.circle = circle;
-    decision_.candidates = scored;
+    decision_.circle = e->circles.front();
+    decision_.candidates = e->scored;
     decision_.decision_id =
         state_->AddDecision({target.instance_id, {answer->view.x, answer->view.y, answer->view.yaw}, p_.views_per_object});
     return true;

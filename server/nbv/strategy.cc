@@ -9,7 +9,7 @@ ViewCircle Strategy::ViewsOf(const ObservedObject& object, const StrategyContext
   return AveCircle(object, context.ave);
 }
 
-double Strategy::Utility(double gain, const Pose2D&, const StrategyContext&) const { return gain; }
+double Strategy::Utility(double gain, const Pose2D&, const ViewCircle&, const StrategyContext&) const { return gain; }
 
 bool Strategy::Saturated(double best_gain, const ViewCircle&, const NbvParameters& p, const StrategyContext&,
                          std::string* why) const {

@@ -31,6 +31,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,6 +68,7 @@ struct StrategyContext {
   Pose2D robot;                 // the robot's base pose now
   RobotModel robot_model;       // its footprint and speed limits
   double resolution_m = 0.05;   // the map's voxel edge
+  double time_left_s = std::numeric_limits<double>::infinity();   // sim time the request's budget leaves
 };
 
 class Strategy {
@@ -85,9 +87,13 @@ class Strategy {
   /* Base poses scored beside the circles' candidates (each at every candidate pitch),
      e.g. views close to the object's sides that no circle passes. Default: none. */
   virtual std::vector<Pose2D> ViewsBeside(const ObservedObject&, const StrategyContext&) const { return {}; }
-  /* The ranking score of a candidate that passed the cheap checks, from its gain. Default:
-     the gain itself. */
-  virtual double Utility(double gain, const Pose2D& view, const StrategyContext& context) const;
+  /* How many of the nearest unprocessed objects one decision scores: the answer is the
+     reachable view of best utility among them. Default 1: the nearest object alone. */
+  virtual int TargetsWeighed() const { return 1; }
+  /* The ranking score of a candidate that passed the cheap checks, from its gain, its base
+     pose and the target's circle (whose box the gain looked into); candidates of the
+     objects a decision weighs compete on it. Default: the gain itself. */
+  virtual double Utility(double gain, const Pose2D& view, const ViewCircle& target, const StrategyContext& context) const;
   /* Whether the best gain of the object's reachable candidates leaves nothing worth a view
      (the object is processed, `why` says why). Default: below parameters.gain_threshold. */
   virtual bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p,

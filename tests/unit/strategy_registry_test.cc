@@ -210,16 +210,29 @@ TEST(SavePlusTest, ViewsBesideEachSideAndCornerOnThreeLines) {
   EXPECT_TRUE(FindStrategy("s-ave")->ViewsBeside(box, c).empty());
 }
 
-TEST(SavePlusTest, UtilityIsGainPerSecondOfTravelPlusAMetresDrive) {
+TEST(SavePlusTest, UtilityIsTheShareOfThePredictedSurfacePerSecondOfTravelPlusAMetresDrive) {
   const Strategy* plus = FindStrategy("s-ave-plus");
   StrategyContext c;
   c.robot = {0, 0, 0};
+  // A 1 x 1 x 1 m box: top and four sides, 5 m^2 = 2000 voxels of 5 cm.
+  ViewCircle target;
+  target.box_min = {0, 0, 0};
+  target.box_max = {1, 1, 1};
   // 5 m at 0.12 m/s plus the 1 m overhead: 50 s; the turn to face (3, 4), 0.927295 rad at
-  // 2 rad/s, 0.463648 s; no turn at the goal.
+  // 2 rad/s, 0.463648 s; no turn at the goal. 1000 voxels are half the box's surface.
   const double heading = std::atan2(4.0, 3.0);
-  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, c), 1000.0 / 50.463648, 1e-4);
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / 50.463648, 1e-9);
+  // A view the budget's time left cannot reach (41.67 s of driving and 0.46 s of turning
+  // at the least) adds nothing; one it can is unchanged.
+  c.time_left_s = 42.0;
+  EXPECT_EQ(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.0);
+  c.time_left_s = 42.2;
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / 50.463648, 1e-9);
   // The default ranks by gain alone.
-  EXPECT_DOUBLE_EQ(FindStrategy("s-ave")->Utility(1000.0, {3, 4, heading}, c), 1000.0);
+  EXPECT_DOUBLE_EQ(FindStrategy("s-ave")->Utility(1000.0, {3, 4, heading}, target, c), 1000.0);
+  // s-ave-plus weighs the three nearest objects per decision, the paper's strategies one.
+  EXPECT_EQ(plus->TargetsWeighed(), 3);
+  EXPECT_EQ(FindStrategy("s-ave")->TargetsWeighed(), 1);
 }
 
 TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {

@@ -11,7 +11,8 @@
 //     reachable view would add less than parameters.coverage_share of its predicted
 //     visible surface, so a monitor and a wardrobe are judged on their own scale;
 //   - re-visits (up to 6 reached views per object);
-//   - views ranked by utility = gain / (travel time + the time of a 1 m drive);
+//   - views ranked by utility = (gain / the object's predicted surface) / (travel time +
+//     the time of a 1 m drive), over the three nearest unsaturated objects;
 //   - frontier viewpoints set back from the frontier so the camera sees it, ranked by
 //     size per distance;
 //   - DONE_REASON_COVERAGE_SATURATED when every object is saturated and nothing is left.
@@ -52,6 +53,10 @@ constexpr double kSideLinesM[] = {0.0, 0.1, 0.1 + kRingStepM};
 // Spacing of the views along a side: at the first line's 0.35 m the camera's 60-degree
 // field covers 0.4 m of the side, so neighbouring views overlap a little.
 constexpr double kSideStepM = 0.3;
+// The nearest objects one decision weighs: the first view of a new object (hundreds of
+// voxels) then outranks the fifth of the one in front of the robot (tens), so the robot
+// sees the room before it refines it; each one more costs its gains every decision.
+constexpr int kTargetsWeighed = 3;
 // Frontier viewpoints stand this far beyond where the camera starts to see the floor.
 constexpr double kFrontierViewMarginM = 0.5;
 
@@ -109,13 +114,20 @@ class SavePlus final : public Strategy {
     return views;
   }
 
-  double Utility(double gain, const Pose2D& view, const StrategyContext& c) const override {
+  int TargetsWeighed() const override { return kTargetsWeighed; }
+
+  /* The share of the target's predicted surface the view adds, per second of travel: ORI
+     averages objects, so a monitor's 50 new voxels count as much as a wardrobe's 500. A
+     view the budget's time left cannot reach (at the speed limits, in a straight line:
+     the least it can take) adds nothing. */
+  double Utility(double gain, const Pose2D& view, const ViewCircle& target, const StrategyContext& c) const override {
     const RobotModel& r = c.robot_model;
     const double distance = std::hypot(view.x - c.robot.x, view.y - c.robot.y);
     const double heading = distance > 1e-6 ? std::atan2(view.y - c.robot.y, view.x - c.robot.x) : c.robot.yaw;
     const double turns = std::abs(WrapAngle(heading - c.robot.yaw)) + std::abs(WrapAngle(view.yaw - heading));
     const double seconds = (distance + kViewOverheadM) / r.max_linear_speed_mps + turns / r.max_angular_speed_radps;
-    return gain / seconds;
+    if (distance / r.max_linear_speed_mps + turns / r.max_angular_speed_radps > c.time_left_s) return 0.0;
+    return gain / PredictedSurfaceVoxels(target, c.resolution_m) / seconds;
   }
 
   bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p, const StrategyContext& c,
@@ -170,8 +182,8 @@ StrategyInfo SavePlusStrategy() {
   }
   return {"s-ave-plus", "S-AvE+",
           "S-AvE's semantic views on rings out to Dmax and beside the object's sides, re-visited until each "
-          "object's visible surface saturates "
-          "(coverage_share), ranked by new surface per second of travel; its defaults: 16 candidates per ring, 6 views "
+          "object's visible surface saturates (coverage_share); the views of the three nearest objects ranked by the "
+          "share of the object's surface they add per second of travel; its defaults: 16 candidates per ring, 6 views "
           "per object, 160 x 120 gain rays, gain metric visible-surface",
           std::move(fields), [] { return std::make_unique<SavePlus>(); }};
 }
