@@ -13,7 +13,9 @@ namespace save::client {
 
 bool RunGnuplot(const std::string& script, const std::string& log, const std::string& cwd, std::string* error) {
   std::string spawn_error;
-  const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", script}, log, cwd, &spawn_error);
+  // Absolute: the child runs in `cwd`, where a relative path would no longer resolve.
+  const std::string absolute = std::filesystem::absolute(script).string();
+  const pid_t pid = SpawnProcess({"/usr/bin/env", "gnuplot", absolute}, log, cwd, &spawn_error);
   int status = 0;
   if (pid < 0 || ::waitpid(pid, &status, 0) != pid || DecodeExitStatus(status) != 0) {
     *error = "gnuplot failed on " + script + " (see " + log + "; scripts/bootstrap installs gnuplot-nox)";
@@ -43,9 +45,10 @@ bool DrawFigures(const std::vector<RunRecord>& runs, const std::vector<std::stri
     }
     pngs->push_back(base_dir + "/" + p.output);
   }
-  // Each episode's map.png, from the files it wrote (older runs have none).
+  // Each episode's map.png, from the files it wrote (older runs have none); the Human
+  // runs' directories are --human's input, left as they are.
   for (const RunRecord& run : runs) {
-    if (!std::filesystem::exists(std::filesystem::path(run.dir) / "map" / "map.gp")) continue;
+    if (run.strategy == "human" || !std::filesystem::exists(std::filesystem::path(run.dir) / "map" / "map.gp")) continue;
     std::string failed;
     if (!DrawEpisodeMap(run.dir, &failed)) {
       if (ok) *error = failed;

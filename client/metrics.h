@@ -42,8 +42,9 @@ double Ori(const std::vector<ObjectScore>& objects);
    (an object no reachable pose sees is left out: nothing could reconstruct it); 0 when
    no object has visible voxels. */
 double OriAchievable(const std::vector<ObjectScore>& objects);
-/* The ORI a map holding every visible voxel would score, the most any strategy can reach:
-   (1/N) * sum over the N objects of |A_n| / V_n; 0 for no objects (or no oracle). */
+/* The ORI a map holding exactly the visible voxels would score, (1/N) * sum over the N
+   objects of |A_n| / V_n: the ceiling of what a strategy can reach, but for the few voxels
+   a pose between the oracle's samples sees; 0 for no objects (or no oracle). */
 double OriBound(const std::vector<ObjectScore>& objects);
 /* ONI = objects detected / objects in the world; 0 for no objects. */
 double Oni(const std::vector<ObjectScore>& objects);

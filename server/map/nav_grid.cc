@@ -9,10 +9,11 @@ namespace save::planner {
 NavGrid::NavGrid(const KeyMath& math, const NavGridConfig& config) : math_(math), config_(config) {
   math_.ToKey(0.0, &floor_key_);   // the voxel [0, res): where floor points land
   math_.ToKey(std::max(config.band_min_m, math.resolution()), &band_lo_);
-  // The top voxel is the one holding the band's top less half a voxel, as FootprintChecker's:
-  // a voxel whose bottom is at the robot's height (a desk top at 0.727 m over a 0.7 m robot,
-  // in the voxel [0.70, 0.75)) does not stop the robot from standing under it.
-  math_.ToKey(std::max(config.band_max_m - 0.5 * math.resolution(), 0.0), &band_hi_);
+  // The top voxel is the highest whose bottom lies below the band's top, as
+  // FootprintChecker's: a voxel whose bottom is at the robot's height (a desk top at
+  // 0.727 m over a 0.7 m robot, in the voxel [0.70, 0.75)) does not stop the robot from
+  // standing under it, while one the robot reaches into by any part does.
+  math_.ToKey(std::max(config.band_max_m - kBandTopEpsilonM, 0.0), &band_hi_);
   band_lo_ = std::max<uint16_t>(band_lo_, floor_key_ + 1);
   band_hi_ = std::max(band_hi_, band_lo_);
   const int r = static_cast<int>(std::ceil(config.inflation_radius_m / math.resolution()));

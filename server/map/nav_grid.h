@@ -27,6 +27,10 @@
 
 namespace save::planner {
 
+/* Below a band's top by this, a point is in the voxel under it when the top lies on a voxel
+   boundary (NavGrid and FootprintChecker). */
+constexpr double kBandTopEpsilonM = 1e-6;
+
 struct NavGridConfig {
   double band_min_m = 0.05;          // lowest height that can block the robot
   double band_max_m = 0.7;           // the robot's height

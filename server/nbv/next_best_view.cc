@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -39,6 +40,13 @@ std::string UnreachableReason(const std::vector<ScoredCandidate>& scored) {
   }
   return "unreachable: none of its " + std::to_string(scored.size()) + " candidates can be reached" +
          (parts.empty() ? "" : " (" + parts + ")");
+}
+
+/* Whether `a` ranks before `b`: higher utility, then (for equal utilities, e.g. every view
+   beyond a budget's reach) higher gain. */
+bool Ranks(const ScoredCandidate& a, const ScoredCandidate& b) {
+  if (a.utility != b.utility) return a.utility > b.utility;
+  return a.gain > b.gain;
 }
 
 }  // namespace
@@ -130,21 +138,26 @@ class Decision {
         tried_requested_ = true;
       }
       if (targets.empty()) return ExploreFrontier();   // no object to look at (or the FE baseline)
-      // Each target's candidates, scored; those left open compete by their best utility.
-      // Only the nearest is judged (processed when saturated or unreachable): the floor
-      // around the others may not be seen yet, so few of their candidates pass today.
-      std::vector<Evaluation> open;
+      // Each target's candidates, scored once per decision; the open ones' candidates
+      // compete in one ranking. Only the nearest is judged (processed when saturated or
+      // unreachable): the floor around the others may not be seen yet, so few of their
+      // candidates pass today.
+      std::vector<Evaluation*> open;
       for (const ObjectRecord* target : targets) {
-        Evaluation e = Evaluate(*target, target == targets.front());
+        Evaluation& e = Evaluated(*target);
         if (OutOfTime()) break;   // some gains are missing: judge no object on them
-        if (e.open) open.push_back(std::move(e));
+        if (!e.verdict.empty()) {
+          if (target == targets.front()) Process(*target, e.verdict);
+          continue;
+        }
+        open.push_back(&e);
       }
       if (OutOfTime()) continue;   // answered at the top of the loop
-      std::stable_sort(open.begin(), open.end(), [](const Evaluation& a, const Evaluation& b) {
-        return a.scored.front().utility > b.scored.front().utility;
-      });
-      for (Evaluation& e : open) {
-        if (Commit(&e)) return Done();
+      if (Answer(open)) return Done();
+      if (OutOfTime()) continue;   // a path search the deadline cut short proves nothing
+      // Every candidate of the nearest failed its path search: it is unreachable.
+      if (!open.empty() && open.front()->target == targets.front()) {
+        Process(*targets.front(), UnreachableReason(open.front()->scored));
       }
     }
   }
@@ -288,48 +301,27 @@ class Decision {
     std::stable_sort(scored->begin(), scored->end(), [](const ScoredCandidate& a, const ScoredCandidate& b) {
       const bool a_open = a.reach == Reach::kUnchecked, b_open = b.reach == Reach::kUnchecked;
       if (a_open != b_open) return a_open;
-      return a.utility > b.utility;
+      return Ranks(a, b);
     });
     decision_.gain_ms += MsSince(t_gain);
   }
 
-  /* Paths in ranked order; the first candidate with one, or null. */
-  const ScoredCandidate* FirstWithPath(std::vector<ScoredCandidate>* scored, PlannedPath* path) {
-    const auto t_path = std::chrono::steady_clock::now();
-    const ScoredCandidate* answer = nullptr;
-    for (ScoredCandidate& c : *scored) {
-      if (c.reach != Reach::kUnchecked) break;   // the rest failed a cheap check
-      *path = reacher_.Plan({c.view.x, c.view.y, c.view.yaw}, request_.deadline, request_.cancelled);
-      if (path->found && !path->detail.empty()) c.detail = path->detail;
-      if (!path->found) {
-        c.reach = Reach::kNoPath;
-        c.detail = path->detail;
-        continue;
-      }
-      c.reach = Reach::kReachable;
-      answer = &c;
-      break;
-    }
-    decision_.reachability_ms += MsSince(t_path);
-    return answer;
-  }
-
-  /* One target's candidates, scored and ranked. */
+  /* One target's candidates, scored and ranked (by the strategy's utility, then gain). */
   struct Evaluation {
     const ObjectRecord* target = nullptr;
     std::vector<ViewCircle> circles;
-    std::vector<ScoredCandidate> scored;   // ranked: the first is the best reachable utility
-    bool open = false;                     // false: processed (saturated, unreachable) or out of time
-    bool judge = false;                    // a failure processes the object (Evaluate's `judge`)
+    std::vector<ScoredCandidate> scored;
+    std::string verdict;   // why the object is processed when judged (saturated, unreachable); empty: open
   };
 
-  /* Scores one object's candidates. With `judge`, processes it when none is reachable or
-     it is saturated; else those leave it closed for this decision only. Open: for Commit. */
-  Evaluation Evaluate(const ObjectRecord& target, bool judge) {
+  /* The object's evaluation in this decision, computed on first use: the map does not
+     change during a decision, and a candidate whose path failed stays failed. */
+  Evaluation& Evaluated(const ObjectRecord& target) {
+    const auto found = evaluated_.find(target.instance_id);
+    if (found != evaluated_.end()) return found->second;
     Evaluation e;
     e.target = &target;
-    e.judge = judge;
-    ObjectProgress& progress = state_->objects[target.instance_id];
+    const ObjectProgress& progress = state_->objects[target.instance_id];
     const ObservedObject observed{target.box_min, target.box_max, target.Centroid(), target.class_name};
     const auto t_circle = std::chrono::steady_clock::now();
     e.circles = request_.strategy->CirclesOf(observed, context_);
@@ -338,52 +330,71 @@ class Decision {
     const ViewCircle& circle = e.circles.front();
     const std::vector<size_t> passing = Candidates(e.circles, beside, progress, &e.scored);
     ScoreAndRank(circle, passing, &e.scored);
-    if (OutOfTime()) return e;   // some gains are missing: do not judge the object on them
+    if (OutOfTime()) {   // some gains are missing: not kept, and the caller times out
+      scratch_ = std::move(e);
+      return scratch_;
+    }
     if (passing.empty()) {
-      if (judge) {
-        progress.processed = true;
-        progress.reason = UnreachableReason(e.scored);
+      e.verdict = UnreachableReason(e.scored);
+    } else {
+      double best_gain = 0.0;
+      for (const ScoredCandidate& c : e.scored) {
+        if (c.reach == Reach::kUnchecked) best_gain = std::max(best_gain, c.gain);
       }
-      return e;
+      std::string why;
+      if (request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) e.verdict = why;
     }
-    double best_gain = 0.0;
-    for (const ScoredCandidate& c : e.scored) {
-      if (c.reach == Reach::kUnchecked) best_gain = std::max(best_gain, c.gain);
-    }
-    if (std::string why; request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) {
-      if (judge) {
-        progress.processed = true;
-        progress.reason = why;
-      }
-      return e;
-    }
-    e.open = true;
-    return e;
+    return evaluated_.emplace(target.instance_id, std::move(e)).first->second;
   }
 
-  /* Paths for an open evaluation's candidates in ranked order: true with the decision
-     made, false when none has a path (a judged object is then processed as unreachable). */
-  bool Commit(Evaluation* e) {
-    const ObjectRecord& target = *e->target;
+  void Process(const ObjectRecord& target, const std::string& reason) {
     ObjectProgress& progress = state_->objects[target.instance_id];
-    PlannedPath path;
-    const ScoredCandidate* answer = FirstWithPath(&e->scored, &path);
-    if (answer == nullptr) {
-      if (e->judge) {
-        progress.processed = true;
-        progress.reason = UnreachableReason(e->scored);
+    progress.processed = true;
+    progress.reason = reason;
+  }
+
+  /* Paths for the open objects' candidates that passed the cheap checks, best utility
+     first whichever object they view (then best gain); the first with a path is the
+     answer. False when none has one. */
+  bool Answer(const std::vector<Evaluation*>& open) {
+    struct Pick {
+      Evaluation* e;
+      ScoredCandidate* c;
+    };
+    std::vector<Pick> picks;
+    for (Evaluation* e : open) {
+      for (ScoredCandidate& c : e->scored) {
+        if (c.reach == Reach::kUnchecked) picks.push_back({e, &c});
       }
-      return false;
     }
-    decision_.goal = answer->view;
-    decision_.path = path.waypoints;
-    decision_.target_id = target.instance_id;
-    decision_.target_class = target.class_name;
-    decision_.circle = e->circles.front();
-    decision_.candidates = e->scored;
-    decision_.decision_id =
-        state_->AddDecision({target.instance_id, {answer->view.x, answer->view.y, answer->view.yaw}, p_.views_per_object});
-    return true;
+    // Each object's candidates are ranked already, so one object's order is kept.
+    std::stable_sort(picks.begin(), picks.end(), [](const Pick& a, const Pick& b) { return Ranks(*a.c, *b.c); });
+    const auto t_path = std::chrono::steady_clock::now();
+    for (const Pick& pick : picks) {
+      ScoredCandidate& c = *pick.c;
+      const PlannedPath path = reacher_.Plan({c.view.x, c.view.y, c.view.yaw}, request_.deadline, request_.cancelled);
+      if (!path.found) {
+        c.reach = Reach::kNoPath;
+        c.detail = path.detail;
+        if (OutOfTime()) break;
+        continue;
+      }
+      if (!path.detail.empty()) c.detail = path.detail;
+      c.reach = Reach::kReachable;
+      decision_.reachability_ms += MsSince(t_path);
+      const ObjectRecord& target = *pick.e->target;
+      decision_.goal = c.view;
+      decision_.path = path.waypoints;
+      decision_.target_id = target.instance_id;
+      decision_.target_class = target.class_name;
+      decision_.circle = pick.e->circles.front();
+      decision_.candidates = pick.e->scored;
+      decision_.decision_id =
+          state_->AddDecision({target.instance_id, {c.view.x, c.view.y, c.view.yaw}, p_.views_per_object});
+      return true;
+    }
+    decision_.reachability_ms += MsSince(t_path);
+    return false;
   }
 
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
@@ -399,6 +410,8 @@ class Decision {
   GoalReacher reacher_;
   std::unique_ptr<OcclusionGrid> occluders_;   // built before the first gain
   bool tried_requested_ = false;
+  std::map<uint32_t, Evaluation> evaluated_;   // this decision's, by instance id
+  Evaluation scratch_;                         // an evaluation the deadline cut short
   NbvDecision decision_;
 };
 

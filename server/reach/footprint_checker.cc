@@ -38,7 +38,7 @@ bool FootprintChecker::Collides(const SemanticMap& map, const Pose2D& pose, bool
   uint16_t x0, x1, y0, y1, z0, z1;
   const double r = impl_->radius + res;
   if (!keys.ToKey(pose.x - r, &x0) || !keys.ToKey(pose.x + r, &x1) || !keys.ToKey(pose.y - r, &y0) ||
-      !keys.ToKey(pose.y + r, &y1) || !keys.ToKey(band_lo + 0.5 * res, &z0) || !keys.ToKey(band_hi - 0.5 * res, &z1)) {
+      !keys.ToKey(pose.y + r, &y1) || !keys.ToKey(band_lo + 0.5 * res, &z0) || !keys.ToKey(band_hi - kBandTopEpsilonM, &z1)) {
     *what = "outside the map";
     return true;
   }

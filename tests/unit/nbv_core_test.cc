@@ -290,5 +290,79 @@ TEST(NextBestViewTest, AnObjectWithoutReachableViewsSaysHowItsCandidatesFailed) 
   EXPECT_EQ(decision.target_id, 0u);
 }
 
+/* The face of an axis-aligned box of `id`, seen from `camera`: points every centimetre on
+   the face whose outward normal is `normal` (+-x or +-y). */
+LabelledCloud FaceCloud(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector2d& normal,
+                        const Eigen::Vector3d& camera, uint32_t id) {
+  LabelledCloud cloud;
+  cloud.frame_id = "camera";
+  cloud.p_WS = camera;
+  const bool along_y = normal.x() != 0;   // an x face spans y, a y face spans x
+  const double fixed = along_y ? (normal.x() > 0 ? hi.x() : lo.x()) : (normal.y() > 0 ? hi.y() : lo.y());
+  const double a0 = along_y ? lo.y() : lo.x(), a1 = along_y ? hi.y() : hi.x();
+  for (double a = a0; a <= a1 + 1e-9; a += 0.01) {
+    for (double z = lo.z(); z <= hi.z() + 1e-9; z += 0.01) {
+      const double x = along_y ? fixed : a, y = along_y ? a : fixed;
+      cloud.xyz_W.insert(cloud.xyz_W.end(), {float(x), float(y), float(z)});
+      cloud.instance_ids.push_back(id);
+    }
+  }
+  cloud.classes[id] = "boxes";
+  return cloud;
+}
+
+/* s-ave-plus weighs the three nearest objects: crate 1, 1.2 m behind the robot and seen on
+   all four sides, has less left to show per second of travel than crate 2, 1.8 m ahead and
+   seen from the front only. The answer views crate 2, the nearest stays open, and the
+   answer is the candidate of best utility of the two (each one's own best, asked for
+   alone). The paper's strategies, weighing one, answer the nearest. */
+TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNearestOnly) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const uint16_t k0 = 32768;
+  for (int x = -60; x <= 100; ++x) {
+    for (int y = -60; y <= 60; ++y) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);   // seen floor
+  }
+  map.FinishRestore(0);
+  IntegrationResult result;
+  std::string error;
+  size_t bad = 0;
+  const Eigen::Vector3d a_lo(-1.4, -0.2, 0.05), a_hi(-1.0, 0.2, 0.4), b_lo(1.8, -0.2, 0.05), b_hi(2.2, 0.2, 0.4);
+  for (const auto& [normal, camera] : std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>>{
+           {{1, 0}, {0.0, 0.0, 0.6}}, {{-1, 0}, {-2.4, 0.0, 0.6}}, {{0, 1}, {-1.2, 1.2, 0.6}}, {{0, -1}, {-1.2, -1.2, 0.6}}}) {
+    ASSERT_TRUE(map.Integrate(FaceCloud(a_lo, a_hi, normal, camera, 1), &result, &error, &bad)) << error;
+  }
+  ASSERT_TRUE(map.Integrate(FaceCloud(b_lo, b_hi, {-1, 0}, {0.0, 0.0, 0.6}, 2), &result, &error, &bad)) << error;
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  NbvRequest request;
+  request.strategy = FindStrategy("s-ave-plus");
+  request.metric = FindGainMetric("visible-surface");
+  request.strategy->SetDefaults(&request.parameters);
+  request.robot = {0.0, 0.0, 0.0};
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // Each crate alone: its best reachable candidate's utility.
+  double best[3] = {0, 0, 0};
+  for (const uint32_t id : {1u, 2u}) {
+    ExplorationState alone;
+    request.target_id = id;
+    const NbvDecision d = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &alone, request);
+    ASSERT_EQ(d.target_id, id) << d.done_detail;
+    best[id] = d.candidates.front().utility;
+    EXPECT_EQ(d.candidates.front().reach, Reach::kReachable);
+  }
+  ASSERT_GT(best[2], best[1]);   // the geometry above is meant to make it so
+  request.target_id = 0;
+  ExplorationState state;
+  const NbvDecision d = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &state, request);
+  EXPECT_EQ(d.target_id, 2u) << d.done_detail;
+  EXPECT_DOUBLE_EQ(d.candidates.front().utility, best[2]);
+  EXPECT_FALSE(state.objects[1].processed);   // open, merely outranked
+  request.strategy = FindStrategy("s-ave");
+  request.metric = FindGainMetric("");
+  request.parameters = NbvParameters();
+  request.parameters.gain_threshold = 1.0;   // whatever crate 1 has left is worth a view
+  ExplorationState paper;
+  EXPECT_EQ(DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &paper, request).target_id, 1u);
+}
+
 }  // namespace
 }  // namespace save::planner

@@ -401,6 +401,21 @@ TEST(NavGridTest, AVoxelWhoseBottomIsAtTheRobotsTopDoesNotBlock) {
   const uint16_t y0 = 32768;
   EXPECT_EQ(grid.State(32768 + 30, y0), CellState::kFree);       // under the top: the robot fits
   EXPECT_EQ(grid.State(32768 + 36, y0), CellState::kOccupied);   // the apron reaches into the band
+  // At 3 cm the 0.7 m top falls inside the voxel [0.69, 0.72): a point at 0.71 m in it
+  // blocks, one at 0.725 m in [0.72, 0.75) does not.
+  SemanticMap fine(0.03, SensorModel{}, nav);
+  std::vector<Eigen::Vector3f> fine_points;
+  std::vector<uint32_t> fine_ids;
+  for (float x = 0.9f; x < 2.0f; x += 0.01f) {
+    fine_points.emplace_back(x, 0.015f, 0.0f);
+    fine_ids.push_back(0);
+  }
+  fine_points.emplace_back(1.515f, 0.015f, 0.71f);   // x key 50
+  fine_points.emplace_back(1.815f, 0.015f, 0.725f);  // x key 60
+  fine_ids.insert(fine_ids.end(), {7, 7});
+  Integrate(fine, Cloud({0.015, 0.015, 0.6}, fine_points, fine_ids));
+  EXPECT_EQ(fine.nav_grid().State(32768 + 50, y0), CellState::kOccupied);
+  EXPECT_EQ(fine.nav_grid().State(32768 + 60, y0), CellState::kFree);
 }
 
 TEST(NavGridTest, ABumpBlocksAroundTheCellAheadForGoodAndLeavesTheVoxelsAlone) {

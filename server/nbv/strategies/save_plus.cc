@@ -48,9 +48,10 @@ constexpr int kViewsPerObject = 6;
 // desk top above its height) lets it stand, and the camera sees under the top past the
 // aprons; one voxel further out than the navigation grid's inflation (radius + a voxel),
 // the nearest it may stand beside a side that goes down to the floor; and one ring step
-// beyond that, for when a chair stands in the way.
-constexpr double kSideLinesM[] = {0.0, 0.1, 0.1 + kRingStepM};
-// Spacing of the views along a side: at the first line's 0.35 m the camera's 60-degree
+// beyond that, for when a chair stands in the way (ViewsBeside: the radius plus 0, two
+// voxels, and two voxels plus the ring step).
+//
+// Spacing of the views along a side: at the second line's 0.35 m the camera's 60-degree
 // field covers 0.4 m of the side, so neighbouring views overlap a little.
 constexpr double kSideStepM = 0.3;
 // The nearest objects one decision weighs: the first view of a new object (hundreds of
@@ -90,7 +91,8 @@ class SavePlus final : public Strategy {
     const Eigen::Vector2d centre = 0.5 * (lo + hi);
     const double robot = c.robot_model.footprint.CircumscribedRadiusM();
     std::vector<Pose2D> views;
-    for (const double line : kSideLinesM) {
+    const double past_inflation = 2.0 * c.resolution_m;
+    for (const double line : {0.0, past_inflation, past_inflation + kRingStepM}) {
       const double offset = robot + line;
       // Each side: from corner `a` along `along` for `length`, outward normal `out`.
       const struct { Eigen::Vector2d a, along, out; double length; } sides[] = {
