@@ -355,6 +355,21 @@ TEST(KeySetTest, GrowsPastItsSizeKeepingNumbersAndEmptiesOnReset) {
   for (uint64_t k = 0; k < 50000; k += 997) EXPECT_FALSE(set.Contains(k * 7919)) << k;
 }
 
+/* The navigation tests' scans: floor points every centimetre along x from x0 to x1 at
+   y (label 0), then `extra` points with label `id`, seen from (0.025, 0.025, 0.6). */
+void IntegrateFloorAnd(SemanticMap& map, float x0, float x1, float y, const std::vector<Eigen::Vector3f>& extra,
+                       uint32_t id) {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint32_t> ids;
+  for (float x = x0; x < x1; x += 0.01f) {
+    points.emplace_back(x, y, 0.0f);
+    ids.push_back(0);
+  }
+  points.insert(points.end(), extra.begin(), extra.end());
+  ids.insert(ids.end(), extra.size(), id);
+  Integrate(map, Cloud({0.025, 0.025, 0.6}, points, ids));
+}
+
 TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   NavGridConfig nav;
   nav.band_max_m = 0.7;
@@ -362,15 +377,7 @@ TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   SemanticMap map(0.05, SensorModel{}, nav);
   // From 0.6 m up: floor points at z = 0 along x (1.0 - 2.0 m) and one obstacle point
   // at (1.5, 0.5, 0.3).
-  std::vector<Eigen::Vector3f> points;
-  std::vector<uint32_t> ids;
-  for (float x = 1.0f; x < 2.0f; x += 0.01f) {
-    points.emplace_back(x, 0.01f, 0.0f);
-    ids.push_back(0);
-  }
-  points.emplace_back(1.525f, 0.525f, 0.325f);
-  ids.push_back(9);
-  Integrate(map, Cloud({0.025, 0.025, 0.6}, points, ids));
+  IntegrateFloorAnd(map, 1.0f, 2.0f, 0.01f, {{1.525f, 0.525f, 0.325f}}, 9);
   const NavGrid& grid = map.nav_grid();
   const uint16_t y0 = 32768;
   EXPECT_EQ(grid.State(32768 + 30, y0), CellState::kFree);          // x 1.50-1.55: floor seen
@@ -387,16 +394,7 @@ TEST(NavGridTest, AVoxelWhoseBottomIsAtTheRobotsTopDoesNotBlock) {
   SemanticMap map(0.05, SensorModel{}, nav);
   // Floor seen along x 1.0-2.0 m; a desk top's underside at 0.727 m over x 1.5-1.55 m (the
   // voxel [0.70, 0.75)) and an apron at 0.69 m over x 1.8-1.85 m (the voxel [0.65, 0.70)).
-  std::vector<Eigen::Vector3f> points;
-  std::vector<uint32_t> ids;
-  for (float x = 1.0f; x < 2.0f; x += 0.01f) {
-    points.emplace_back(x, 0.01f, 0.0f);
-    ids.push_back(0);
-  }
-  points.emplace_back(1.525f, 0.025f, 0.727f);
-  points.emplace_back(1.825f, 0.025f, 0.69f);
-  ids.insert(ids.end(), {7, 7});
-  Integrate(map, Cloud({0.025, 0.025, 0.6}, points, ids));
+  IntegrateFloorAnd(map, 1.0f, 2.0f, 0.01f, {{1.525f, 0.025f, 0.727f}, {1.825f, 0.025f, 0.69f}}, 7);
   const NavGrid& grid = map.nav_grid();
   const uint16_t y0 = 32768;
   EXPECT_EQ(grid.State(32768 + 30, y0), CellState::kFree);       // under the top: the robot fits
@@ -404,16 +402,8 @@ TEST(NavGridTest, AVoxelWhoseBottomIsAtTheRobotsTopDoesNotBlock) {
   // At 3 cm the 0.7 m top falls inside the voxel [0.69, 0.72): a point at 0.71 m in it
   // blocks, one at 0.725 m in [0.72, 0.75) does not.
   SemanticMap fine(0.03, SensorModel{}, nav);
-  std::vector<Eigen::Vector3f> fine_points;
-  std::vector<uint32_t> fine_ids;
-  for (float x = 0.9f; x < 2.0f; x += 0.01f) {
-    fine_points.emplace_back(x, 0.015f, 0.0f);
-    fine_ids.push_back(0);
-  }
-  fine_points.emplace_back(1.515f, 0.015f, 0.71f);   // x key 50
-  fine_points.emplace_back(1.815f, 0.015f, 0.725f);  // x key 60
-  fine_ids.insert(fine_ids.end(), {7, 7});
-  Integrate(fine, Cloud({0.015, 0.015, 0.6}, fine_points, fine_ids));
+  // x keys 50 and 60.
+  IntegrateFloorAnd(fine, 0.9f, 2.0f, 0.015f, {{1.515f, 0.015f, 0.71f}, {1.815f, 0.015f, 0.725f}}, 7);
   EXPECT_EQ(fine.nav_grid().State(32768 + 50, y0), CellState::kOccupied);
   EXPECT_EQ(fine.nav_grid().State(32768 + 60, y0), CellState::kFree);
 }
