@@ -5,10 +5,12 @@
 //   - ViewsObjects(): whether it plans views of the objects on the map at all; a strategy
 //     that does not (the frontier baseline) only ever answers frontier goals;
 //   - ViewsOf() / CirclesOf(): the circle(s) of candidate views around the target object,
-//     and ViewsBeside(): views off the circles; the decision loop (next_best_view.h) generates the candidates on them, checks their
-//     reachability, scores them by information gain and answers with the best-ranked one
-//     it can reach;
-//   - Utility(): what candidates are ranked by (default: the gain);
+//     and ViewsBeside(): views off the circles; the decision loop (next_best_view.h)
+//     generates the candidates on them, checks their reachability, scores them by
+//     information gain and answers with the best-ranked one it can reach;
+//   - TargetsWeighed(): how many of the nearest unprocessed objects one decision scores
+//     (default 1, the paper's nearest object);
+//   - Utility(): what candidates are ranked by, across those objects (default: the gain);
 //   - Saturated(): whether the best gain leaves the object processed (default: below the
 //     absolute parameters.gain_threshold);
 //   - SetDefaults(), DefaultMetric(), FrontierStyle(), EndReason(): its defaults for the
