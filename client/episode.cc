@@ -237,6 +237,7 @@ class Episode {
     if (!Check(TakeCapture(sim_, &capture), "Capture")) return false;
     if (capture.empty()) return Check(grpc::Status(grpc::StatusCode::INTERNAL, "the stream ended without a chunk"), "Capture");
     pose_ = capture.front().robot_pose();
+    Drove(pose_);
     v1::IntegrateScanResponse r;
     const std::string scan_id = NextScanId();
     for (size_t i = 0; i < options_.shadow_maps.size(); ++i) {
@@ -383,6 +384,7 @@ class Episode {
     if (!Check(sim_.Drive(Context().get(), request, &response), "Drive")) return false;
     *motion = response.result();
     pose_ = motion->final_pose();
+    Drove(pose_);   // teleop's path: one pose per command
     driven_m_ += motion->travelled_m();
     return true;
   }

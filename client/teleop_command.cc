@@ -362,7 +362,7 @@ int RunTeleop(int argc, const char* const* argv) {
   std::cout << std::fixed << std::setprecision(3) << "world " << result.world << ", human: ORI " << last.ori << ", ONI "
             << last.oni << " (" << last.objects_detected << " of " << result.objects_total << " objects), "
             << std::setprecision(1) << last.path_length_m << " m, sim " << last.sim_time_s << " s; ended "
-            << result.end_reason << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot}\n";
+            << result.end_reason << "\nfiles: " << out << "/{timeline.csv,summary.json,objects.csv,decisions.csv,map.ot,map/}\n";
   return 0;
 }
 
