@@ -596,7 +596,6 @@ class Episode {
     result_.map.objects.clear();
     for (size_t i = 0; i < truth_.size(); ++i) {
       EpisodeMap::Object o;
-      o.label = i < result_.names.size() ? result_.names[i] : std::to_string(truth_[i].first);
       o.reconstruction = i < result_.objects.size() ? result_.objects[i].Reconstruction() : 0.0;
       o.truth = truth_[i].second;
       result_.map.objects.push_back(std::move(o));

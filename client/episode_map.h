@@ -25,7 +25,6 @@ struct EpisodeMap {
   double resolution_m = 0.05;
   std::vector<VoxelKey> occupied;       // the final map's occupied voxels
   struct Object {
-    std::string label;                  // "name (class)"
     double reconstruction = 0.0;        // perceived / truth voxels at the end
     std::vector<VoxelKey> truth;        // its ground-truth voxels
   };

@@ -153,7 +153,7 @@ TEST(EpisodeMapTest, LayersHoldWallsObjectsAndPosesAndTheScriptDrawsOnlyWhatIsTh
   // object's column (drawn as the object, not as wall).
   map.occupied = {{k, k, k}, {uint16_t(k + 10), k, uint16_t(k + 3)}, {uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 5)}};
   // The object: two voxels in one column (one square) and one beside it; 0.25 reconstructed.
-  map.objects = {{"crate (box)", 0.25, {{uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 1)},
+  map.objects = {{0.25, {{uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 1)},
                                         {uint16_t(k + 2), uint16_t(k + 2), uint16_t(k + 5)},
                                         {uint16_t(k + 3), uint16_t(k + 2), uint16_t(k + 1)}}}};
   map.trajectory = {{0, 0, 0}, {1, 0, 0}};
