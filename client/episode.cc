@@ -515,17 +515,14 @@ class Episode {
   bool MeasurePrecision(const std::string& session, uint64_t* near_surface, uint64_t* occupied,
                         std::vector<VoxelKey>* occupied_keys = nullptr) {
     if (near_surface_keys_.empty()) {
-      for (const VoxelKey& k : DilateOneVoxel(options_.surfaces)) AppendPackedKey(k, &near_surface_keys_);
+      near_surface_ = DilateOneVoxel(options_.surfaces);
+      for (const VoxelKey& k : near_surface_) AppendPackedKey(k, &near_surface_keys_);
     }
     std::string states;
     if (!QueryStates(session, near_surface_keys_, &states)) return false;
     if (occupied_keys != nullptr) {
-      std::vector<VoxelKey> keys;
-      std::string unpack_error;
-      if (UnpackKeys(near_surface_keys_, &keys, &unpack_error)) {
-        for (size_t i = 0; i < keys.size(); ++i) {
-          if (states[i] == static_cast<char>(v1::VOXEL_STATE_OCCUPIED)) occupied_keys->push_back(keys[i]);
-        }
+      for (size_t i = 0; i < near_surface_.size(); ++i) {
+        if (states[i] == static_cast<char>(v1::VOXEL_STATE_OCCUPIED)) occupied_keys->push_back(near_surface_[i]);
       }
     }
     v1::SessionStats stats;
@@ -614,7 +611,8 @@ class Episode {
   // The keys Measure asks the planner about: truth_'s in order, as the simulator packed
   // them, then the oracle's visible ones (UseOracle) in order.
   std::string query_keys_;
-  std::string near_surface_keys_;   // the world's surfaces grown by a voxel, packed (MeasurePrecision)
+  std::vector<VoxelKey> near_surface_;   // the world's surfaces grown by a voxel (MeasurePrecision)
+  std::string near_surface_keys_;        // the same, packed
   std::vector<const std::vector<VoxelKey>*> visible_;   // per object of truth_, when the oracle applies
   std::chrono::steady_clock::time_point start_;
   double driven_m_ = 0.0;   // by Drive(); paths driven for decisions are in the planner's stats

@@ -144,13 +144,13 @@ class Decision {
       // candidates pass today.
       std::vector<Evaluation*> open;
       for (const ObjectRecord* target : targets) {
-        Evaluation& e = Evaluated(*target);
-        if (OutOfTime()) break;   // some gains are missing: judge no object on them
-        if (!e.verdict.empty()) {
-          if (target == targets.front()) Process(*target, e.verdict);
+        Evaluation* e = Evaluated(*target);
+        if (e == nullptr || OutOfTime()) break;   // some gains are missing: judge no object on them
+        if (!e->verdict.empty()) {
+          if (target == targets.front()) Process(*target, e->verdict);
           continue;
         }
-        open.push_back(&e);
+        open.push_back(e);
       }
       if (OutOfTime()) continue;   // answered at the top of the loop
       if (Answer(open)) return Done();
@@ -315,10 +315,11 @@ class Decision {
   };
 
   /* The object's evaluation in this decision, computed on first use: the map does not
-     change during a decision, and a candidate whose path failed stays failed. */
-  Evaluation& Evaluated(const ObjectRecord& target) {
+     change during a decision, and a candidate whose path failed stays failed. Null when
+     the deadline cut its gains short (nothing is kept; the caller times out). */
+  Evaluation* Evaluated(const ObjectRecord& target) {
     const auto found = evaluated_.find(target.instance_id);
-    if (found != evaluated_.end()) return found->second;
+    if (found != evaluated_.end()) return &found->second;
     Evaluation e;
     e.target = &target;
     const ObjectProgress& progress = state_->objects[target.instance_id];
@@ -330,10 +331,7 @@ class Decision {
     const ViewCircle& circle = e.circles.front();
     const std::vector<size_t> passing = Candidates(e.circles, beside, progress, &e.scored);
     ScoreAndRank(circle, passing, &e.scored);
-    if (OutOfTime()) {   // some gains are missing: not kept, and the caller times out
-      scratch_ = std::move(e);
-      return scratch_;
-    }
+    if (OutOfTime()) return nullptr;   // some gains are missing
     if (passing.empty()) {
       e.verdict = UnreachableReason(e.scored);
     } else {
@@ -344,7 +342,7 @@ class Decision {
       std::string why;
       if (request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) e.verdict = why;
     }
-    return evaluated_.emplace(target.instance_id, std::move(e)).first->second;
+    return &evaluated_.emplace(target.instance_id, std::move(e)).first->second;
   }
 
   void Process(const ObjectRecord& target, const std::string& reason) {
@@ -411,7 +409,6 @@ class Decision {
   std::unique_ptr<OcclusionGrid> occluders_;   // built before the first gain
   bool tried_requested_ = false;
   std::map<uint32_t, Evaluation> evaluated_;   // this decision's, by instance id
-  Evaluation scratch_;                         // an evaluation the deadline cut short
   NbvDecision decision_;
 };
 

@@ -1,17 +1,19 @@
 // The NextBestView decision of the object-centric strategies (S-AvE, AVE, s-ave-plus),
 // and the bookkeeping of an episode that ReportOutcome feeds.
 //
-// A decision: pick the nearest not-yet-processed object (camera to the centre of its
-// box); ask the strategy for its circles of views; generate the candidates; put each
+// A decision: pick the nearest not-yet-processed objects (camera to the centre of their
+// boxes; the strategy's TargetsWeighed, 1 for the paper's); ask the strategy for each
+// one's circles of views and views beside it; generate the candidates; put each
 // through the cheap reachability checks (goal on the map, not failed before, footprint
 // free by FCL, goal cell seen free, connected to the robot on the navigation grid); score
 // those that pass by information gain into the target's box (an unreachable view reveals
-// nothing); rank them by the strategy's utility (the gain by default); if the strategy
-// finds the best gain saturated (by default: below the gain threshold) the object is
-// processed ("reconstructed", "saturated") and the next one is tried; otherwise plan paths
-// (OMPL, or the grid's path when RRT-Connect runs out of iterations) in ranked order and
-// answer with the first candidate that has one. An object none of whose candidates passes
-// is processed ("unreachable"); one that had views_per_object reached views is processed
+// nothing); rank them by the strategy's utility (the gain by default). Only the nearest
+// object is judged: if the strategy finds its best gain saturated (by default: below the
+// gain threshold) it is processed ("reconstructed", "saturated"), and so is it when none
+// of its candidates passes or has a path ("unreachable"). The open objects' candidates
+// are then planned (OMPL, or the grid's path when RRT-Connect runs out of iterations) in
+// one ranking, best utility first, and the first with a path is the answer; without one
+// the next objects are tried. One that had views_per_object reached views is processed
 // ("visited"). When no object is left a frontier is explored; when none is left either,
 // the episode is done (the strategy's EndReason, or EXPLORED when the frontiers left are
 // unreachable by construction).

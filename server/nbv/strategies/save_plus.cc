@@ -127,9 +127,9 @@ class SavePlus final : public Strategy {
     const double distance = std::hypot(view.x - c.robot.x, view.y - c.robot.y);
     const double heading = distance > 1e-6 ? std::atan2(view.y - c.robot.y, view.x - c.robot.x) : c.robot.yaw;
     const double turns = std::abs(WrapAngle(heading - c.robot.yaw)) + std::abs(WrapAngle(view.yaw - heading));
-    const double seconds = (distance + kViewOverheadM) / r.max_linear_speed_mps + turns / r.max_angular_speed_radps;
-    if (distance / r.max_linear_speed_mps + turns / r.max_angular_speed_radps > c.time_left_s) return 0.0;
-    return gain / PredictedSurfaceVoxels(target, c.resolution_m) / seconds;
+    const double drive = distance / r.max_linear_speed_mps + turns / r.max_angular_speed_radps;
+    if (drive > c.time_left_s) return 0.0;
+    return gain / PredictedSurfaceVoxels(target, c.resolution_m) / (drive + kViewOverheadM / r.max_linear_speed_mps);
   }
 
   bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p, const StrategyContext& c,
