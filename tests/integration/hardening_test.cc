@@ -238,19 +238,23 @@ TEST_F(HardeningTest, AFullCallQueueRefusesCallsAndTurnsReadinessOff) {
   CreateSession("robot");
   v1::IntegrateScanResponse r;
   ASSERT_TRUE(client::IntegrateCapture(*stub_, "robot", TakeCapture(), &r).ok());
-  // Six heavy decisions at once: one runs, one waits, the others are refused. (Six, not
-  // four: on a loaded machine a call may leave late, and at least two must still find the
-  // queue full.)
+  // Six heavy decisions: the first alone, so that the worker is busy with it (a second or
+  // more), then five at once: one waits, which fills the queue for as long as the first
+  // runs, and the others are refused. (All six at once could let the worker take the
+  // first before the rest arrived, leaving the queue full for only a few milliseconds.)
   constexpr int kCalls = 6;
   std::atomic<int> ok{0}, busy{0};
   std::atomic<bool> saw_not_serving{false};
   std::atomic<int> ready{0};
   std::vector<std::thread> calls;
   for (int i = 0; i < kCalls; ++i) {
-    calls.emplace_back([&] {
+    if (i == 1) std::this_thread::sleep_for(std::chrono::milliseconds(300));   // the first is running
+    calls.emplace_back([&, i] {
       auto stub = v1::Planner::NewStub(client::MakeChannel(planner_->address()));
       v1::NextBestViewResponse response;
-      for (++ready; ready.load() < kCalls;) std::this_thread::yield();   // all go out together
+      if (i > 0) {
+        for (++ready; ready.load() < kCalls - 1;) std::this_thread::yield();   // the five go out together
+      }
       const grpc::Status status = stub->NextBestView(Context(120).get(), HeavyDecision("robot"), &response);
       if (status.ok()) ++ok;
       if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&
