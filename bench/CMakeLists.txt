@@ -1,4 +1,4 @@
-add_library(save_bench_proto STATIC per_point_cloud.proto)
+add_library(save_bench_proto STATIC packed_cloud.proto)
 target_link_libraries(save_bench_proto PUBLIC protobuf::libprotobuf)
 set(bench_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${bench_gen})
@@ -16,5 +16,5 @@ save_warnings(save-bench)
 
 # Every benchmark's answers agree with its baseline's (one run each; its times are not
 # judged here: timed assertions do not belong in tests).
-add_test(NAME bench_agree COMMAND save-bench --repeats 1)
+add_test(NAME bench_agree COMMAND save-bench --repeats 1 --warmup 0)
 set_tests_properties(bench_agree PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,12 +1,14 @@
 // api.cloud_chunks_640x480: a 640x480 labelled cloud through the API's encoding
 // (packed little-endian chunks of 1 MiB, serialised, parsed and joined by the planner's
-// CloudAssembler) against protobuf's one-message-per-point encoding of the same points.
+// CloudAssembler) against what a protobuf user would write for it: one message with
+// packed `repeated float` xyz and `repeated uint32` labels (bench/packed_cloud.proto),
+// filled with Add(begin, end), serialised, parsed and copied out. Both on one thread.
 #include <cmath>
 #include <map>
 #include <sstream>
 
 #include "bench/bench_registry.h"
-#include "per_point_cloud.pb.h"  // generated from bench/per_point_cloud.proto
+#include "packed_cloud.pb.h"  // generated from bench/packed_cloud.proto
 #include "common/rpc/cloud_chunks.h"
 #include "save/v1/planner.pb.h"
 #include "server/api/cloud_assembler.h"
@@ -39,13 +41,13 @@ Cloud ThroughChunks(const Cloud& in, size_t* wire_bytes) {
   pose.mutable_position()->set_z(0.6);
   // Every instance id a cloud names needs its class (the planner refuses nameless ones).
   const std::map<uint32_t, std::string> classes = {{1, "chair"}, {2, "desk"}, {3, "monitor"}, {4, "plant"}};
-  const auto chunks = rpc::SplitCloud("bench", pose, 1.0, in.xyz.data(), in.ids.data(), in.ids.size(), classes);
+  auto chunks = rpc::SplitCloud("bench", pose, 1.0, in.xyz.data(), in.ids.data(), in.ids.size(), classes);
   planner::CloudAssembler assembler(in.ids.size());
   *wire_bytes = 0;
-  for (const auto& chunk : chunks) {
-    v1::IntegrateScanRequest request;
-    request.set_session_id("bench");
-    *request.mutable_chunk() = chunk;
+  v1::IntegrateScanRequest request;
+  request.set_session_id("bench");
+  for (auto& chunk : chunks) {
+    request.mutable_chunk()->Swap(&chunk);   // as the client writes a capture's chunks
     const std::string wire = request.SerializeAsString();
     *wire_bytes += wire.size();
     v1::IntegrateScanRequest parsed;
@@ -57,26 +59,16 @@ Cloud ThroughChunks(const Cloud& in, size_t* wire_bytes) {
   return {std::move(cloud.xyz_W), std::move(cloud.instance_ids)};
 }
 
-Cloud ThroughPerPoint(const Cloud& in, size_t* wire_bytes) {
-  PerPointCloud message;
-  for (size_t i = 0; i < in.ids.size(); ++i) {
-    PerPoint* p = message.add_points();
-    p->set_x(in.xyz[3 * i]);
-    p->set_y(in.xyz[3 * i + 1]);
-    p->set_z(in.xyz[3 * i + 2]);
-    p->set_label(in.ids[i]);
-  }
+Cloud ThroughPacked(const Cloud& in, size_t* wire_bytes) {
+  PackedCloud message;
+  message.mutable_xyz()->Add(in.xyz.begin(), in.xyz.end());
+  message.mutable_labels()->Add(in.ids.begin(), in.ids.end());
   const std::string wire = message.SerializeAsString();
   *wire_bytes = wire.size();
-  PerPointCloud parsed;
+  PackedCloud parsed;
   parsed.ParseFromString(wire);
-  Cloud out;
-  out.xyz.reserve(3 * parsed.points_size());
-  for (const PerPoint& p : parsed.points()) {
-    out.xyz.insert(out.xyz.end(), {p.x(), p.y(), p.z()});
-    out.ids.push_back(p.label());
-  }
-  return out;
+  return {std::vector<float>(parsed.xyz().begin(), parsed.xyz().end()),
+          std::vector<uint32_t>(parsed.labels().begin(), parsed.labels().end())};
 }
 
 BenchResult Run(const BenchOptions& options) {
@@ -84,19 +76,22 @@ BenchResult Run(const BenchOptions& options) {
   size_t ours_bytes = 0, baseline_bytes = 0;
   Cloud ours, baseline;
   BenchResult result;
-  result.ours_ms = MedianMs(options.repeats, [&] { ours = ThroughChunks(input, &ours_bytes); });
-  result.baseline_ms = MedianMs(options.repeats, [&] { baseline = ThroughPerPoint(input, &baseline_bytes); });
+  // The first run on its own: in a fresh process (save-bench runs this case first) it pays
+  // for the pages the cloud's buffers touch first.
+  const double first_ms = MedianMs({1, 0}, [&] { ours = ThroughChunks(input, &ours_bytes); });
+  result.ours_ms = MedianMs(options, [&] { ours = ThroughChunks(input, &ours_bytes); });
+  result.baseline_ms = MedianMs(options, [&] { baseline = ThroughPacked(input, &baseline_bytes); });
   result.agree = ours.xyz == input.xyz && ours.ids == input.ids && baseline.xyz == input.xyz &&
                  baseline.ids == input.ids;
   std::ostringstream detail;
   detail << input.ids.size() << " points; wire " << ours_bytes << " B (chunks) vs " << baseline_bytes
-         << " B (per point); encode+parse+join";
+         << " B (one packed message); encode+parse+join; ours' first run " << first_ms << " ms";
   result.detail = detail.str();
   return result;
 }
 
 }  // namespace
 
-SAVE_BENCHMARK("api.cloud_chunks_640x480", "a 640x480 labelled cloud: packed 1 MiB chunks vs per-point messages", Run);
+SAVE_BENCHMARK("api.cloud_chunks_640x480", "a 640x480 labelled cloud: the API's 1 MiB chunks vs one packed protobuf message", Run);
 
 }  // namespace save::bench

@@ -12,6 +12,8 @@
 
 #include "bench/bench_registry.h"
 #include "common/flags.h"
+#include "common/memory.h"
+#include "common/parallel.h"
 
 namespace {
 
@@ -57,15 +59,22 @@ std::string MachineDescription() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  save::ReuseLargeAllocations();   // as the servers run: both sides of every case share it
   std::string filter = ".*";
   bool json = false, list = false;
-  int64_t repeats = 5;
+  int64_t repeats = 5, warmup = 2, compute_threads = 0;
   save::FlagParser flags("save-bench",
                          "Runs the project's benchmarks: ours and the library baseline on the same input, in\n"
-                         "this process; prints median times, the speed-up and whether the answers agree.");
+                         "this process; prints median times, the speed-up and whether the answers agree.\n"
+                         "ours_ms and baseline_ms are on one thread each, so speedup is per core; ours_Nt_ms is\n"
+                         "ours on the N threads a server computes one call on (--compute-threads), where ours\n"
+                         "can use them. Every side runs --warmup times untimed first.");
   flags.AddString("filter", &filter, "REGEX", "run the benchmarks whose name matches (ECMAScript regex, searched)");
   flags.AddBool("json", &json, "print exactly one JSON object instead of a table");
   flags.AddInt("repeats", &repeats, "N", "timed runs per side; medians are reported");
+  flags.AddInt("warmup", &warmup, "N", "untimed runs per side before the timed ones, [0, 100]");
+  flags.AddInt("compute-threads", &compute_threads, "N",
+               "threads of the threaded figure, [0, 64]; 0 = the cores, at most 2, as the servers");
   flags.AddBool("list", &list, "list the benchmarks and exit");
   flags.SetEpilog("Exit codes: 0 when every run benchmark agrees with its baseline, 1 otherwise, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv); code >= 0) return code;
@@ -73,6 +82,15 @@ int main(int argc, char** argv) {
     std::cerr << "save-bench: --repeats must be in [1, 1000]\n";
     return 2;
   }
+  if (warmup < 0 || warmup > 100) {
+    std::cerr << "save-bench: --warmup must be in [0, 100]\n";
+    return 2;
+  }
+  if (compute_threads < 0 || compute_threads > 64) {
+    std::cerr << "save-bench: --compute-threads must be in [0, 64]\n";
+    return 2;
+  }
+  save::SetComputeThreads(static_cast<unsigned>(compute_threads));
   std::regex pattern;
   try {
     pattern = std::regex(filter);
@@ -92,12 +110,14 @@ int main(int argc, char** argv) {
 
   save::bench::BenchOptions options;
   options.repeats = static_cast<int>(repeats);
+  options.warmup = static_cast<int>(warmup);
+  const std::string threaded_column = "ours_" + std::to_string(save::ComputeThreads()) + "t_ms";
   bool all_agree = true;
   std::ostringstream results;
   if (!json) {
     std::cout << std::left << std::setw(30) << "benchmark" << std::right << std::setw(12) << "ours_ms"
-              << std::setw(14) << "baseline_ms" << std::setw(10) << "speedup" << std::setw(7) << "agree"
-              << "  detail\n";
+              << std::setw(14) << "baseline_ms" << std::setw(10) << "speedup" << std::setw(13) << threaded_column
+              << std::setw(7) << "agree" << "  detail\n";
   }
   for (size_t i = 0; i < selected.size(); ++i) {
     const save::bench::BenchResult r = selected[i]->run(options);
@@ -107,13 +127,16 @@ int main(int argc, char** argv) {
       results << (i ? ", " : "") << "{\"name\": " << JsonString(selected[i]->name)
               << ", \"ours_ms\": " << JsonNumber(r.ours_ms)
               << ", \"baseline_ms\": " << (r.baseline_ms ? JsonNumber(*r.baseline_ms) : "null")
-              << ", \"speedup\": " << JsonNumber(speedup) << ", \"agree\": " << (r.agree ? "true" : "false")
+              << ", \"speedup\": " << JsonNumber(speedup)
+              << ", \"ours_threaded_ms\": " << (r.ours_threaded_ms ? JsonNumber(*r.ours_threaded_ms) : "null")
+              << ", \"threads\": " << r.threads << ", \"agree\": " << (r.agree ? "true" : "false")
               << ", \"detail\": " << JsonString(r.detail) << "}";
     } else {
       std::cout << std::left << std::setw(30) << selected[i]->name << std::right << std::fixed << std::setprecision(3)
                 << std::setw(12) << r.ours_ms << std::setw(14)
                 << (r.baseline_ms ? JsonNumber(*r.baseline_ms) : std::string("-")) << std::setw(10)
-                << (r.baseline_ms ? JsonNumber(speedup) : std::string("-")) << std::setw(7)
+                << (r.baseline_ms ? JsonNumber(speedup) : std::string("-")) << std::setw(13)
+                << (r.ours_threaded_ms ? JsonNumber(*r.ours_threaded_ms) : std::string("-")) << std::setw(7)
                 << (r.agree ? "yes" : "NO") << "  " << r.detail << "\n";
     }
   }

@@ -1,9 +1,12 @@
 // map.integrate_640x480: one 640x480 labelled capture of prof_office (taken with the
 // simulator library from the spawn pose) integrated at 5 cm into an empty map: ours
-// (SemanticMap::Integrate, labels and registry included) against
-// octomap::OcTree::insertPointCloud(cloud, origin, 5 m, lazy_eval=false, discretize=true)
-// on the same points, in the same process. They agree when the occupied and free voxel
-// sets match on >= 99.9 % of the voxels either map knows.
+// (SemanticMap::Integrate, labels and registry included) against what an OctoMap user
+// writes for one scan: octomap::OcTree::insertPointCloud(cloud, origin, 5 m,
+// lazy_eval=true, discretize=true) and then updateInnerOccupancy() (the same leaves as
+// lazy_eval=false, without updating the inner nodes on every voxel), on the same points,
+// in the same process. Both on one thread (OctoMap has none); ours on the servers'
+// threads beside. They agree when the occupied and free voxel sets match on >= 99.9 % of
+// the voxels either map knows.
 #include <octomap/OcTree.h>
 
 #include <sstream>
@@ -31,24 +34,25 @@ BenchResult Run(const BenchOptions& options) {
 
   std::unique_ptr<SemanticMap> ours;
   BenchResult result;
-  result.ours_ms = bench::MedianMs(options.repeats, [&] {
+  bench::TimeOurs(options, [&] {
     ours = std::make_unique<SemanticMap>(0.05, sensor, NavGridConfig{});
     IntegrationResult r;
     size_t bad = 0;
     ours->Integrate(cloud, &r, &error, &bad);
-  });
+  }, &result);
 
   octomap::Pointcloud points;
   for (size_t i = 0; i < cloud.size(); ++i) points.push_back(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
   const octomap::point3d origin(float(cloud.p_WS.x()), float(cloud.p_WS.y()), float(cloud.p_WS.z()));
   std::unique_ptr<octomap::OcTree> tree;
-  result.baseline_ms = bench::MedianMs(options.repeats, [&] {
+  result.baseline_ms = bench::MedianMs(options, [&] {
     tree = std::make_unique<octomap::OcTree>(0.05);
     tree->setProbHit(sensor.prob_hit);
     tree->setProbMiss(sensor.prob_miss);
     tree->setClampingThresMin(sensor.clamp_min);
     tree->setClampingThresMax(sensor.clamp_max);
-    tree->insertPointCloud(points, origin, sensor.max_range_m, false, true);
+    tree->insertPointCloud(points, origin, sensor.max_range_m, true, true);
+    tree->updateInnerOccupancy();
   });
 
   // Compare voxel by voxel at leaf resolution (pruned octree leaves expanded).
@@ -87,6 +91,6 @@ BenchResult Run(const BenchOptions& options) {
 
 }  // namespace
 
-SAVE_BENCHMARK("map.integrate_640x480", "one prof_office capture into an empty 5 cm map: ours vs OcTree::insertPointCloud(discretize)", Run);
+SAVE_BENCHMARK("map.integrate_640x480", "one prof_office capture into an empty 5 cm map: ours vs OcTree::insertPointCloud(lazy_eval, discretize)", Run);
 
 }  // namespace save::planner

@@ -1,9 +1,10 @@
 // metrics.score_map: what one timeline row of `save explore` costs on the planner's side.
 // A 5 cm map of apartment_4 from 40 captures (8 yaws at the spawn and 1 m from it); every object's
 // ground-truth keys are scored against it. Ours: the map's own state of each key (what
-// QueryVoxels answers). Baseline: the map exported as .bt through OctoMap, read back by
-// octomap::OcTree::readBinary and searched key by key (what the client did before). They
-// agree when every object's count of occupied truth voxels is the same.
+// QueryVoxels answers). Baseline: the same map as an octomap::OcTree, loaded once before
+// the timing (exported as .bt and read back, as a client holding the map file has it),
+// searched key by key with search() and isNodeOccupied(). Both on one thread. They agree
+// when every object's count of occupied truth voxels is the same.
 #include <octomap/OcTree.h>
 
 #include <sstream>
@@ -48,21 +49,19 @@ BenchResult Run(const BenchOptions& options) {
 
   std::vector<size_t> ours(truth.size()), theirs(truth.size());
   BenchResult result;
-  result.ours_ms = bench::MedianMs(options.repeats, [&] {
+  result.ours_ms = bench::MedianMs(options, [&] {
     for (size_t i = 0; i < truth.size(); ++i) {
       ours[i] = 0;
       for (const VoxelKey& k : truth[i].keys) ours[i] += map.State(k) == VoxelState::kOccupied;
     }
   });
-  size_t bt_bytes = 0;
-  result.baseline_ms = bench::MedianMs(options.repeats, [&] {
-    const std::string bt = ExportOctree(map, OctreeFormat::kBinary);
-    bt_bytes = bt.size();
-    std::istringstream in(bt);
-    octomap::OcTree tree(0.05);
-    std::string line;
-    while (std::getline(in, line) && line != "data") {}   // the header, as the client read it
-    tree.readBinaryData(in);   // it prints " done." on stderr
+  const std::string bt = ExportOctree(map, OctreeFormat::kBinary);
+  std::istringstream in(bt);
+  octomap::OcTree tree(0.05);
+  std::string line;
+  while (std::getline(in, line) && line != "data") {}   // the header
+  tree.readBinaryData(in);   // it prints " done." on stderr
+  result.baseline_ms = bench::MedianMs(options, [&] {
     for (size_t i = 0; i < truth.size(); ++i) {
       theirs[i] = 0;
       for (const VoxelKey& k : truth[i].keys) {
@@ -78,14 +77,14 @@ BenchResult Run(const BenchOptions& options) {
   map.CountStates(&occupied, &free);
   std::ostringstream detail;
   detail << truth.size() << " objects, " << truth_keys << " truth voxels, " << perceived << " of them occupied; map "
-         << occupied << " occupied + " << free << " free voxels, .bt " << bt_bytes / 1024 << " KiB";
+         << occupied << " occupied + " << free << " free voxels, .bt " << bt.size() / 1024 << " KiB";
   result.detail = detail.str();
   return result;
 }
 
 }  // namespace
 
-SAVE_BENCHMARK("metrics.score_map", "score apartment_4's truth voxels against a 40-capture map: state lookups vs .bt export + OctoMap read + search",
+SAVE_BENCHMARK("metrics.score_map", "score apartment_4's truth voxels against a 40-capture map: state lookups vs search() on the map loaded as an OcTree",
                Run);
 
 }  // namespace save::planner

@@ -1,14 +1,19 @@
 // nbv.info_gain_8x320x240: the unobserved-voxel gains of the 8 S-AvE candidates of the
 // nearest object, 320 x 240 rays each, on a prof_office map built from five captures (the
 // spawn and a turn on the spot): ours (ComputeGain: rays that cannot reach the target's
-// box skipped, each walk stopped past it, flat voxel lookups, the candidates on two threads
-// as the planner runs them) against the original's and rpg's method on the same map as an
-// octomap::OcTree — computeRayKeys to the camera's range and search() per key — fed to the
-// same scorer. They agree when every score is equal.
+// box skipped, the stretch before it skipped where the occlusion grid shows it clear,
+// each walk stopped past it, flat voxel lookups) against what an OctoMap user writes for
+// the same gains on the same map as an octomap::OcTree: each ray culled by a slab test
+// against the box, computeRayKeys from the camera to just past the box (or to the range),
+// search() per key, fed to the same scorer. Both on one thread; ours on the servers'
+// threads beside, as the planner runs the candidates. They agree when every score is equal.
 //
 // nbv.next_best_view_s_ave: a whole S-AvE NextBestView decision on that map (target,
-// candidates, gains, reachability, path); ours only. It agrees when it answers with a
-// reachable goal.
+// candidates, gains, reachability, path); ours only, on one thread and on the servers'.
+// It agrees when the decision matches one worked out beside it: the target is the
+// nearest object (box centre to the camera), every candidate that got a gain has the
+// OctoMap walk's gain, and the goal is the candidate of highest gain among those not
+// proven unreachable, with a path.
 #include <octomap/OcTree.h>
 
 #include <sstream>
@@ -63,30 +68,96 @@ const Scene& BenchScene() {
   return *scene;
 }
 
-/* The S-AvE candidates of the nearest object, as the planner makes them. */
-std::vector<GainQuery> Queries(const Scene& scene) {
-  const SemanticMap& map = scene.session->map();
+/* The objects the map holds voxels of, nearest first (box centre to the camera at the
+   spawn; ties by instance id, the map's order). */
+std::vector<const ObjectRecord*> ByDistance(const Scene& scene) {
+  const Eigen::Vector3d camera_W(0, 0, scene.config.camera.height_m);
+  std::vector<std::pair<double, const ObjectRecord*>> objects;
+  for (const auto& [id, o] : scene.session->map().objects()) {
+    if (o.occupied_voxels > 0) objects.emplace_back((0.5 * (o.box_min + o.box_max) - camera_W).norm(), &o);
+  }
+  std::stable_sort(objects.begin(), objects.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<const ObjectRecord*> sorted;
+  for (const auto& [distance, o] : objects) sorted.push_back(o);
+  return sorted;
+}
+
+StrategyContext Context(const Scene& scene) {
+  StrategyContext context;
+  context.ontology = &scene.ontology;
+  context.camera = scene.config.camera;
+  context.robot_model = scene.config.robot;
+  context.resolution_m = scene.config.resolution_m;
+  return context;
+}
+
+/* An object's S-AvE circle with its 8 candidates, as the planner makes them. */
+struct Views {
+  ViewCircle circle;
+  std::vector<CandidateView> candidates;
+};
+
+Views ViewsOfObject(const Scene& scene, const ObjectRecord& o) {
   const CameraModel& camera = scene.config.camera;
-  const Eigen::Vector3d camera_W(0, 0, camera.height_m);
-  const ObjectRecord* target = nullptr;
-  for (const auto& [id, o] : map.objects()) {
-    if (o.occupied_voxels == 0) continue;
-    if (!target || (0.5 * (o.box_min + o.box_max) - camera_W).norm() < (0.5 * (target->box_min + target->box_max) - camera_W).norm()) {
-      target = &o;
-    }
-  }
-  const StrategyContext context{&scene.ontology, camera, {0.0, 0.0}, AveParams{}, 2.5};
-  const ViewCircle circle = FindStrategy("s-ave")->ViewsOf({target->box_min, target->box_max, target->Centroid(), target->class_name}, context);
+  const ViewCircle circle = FindStrategy("s-ave")->ViewsOf({o.box_min, o.box_max, o.Centroid(), o.class_name}, Context(scene));
+  return {circle, CandidatesOnCircle(circle, 8, camera, {camera.pitch_rad})};
+}
+
+/* The gain query of one view of the circle's box, with the default parameters. */
+GainQuery QueryOf(const Scene& scene, const ViewCircle& circle, const CandidateView& view) {
+  const NbvParameters p;
+  GainQuery q;
+  q.X_WC = view.X_WC;
+  q.rays_h = p.gain_rays_h;
+  q.rays_v = p.gain_rays_v;
+  q.camera = scene.config.camera;
+  q.box_min = circle.box_min - Eigen::Vector3d::Constant(p.box_inflation_m);
+  q.box_max = circle.box_max + Eigen::Vector3d::Constant(p.box_inflation_m);
+  return q;
+}
+
+/* The S-AvE candidates of the nearest object. */
+std::vector<GainQuery> Queries(const Scene& scene) {
+  const Views views = ViewsOfObject(scene, *ByDistance(scene).front());
   std::vector<GainQuery> queries;
-  for (const CandidateView& v : CandidatesOnCircle(circle, 8, camera, {camera.pitch_rad})) {
-    GainQuery q;
-    q.X_WC = v.X_WC;
-    q.camera = camera;
-    q.box_min = circle.box_min - Eigen::Vector3d::Constant(0.1);
-    q.box_max = circle.box_max + Eigen::Vector3d::Constant(0.1);
-    queries.push_back(q);
-  }
+  for (const CandidateView& v : views.candidates) queries.push_back(QueryOf(scene, views.circle, v));
   return queries;
+}
+
+/* The baseline's gain of one query: OctoMap's ray keys and search() per key. */
+double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const GainQuery& query) {
+  MetricScorer<UnobservedVoxel> scorer(map, query);   // the metric's own scorer, as ComputeGain calls it
+  const GainRays& rays = scorer.rays();
+  const Eigen::Vector3d& o = rays.origin;
+  const octomap::point3d origin(float(o.x()), float(o.y()), float(o.z()));
+  const double res = map.resolution();
+  octomap::KeyRay ray;
+  for (const Eigen::Vector3d& d : rays.directions) {
+    // Slab test against the box grown by a voxel: a ray that never enters it within range
+    // scores nothing, and none of its voxels past the box can score.
+    double t0 = 0.0, t1 = rays.range;
+    for (int k = 0; k < 3 && t0 <= t1; ++k) {
+      const double lo = rays.box_min_W[k] - res, hi = rays.box_max_W[k] + res;
+      if (std::abs(d[k]) < 1e-12) {
+        if (o[k] < lo || o[k] > hi) t0 = t1 + 1.0;
+        continue;
+      }
+      double a = (lo - o[k]) / d[k], b = (hi - o[k]) / d[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    }
+    if (t0 <= t1) {
+      const Eigen::Vector3f end = t1 + 2.0 * res < rays.range ? (o + (t1 + 2.0 * res) * d).cast<float>() : rays.RayEnd(d);
+      tree.computeRayKeys(origin, octomap::point3d(end.x(), end.y(), end.z()), ray);
+      for (const octomap::OcTreeKey& k : ray) {
+        const octomap::OcTreeNode* node = tree.search(k);
+        if (!scorer.Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
+      }
+    }
+    scorer.EndRay();
+  }
+  return scorer.Result();
 }
 
 BenchResult RunInfoGain(const BenchOptions& options) {
@@ -96,43 +167,60 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   std::vector<double> ours(queries.size()), theirs(queries.size());
   const GainMetricInfo& metric = *FindGainMetric("unobserved-voxel");
   BenchResult result;
-  result.ours_ms = bench::MedianMs(options.repeats, [&] {
-    // As the planner: one occlusion grid per decision, then the candidates on two threads.
+  bench::TimeOurs(options, [&] {
+    // As the planner: one occlusion grid per decision, then the candidates on the threads.
     const OcclusionGrid occluders(map);
     ParallelFor(queries.size(), [&](size_t i) {
       GainQuery q = queries[i];
       q.occluders = &occluders;
       ours[i] = ComputeGain(map, q, metric);
     });
-  });
+  }, &result);
   const std::unique_ptr<octomap::OcTree> tree = BuildOcTree(map);
-  octomap::KeyRay ray;
-  result.baseline_ms = bench::MedianMs(std::min(options.repeats, 3), [&] {
-    for (size_t i = 0; i < queries.size(); ++i) {
-      // The metric's own scorer, called directly as ComputeGain calls it.
-      MetricScorer<UnobservedVoxel> scorer(map, queries[i]);
-      const GainRays& rays = scorer.rays();
-      const octomap::point3d origin(float(rays.origin.x()), float(rays.origin.y()), float(rays.origin.z()));
-      for (const Eigen::Vector3d& d : rays.directions) {
-        const Eigen::Vector3f end = rays.RayEnd(d);
-        tree->computeRayKeys(origin, octomap::point3d(end.x(), end.y(), end.z()), ray);
-        for (const octomap::OcTreeKey& k : ray) {
-          const octomap::OcTreeNode* node = tree->search(k);
-          if (!scorer.Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
-        }
-        scorer.EndRay();
-      }
-      theirs[i] = scorer.Result();
-    }
-  });
+  result.baseline_ms = bench::MedianMs(options, [&] {
+    for (size_t i = 0; i < queries.size(); ++i) theirs[i] = OctoMapGain(map, *tree, queries[i]);
+  }, 3);
   result.agree = ours == theirs;
   std::ostringstream detail;
   detail.precision(1);
   detail << std::fixed << "gains";
   for (const double g : ours) detail << " " << g;
-  detail << "; ours on 2 threads, the baseline on 1";
   result.detail = detail.str();
   return result;
+}
+
+/* Whether `decision`, from the spawn with the default parameters, is the one worked out
+   beside it: the objects nearer than its target each have no candidate that passes the
+   cheap reachability checks with an OctoMap gain at the threshold (S-AvE processes them
+   as reconstructed or unreachable), and among the target's candidates every one that got
+   a gain has the OctoMap walk's, and the goal has the highest of those not proven
+   unreachable by their path search. */
+bool CheckDecision(const Scene& scene, const NbvRequest& request, const NbvDecision& decision) {
+  const SemanticMap& map = scene.session->map();
+  if (decision.done || decision.path.empty() || decision.candidates.empty()) return false;
+  const std::unique_ptr<octomap::OcTree> tree = BuildOcTree(map);
+  const NbvParameters p;
+  for (const ObjectRecord* o : ByDistance(scene)) {
+    if (o->instance_id == decision.target_id) break;
+    const Views views = ViewsOfObject(scene, *o);
+    GoalReacher reacher(map, scene.config.robot, request.robot, p.unknown_is_obstacle);
+    for (const CandidateView& v : views.candidates) {
+      std::string why;
+      if (reacher.Check({v.x, v.y, v.yaw}, {}, &why) != Reach::kUnchecked) continue;
+      if (OctoMapGain(map, *tree, QueryOf(scene, views.circle, v)) >= p.gain_threshold) return false;
+    }
+  }
+  double best = -1.0;
+  const ScoredCandidate* goal = nullptr;
+  for (const ScoredCandidate& c : decision.candidates) {
+    const bool scored = c.reach == Reach::kUnchecked || c.reach == Reach::kReachable || c.reach == Reach::kNoPath;
+    if (!scored) continue;
+    if (OctoMapGain(map, *tree, QueryOf(scene, decision.circle, c.view)) != c.gain) return false;
+    if (c.reach == Reach::kReachable) goal = &c;
+    if (c.reach != Reach::kNoPath) best = std::max(best, c.gain);
+  }
+  return goal != nullptr && goal->gain == best && goal->gain >= p.gain_threshold && goal->view.x == decision.goal.x &&
+         goal->view.y == decision.goal.y && goal->view.yaw == decision.goal.yaw;
 }
 
 BenchResult RunNextBestView(const BenchOptions& options) {
@@ -142,12 +230,12 @@ BenchResult RunNextBestView(const BenchOptions& options) {
   request.strategy = FindStrategy("s-ave");
   NbvDecision decision;
   BenchResult result;
-  result.ours_ms = bench::MedianMs(options.repeats, [&] {
+  bench::TimeOurs(options, [&] {
     ExplorationState state;
     request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     decision = DecideNextBestView(scene.session->map(), scene.config, scene.session->counters(), scene.ontology, &state, request);
-  });
-  result.agree = !decision.done && !decision.path.empty();
+  }, &result);
+  result.agree = CheckDecision(scene, request, decision);
   std::ostringstream detail;
   detail.precision(1);
   detail << std::fixed << "target " << decision.target_id << " (" << decision.target_class << "), stages: candidates "

@@ -1,7 +1,9 @@
 // sim.capture_640x480: one 640x480 labelled capture in prof_office from the spawn pose,
 // rendered through the simulator's Scene (a BVH over the world's primitives with exact
 // ray-primitive tests) and through Bullet, the same rays cast one by one with
-// btCollisionWorld::rayTest and a ClosestRayResultCallback, in the same process.
+// btCollisionWorld::rayTest and a ClosestRayResultCallback, in the same process. Both on
+// one thread (Bullet's collision world is not thread-safe); ours on the servers' threads
+// beside.
 // They agree when >= 99.99 % of pixels have the same instance id and depths within 1 mm.
 #include <cmath>
 #include <sstream>
@@ -32,23 +34,29 @@ BenchResult Run(const BenchOptions& options) {
   const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml");
   const Scene scene(world);
   const BulletWorld bullet(world, world.robot);
-  const DepthCamera camera(world.camera);
+  const DepthCamera camera(world.camera, 1), threaded(world.camera);
   const Pose2D pose = world.spawn;
-  DepthImage ours, theirs;
+  DepthImage ours, ours_threaded, theirs;
   BenchResult result;
   // Both sides render into buffers kept from their previous run, as the simulator does.
-  result.ours_ms = bench::MedianMs(options.repeats, [&] { camera.Render(scene, pose, nullptr, &ours); });
-  result.baseline_ms = bench::MedianMs(std::min(options.repeats, 3), [&] { camera.Render(bullet, pose, nullptr, &theirs); });
+  result.ours_ms = bench::MedianMs(options, [&] { camera.Render(scene, pose, nullptr, &ours); });
+  result.threads = static_cast<unsigned>(threaded.threads());
+  if (threaded.threads() > 1) {
+    result.ours_threaded_ms = bench::MedianMs(options, [&] { threaded.Render(scene, pose, nullptr, &ours_threaded); });
+  } else {
+    ours_threaded = ours;
+  }
+  result.baseline_ms = bench::MedianMs(options, [&] { camera.Render(bullet, pose, nullptr, &theirs); }, 3);
   const double agreement = Agreement(ours, theirs);
-  result.agree = agreement >= 0.9999;
+  result.agree = agreement >= 0.9999 && Agreement(ours, ours_threaded) == 1.0;
   size_t labelled = 0;
   for (const uint32_t id : ours.instance_ids) labelled += id != 0;
   std::ostringstream detail;
   detail.precision(4);
-  detail << std::fixed << 100.0 * agreement << " % of pixels agree; ours on " << camera.threads()
-         << " threads, Bullet on 1 (not thread-safe); " << scene.num_primitives() << " primitives; "
+  detail << std::fixed << 100.0 * agreement << " % of pixels agree (ours on 1 and " << threaded.threads()
+         << " threads give the same image); " << scene.num_primitives() << " primitives; "
          << labelled << " object pixels; " << ours.no_return << " no-return; "
-         << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s";
+         << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s on one thread";
   result.detail = detail.str();
   return result;
 }

@@ -1,5 +1,6 @@
 #include "server/api/cloud_assembler.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "common/rpc/validate.h"
@@ -87,8 +88,15 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
       return InvalidField("chunk.instance_classes[" + std::to_string(id) + "]", "must be 1-64 characters");
     }
   }
-  // All checks passed: only now does the chunk become part of the cloud.
+  // All checks passed: only now does the chunk become part of the cloud. The first chunk
+  // reserves the whole announced cloud (the chunks before the last are equally full), so
+  // the later ones are copied in place, not grown into fresh memory.
   const size_t old_size = cloud_.size();
+  if (received_ == 0) {
+    const size_t announced = std::min<size_t>(max_points_, size_t{num_chunks_} * points);
+    cloud_.xyz_W.reserve(3 * announced);
+    cloud_.instance_ids.reserve(announced);
+  }
   if (points > 0) {   // memcpy may not take the null data() of an empty vector, even for 0 bytes
     cloud_.xyz_W.resize(3 * (old_size + points));
     cloud_.instance_ids.resize(old_size + points);

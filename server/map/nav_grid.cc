@@ -123,6 +123,27 @@ std::vector<uint32_t> NavGrid::BumpedCells() const {
   return cells;
 }
 
+void NavGrid::Passable(uint16_t x0, uint16_t y0, int width, int height, bool unknown_is_obstacle,
+                       std::vector<uint8_t>* out) const {
+  // A cell no tile holds is unknown and not blocked, as State and Blocked answer.
+  out->assign(static_cast<size_t>(width) * height, unknown_is_obstacle ? 0 : 1);
+  const int x_end = x0 + width, y_end = y0 + height;
+  constexpr int kSide = 1 << kTileBits;
+  for (const auto& [id, tile] : tiles_) {
+    const int tx = static_cast<int>((id >> 16) << kTileBits), ty = static_cast<int>((id & 0xFFFF) << kTileBits);
+    const int xa = std::max<int>(tx, x0), xb = std::min(tx + kSide, x_end);
+    const int ya = std::max<int>(ty, y0), yb = std::min(ty + kSide, y_end);
+    for (int y = ya; y < yb; ++y) {
+      const Cell* row = &tile->cells[(y - ty) << kTileBits];
+      uint8_t* marks = out->data() + static_cast<size_t>(y - y0) * width;
+      for (int x = xa; x < xb; ++x) {
+        const Cell& c = row[x - tx];
+        marks[x - x0] = c.inflation == 0 && !(unknown_is_obstacle && c.state == CellState::kUnknown);
+      }
+    }
+  }
+}
+
 bool NavGrid::Bumped(uint16_t kx, uint16_t ky) const {
   const Cell* c = Find(kx, ky);
   return c != nullptr && c->bumped;

@@ -59,6 +59,12 @@ class NavGrid {
      Returns the cells whose blocked flag changed; none when it was bumped already. */
   std::vector<uint32_t> AddBump(uint16_t kx, uint16_t ky);
   bool Bumped(uint16_t kx, uint16_t ky) const;
+  /* Marks of the cells the robot's centre may stand in by the grid, for the window of
+     `width` x `height` cells from (x0, y0): out[(y - y0) * width + (x - x0)] is 1 when the
+     cell is not blocked, and not unknown when `unknown_is_obstacle`, else 0. One pass over
+     the tiles, for searches that would otherwise look each neighbour up in the tile map. */
+  void Passable(uint16_t x0, uint16_t y0, int width, int height, bool unknown_is_obstacle,
+                std::vector<uint8_t>* out) const;
   /* Every bumped cell (PackCell), ascending. */
   std::vector<uint32_t> BumpedCells() const;
   /* The key range that holds every known cell: [x_min, x_max] x [y_min, y_max]; empty

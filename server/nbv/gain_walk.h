@@ -155,18 +155,26 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
     if (t0 > t1) continue;
     // Voxels entered before the (grown) box less two voxels lie outside the box: when none
     // of them can be occupied either, the walk starts after them.
+    // Where only part of that stretch is clear, the walk starts where the clear part ends.
     double skip = 0.0;
     const double cut = t0 - 2.0 * res;
-    if (query.occluders != nullptr && cut > 0.0 && query.occluders->SegmentClear(o, d, cut)) skip = cut;
+    if (query.occluders != nullptr && cut > 0.0) skip = query.occluders->ClearUntil(o, d, cut);
     // Past the box nothing can score: a DDA step crosses one voxel boundary, so
     // sqrt(3) (t1 - skip) / res + 3 steps take the walk beyond it.
     const size_t max_steps = static_cast<size_t>((t1 - skip) / res * 1.7321) + 3;
     const Eigen::Vector3f end = rays.RayEnd(d);
     size_t steps = 0;
+    bool entered = false;
     ForEachRayKey(
         map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
         [&](const VoxelKey& k) {
           if (++steps > max_steps) return false;
+          // A ray's voxels cross the box's keys in one run: once out of it again, nothing
+          // further along can score (outside the box a voxel only ends the ray).
+          const bool in_box = k.x >= rays.box_lo.x && k.x <= rays.box_hi.x && k.y >= rays.box_lo.y &&
+                              k.y <= rays.box_hi.y && k.z >= rays.box_lo.z && k.z <= rays.box_hi.z;
+          if (!in_box && entered) return false;
+          entered = entered || in_box;
           return scorer.Visit(k, cursor.Get(k));
         },
         skip);

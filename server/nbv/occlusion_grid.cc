@@ -45,14 +45,21 @@ bool OcclusionGrid::MayOcclude(const Eigen::Vector3d& p) const {
 }
 
 bool OcclusionGrid::SegmentClear(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
-  // Every point of the segment is within half a sample spacing of a sample, so within one
-  // cell index of the sample's cell on every axis: the neighbours the flags include.
+  return ClearUntil(origin, direction, length) >= length;
+}
+
+double OcclusionGrid::ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
+  // Every point within half a sample spacing of a clear sample is within one cell index of
+  // the sample's cell on every axis: the neighbours the flags include. The samples a
+  // spacing apart leave no point of the segment farther than that from one.
   const double spacing = cell_m_;
   const int samples = static_cast<int>(std::ceil(length / spacing));
   for (int i = 0; i <= samples; ++i) {
-    if (MayOcclude(origin + std::min(length, i * spacing) * direction)) return false;
+    if (MayOcclude(origin + std::min(length, i * spacing) * direction)) {
+      return i == 0 ? 0.0 : std::min(length, (i - 0.5) * spacing);
+    }
   }
-  return true;
+  return length;
 }
 
 }  // namespace save::planner

@@ -43,12 +43,18 @@ bool FootprintChecker::Collides(const SemanticMap& map, const Pose2D& pose, bool
     return true;
   }
   fcl::CollisionRequestd request;
+  // A voxel whose centre lies farther from the body's axis than the body's circumscribed
+  // radius plus half the voxel's diagonal across the floor cannot touch it: FCL is asked
+  // about the others only.
+  const double reach = impl_->radius + res * std::sqrt(0.5) + 1e-6;   // a touch FCL may call contact stays FCL's
+  VoxelStore::Cursor cursor(map.store());   // neighbours share a block: one lookup per block
   // int counters: a uint16 one would wrap at the key range's last key and never stop.
   for (int kz = z0; kz <= z1; ++kz) {
     for (int ky = y0; ky <= y1; ++ky) {
       for (int kx = x0; kx <= x1; ++kx) {
-        const VoxelState state = map.State({uint16_t(kx), uint16_t(ky), uint16_t(kz)});
+        const VoxelState state = map.StateOf(cursor.Get({uint16_t(kx), uint16_t(ky), uint16_t(kz)}));
         if (state == VoxelState::kFree || (state == VoxelState::kUnknown && !unknown_is_obstacle)) continue;
+        if (std::hypot(keys.ToCoord(uint16_t(kx)) - pose.x, keys.ToCoord(uint16_t(ky)) - pose.y) > reach) continue;
         fcl::Transform3d X_voxel = fcl::Transform3d::Identity();
         X_voxel.translation() = Eigen::Vector3d(keys.ToCoord(uint16_t(kx)), keys.ToCoord(uint16_t(ky)), keys.ToCoord(uint16_t(kz)));
         const fcl::CollisionObjectd box(voxel, X_voxel);

@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <deque>
 
 #include "server/reach/reachability.h"
 
@@ -34,28 +33,44 @@ GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_i
   y0_ = std::max(0, lo_y);
   width_ = std::min(65535, hi_x) - x0_ + 1;
   height_ = std::min(65535, hi_y) - y0_ + 1;
-  reached_.assign(static_cast<size_t>(width_) * height_, 0);
-  parent_.assign(reached_.size(), -1);
-  std::deque<std::pair<int, int>> queue;
-  const auto cell_ok = [&](int x, int y) {
-    if (x < x0_ || y < y0_ || x >= x0_ + width_ || y >= y0_ + height_) return false;
-    return Traversable(keys.ToCoord(uint16_t(x)), keys.ToCoord(uint16_t(y)));
-  };
-  reached_[static_cast<size_t>(start_y_ - y0_) * width_ + (start_x_ - x0_)] = 1;
-  queue.emplace_back(start_x_, start_y_);
-  while (!queue.empty()) {
-    const auto [x, y] = queue.front();
-    queue.pop_front();
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if ((dx == 0 && dy == 0) || !cell_ok(nx, ny)) continue;
-        const size_t index = static_cast<size_t>(ny - y0_) * width_ + (nx - x0_);
-        if (reached_[index]) continue;
-        reached_[index] = 1;
-        parent_[index] = (y - y0_) * width_ + (x - x0_);
-        queue.emplace_back(nx, ny);
+  // The grid's answer for every cell of the window in one pass; the search then costs a
+  // byte per neighbour (Traversable's own rule for the cells around the start aside).
+  map.nav_grid().Passable(static_cast<uint16_t>(x0_), static_cast<uint16_t>(y0_), width_, height_,
+                          unknown_is_obstacle_, &passable_);
+  // Traversable's rule for the robot's own surroundings: the cells within the radius of
+  // its position may be entered whatever the grid says.
+  std::vector<uint8_t> open = passable_;
+  const int near = static_cast<int>(std::ceil(free_radius_m_ / map.resolution())) + 1;
+  for (int y = std::max<int>(y0_, start_y_ - near); y <= std::min<int>(y0_ + height_ - 1, start_y_ + near); ++y) {
+    for (int x = std::max<int>(x0_, start_x_ - near); x <= std::min<int>(x0_ + width_ - 1, start_x_ + near); ++x) {
+      if (std::hypot(keys.ToCoord(uint16_t(x)) - start_.x, keys.ToCoord(uint16_t(y)) - start_.y) <= free_radius_m_) {
+        open[static_cast<size_t>(y - y0_) * width_ + (x - x0_)] = 1;
       }
+    }
+  }
+  parent_.assign(passable_.size(), kUnreached);
+  // Breadth first, in the order the cells were reached (a vector read from the front), the
+  // 8 neighbours in rows from below; a reached cell is closed in `open`.
+  const int32_t w = width_;
+  const int32_t offsets[8] = {-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
+  const int dxs[8] = {-1, 0, 1, -1, 1, -1, 0, 1}, dys[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+  std::vector<int32_t> queue;
+  queue.reserve(std::min<size_t>(passable_.size(), 1 << 20));
+  const int32_t first = (start_y_ - y0_) * w + (start_x_ - x0_);
+  parent_[static_cast<size_t>(first)] = -1;
+  open[static_cast<size_t>(first)] = 0;
+  queue.push_back(first);
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int32_t at = queue[head];
+    const int x = at % w, y = at / w;
+    const bool inside = x > 0 && y > 0 && x < w - 1 && y < height_ - 1;   // all 8 neighbours in the window
+    for (int n = 0; n < 8; ++n) {
+      if (!inside && (x + dxs[n] < 0 || y + dys[n] < 0 || x + dxs[n] >= w || y + dys[n] >= height_)) continue;
+      const int32_t index = at + offsets[n];
+      if (!open[static_cast<size_t>(index)]) continue;
+      open[static_cast<size_t>(index)] = 0;
+      parent_[static_cast<size_t>(index)] = at;
+      queue.push_back(index);
     }
   }
 }
@@ -69,7 +84,7 @@ int GridReach::Index(double x, double y) const {
 
 bool GridReach::Reachable(double x, double y) const {
   const int i = Index(x, y);
-  return i >= 0 && reached_[static_cast<size_t>(i)] != 0;
+  return i >= 0 && parent_[static_cast<size_t>(i)] != kUnreached;
 }
 
 bool GridReach::Traversable(double x, double y) const {
@@ -77,6 +92,9 @@ bool GridReach::Traversable(double x, double y) const {
   if (std::hypot(x - start_.x, y - start_.y) <= free_radius_m_) return true;
   uint16_t kx, ky;
   if (!map_.keys().ToKey(x, &kx) || !map_.keys().ToKey(y, &ky)) return false;
+  if (kx >= x0_ && ky >= y0_ && kx < x0_ + width_ && ky < y0_ + height_) {
+    return passable_[static_cast<size_t>(ky - y0_) * width_ + (kx - x0_)] != 0;
+  }
   const NavGrid& grid = map_.nav_grid();
   if (grid.Blocked(kx, ky)) return false;
   return !(unknown_is_obstacle_ && grid.State(kx, ky) == CellState::kUnknown);
@@ -94,7 +112,7 @@ bool GridReach::SegmentTraversable(double x0, double y0, double x1, double y1) c
 
 std::vector<Pose2D> GridReach::GridPath(const Pose2D& goal) const {
   const int end = Index(goal.x, goal.y);
-  if (end < 0 || !reached_[static_cast<size_t>(end)]) return {};
+  if (end < 0 || parent_[static_cast<size_t>(end)] == kUnreached) return {};
   std::vector<Pose2D> cells;
   for (int i = end; i >= 0; i = parent_[static_cast<size_t>(i)]) {
     const uint16_t kx = static_cast<uint16_t>(x0_ + i % width_), ky = static_cast<uint16_t>(y0_ + i / width_);

@@ -60,8 +60,9 @@ class GridReach {
   const SemanticMap& map_;
   bool unknown_is_obstacle_;
   int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
-  std::vector<uint8_t> reached_;
-  std::vector<int32_t> parent_;   // per reached cell: the cell it was reached from (-1 = the start)
+  static constexpr int32_t kUnreached = -2;
+  std::vector<uint8_t> passable_;  // per cell of the window: NavGrid::Passable
+  std::vector<int32_t> parent_;    // per cell: the cell it was reached from (-1 = the start; kUnreached)
   uint16_t start_x_ = 0, start_y_ = 0;
   double free_radius_m_ = 0.0;
   Pose2D start_;

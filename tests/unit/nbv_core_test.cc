@@ -260,6 +260,29 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   EXPECT_GT(ComputeGain(map, q, *FindGainMetric("unobserved-voxel")), 100.0);
 }
 
+TEST(OcclusionGridTest, ASegmentIsClearUpToHalfACellPastTheLastClearSample) {
+  // One occupied voxel at x 1.00-1.05 m: its 20 cm cell [1.0, 1.2) and the neighbours
+  // [0.8, 1.0) and [1.2, 1.4) may occlude.
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  VoxelKey k;
+  ASSERT_TRUE(map.keys().ToKey(1.025f, 0.025f, 0.025f, &k));
+  map.RestoreVoxel(k, 2.0f);
+  map.FinishRestore(0);
+  const OcclusionGrid grid(map);
+  const Eigen::Vector3d x(1, 0, 0);
+  // From x = 0.01 the samples fall at 0.01, 0.21, 0.41, 0.61 and 0.81 m; the last is in a
+  // flagged cell, so the segment is clear up to half a spacing past 0.61: 3.5 x 0.2 m.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 2.0), 0.7);
+  EXPECT_FALSE(grid.SegmentClear({0.01, 0.01, 0.01}, x, 2.0));
+  // Ending at 0.51 m (samples 0.01, 0.21, 0.41, 0.51): all clear.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 0.5), 0.5);
+  EXPECT_TRUE(grid.SegmentClear({0.01, 0.01, 0.01}, x, 0.5));
+  // Starting in a flagged cell: nothing is known clear.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.9, 0.01, 0.01}, x, 2.0), 0.0);
+  // Passing 0.45 m above it (cells two up): clear all the way.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.46}, x, 2.0), 2.0);
+}
+
 /* A crate seen from 2 m, and no floor at all: every AVE candidate around it stands on
    floor nobody has seen, and the object is processed as unreachable, saying so. */
 TEST(NextBestViewTest, AnObjectWithoutReachableViewsSaysHowItsCandidatesFailed) {

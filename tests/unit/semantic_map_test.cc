@@ -388,6 +388,44 @@ TEST(NavGridTest, FloorSeenIsFreeObstaclesBlockWithinTheRadius) {
   EXPECT_EQ(grid.State(32768 - 40, y0), CellState::kUnknown);
 }
 
+TEST(NavGridTest, PassableMarksAWindowAsStateAndBlockedAnswerCellByCell) {
+  NavGridConfig nav;
+  nav.inflation_radius_m = 0.2;
+  SemanticMap map(0.05, SensorModel{}, nav);
+  // The same floor and obstacle as above: floor along x 1.0-2.0 m (keys +20..+39) at
+  // y key +0, the obstacle at (+30, +10) blocking 4 cells around it.
+  IntegrateFloorAnd(map, 1.0f, 2.0f, 0.01f, {{1.525f, 0.525f, 0.325f}}, 9);
+  const NavGrid& grid = map.nav_grid();
+  // A window across tile edges (tiles are 64 cells: key 32768 starts one) and past what is known.
+  const uint16_t x0 = 32768 - 5, y0 = 32768 - 3;
+  const int width = 80, height = 20;
+  for (const bool unknown_is_obstacle : {false, true}) {
+    std::vector<uint8_t> marks;
+    grid.Passable(x0, y0, width, height, unknown_is_obstacle, &marks);
+    ASSERT_EQ(marks.size(), size_t(width * height));
+    int passable = 0;
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const uint16_t kx = uint16_t(x0 + x), ky = uint16_t(y0 + y);
+        const bool expected =
+            !grid.Blocked(kx, ky) && !(unknown_is_obstacle && grid.State(kx, ky) == CellState::kUnknown);
+        ASSERT_EQ(marks[size_t(y * width + x)], expected ? 1 : 0) << kx << ", " << ky << " " << unknown_is_obstacle;
+        passable += expected;
+      }
+    }
+    if (!unknown_is_obstacle) {
+      // All but the obstacle's disk of radius 4 cells: the 49 cells within 0.2 m of it.
+      EXPECT_EQ(passable, width * height - 49);
+    } else {
+      // Only cells seen free: the floor's 20 (none within 0.2 m of the obstacle 10 cells
+      // away) and the few just before it whose floor voxels the rays crossed.
+      for (int x = 20; x < 40; ++x) EXPECT_EQ(marks[size_t(3 * width + 5 + x)], 1) << x;
+      EXPECT_GE(passable, 20);
+      EXPECT_LE(passable, 25);
+    }
+  }
+}
+
 TEST(NavGridTest, AVoxelWhoseBottomIsAtTheRobotsTopDoesNotBlock) {
   NavGridConfig nav;
   nav.band_max_m = 0.7;   // the robot's height, on a voxel boundary at 5 cm
