@@ -1,6 +1,8 @@
 // The S-AvE and AVE formulas with hand-computed numbers, the gain metrics on a hand-built
 // map, and the fast gain against a walk of every ray to the camera's range.
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -258,6 +260,31 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
     EXPECT_EQ(ComputeGain(map, skipping, *m), reference->Result()) << m->name;
   }
   EXPECT_GT(ComputeGain(map, q, *FindGainMetric("unobserved-voxel")), 100.0);
+}
+
+TEST(RayKeysTest, AWalkThatSkipsVisitsTheFullWalksVoxelsFromWhereItStarts) {
+  const KeyMath keys(0.05);
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<float> coord(-4.0f, 4.0f);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    const float o[3] = {coord(random), coord(random), 0.5f + 0.25f * coord(random)};
+    const float e[3] = {coord(random), coord(random), 0.5f + 0.25f * coord(random)};
+    std::vector<VoxelKey> full, skipped;
+    ForEachRayKey(keys, o[0], o[1], o[2], e[0], e[1], e[2], [&](const VoxelKey& k) { full.push_back(k); });
+    const double length = std::sqrt(double((e[0] - o[0]) * (e[0] - o[0]) + (e[1] - o[1]) * (e[1] - o[1]) +
+                                           (e[2] - o[2]) * (e[2] - o[2])));
+    const double skip = unit(random) * length;
+    ForEachRayKey(keys, o[0], o[1], o[2], e[0], e[1], e[2], [&](const VoxelKey& k) { skipped.push_back(k); }, skip);
+    // The skipped walk's voxels are a tail of the full walk's, and it left out the
+    // voxels before the skip: at most the ones entered within the first `skip` metres.
+    ASSERT_LE(skipped.size(), full.size());
+    ASSERT_TRUE(std::equal(skipped.begin(), skipped.end(), full.end() - static_cast<std::ptrdiff_t>(skipped.size())))
+        << i << " skip " << skip << " of " << length;
+    if (skip > 0.0 && skip < length - 1.7321 * 0.05) {
+      EXPECT_LT(skipped.size(), full.size()) << i;
+    }
+  }
 }
 
 TEST(OcclusionGridTest, ASegmentIsClearUpToHalfACellPastTheLastClearSample) {
