@@ -5,6 +5,8 @@
 //   void InBox(const InBoxVoxel& v, const SemanticMap& map);   // one in-box voxel of a ray
 //   void EndRay(const RayOutcome& ray);                     // the ray is over
 //   double Result() const;                                  // after the last ray
+// and optionally
+//   bool RayDone() const;   // true once nothing further along the ray can change its score
 // MetricScorer<Metric> runs the part every metric shares (the in-box test, p and H(p),
 // the visibility product, where a ray ends) and calls the metric's members directly:
 // the metric is chosen once per query, when ComputeGain picks its compute function, so
@@ -14,6 +16,8 @@
 
 #include <cmath>
 #include <memory>
+#include <type_traits>
+#include <utility>
 
 #include "server/map/ray_keys.h"
 #include "server/nbv/info_gain.h"
@@ -47,6 +51,12 @@ struct SumOverRays {
   }
   double Result() const { return total; }
 };
+
+/* Whether a metric has RayDone(): then a ray's walk ends as soon as it says so. */
+template <class M, class = void>
+struct EndsRaysEarly : std::false_type {};
+template <class M>
+struct EndsRaysEarly<M, std::void_t<decltype(std::declval<const M&>().RayDone())>> : std::true_type {};
 
 /* Whether one of the voxel's 6 neighbours is occupied. */
 bool NextToOccupied(const SemanticMap& map, const VoxelKey& k);
@@ -85,6 +95,9 @@ class MetricScorer final : public RayScorer {
     if (!std::isnan(log_odds)) Known(log_odds, &p, &h);
     outcome_.hit_box = true;
     metric_.InBox(InBoxVoxel{key, state, visibility_, p, h, first_in_box_, previous_unknown_, seen_known_in_box_}, map_);
+    if constexpr (EndsRaysEarly<Metric>::value) {
+      if (metric_.RayDone()) return false;   // the rest of the ray would score nothing
+    }
     first_in_box_ = false;
     if (state != VoxelState::kUnknown) seen_known_in_box_ = true;
     if (state == VoxelState::kOccupied) {

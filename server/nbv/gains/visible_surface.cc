@@ -19,6 +19,7 @@ struct VisibleSurface {
     ray_done = true;   // the first voxel that is not free ends what this ray can reveal
     if (v.state == VoxelState::kUnknown) voxels.insert(v.key.Pack());
   }
+  bool RayDone() const { return ray_done; }   // the walk stops there: what follows scores nothing
   void EndRay(const RayOutcome&) { ray_done = false; }
   double Result() const { return static_cast<double>(voxels.size()); }
 };
