@@ -15,6 +15,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <type_traits>
 #include <utility>
@@ -67,7 +69,9 @@ class MetricScorer final : public RayScorer {
   MetricScorer(const SemanticMap& map, const GainQuery& query)
       : RayScorer(&rays_), map_(map), rays_(map, query), occupied_log_odds_(map.occupied_log_odds()) {}
 
-  bool Visit(const VoxelKey& key, float log_odds) override {
+  // Inlined into the walk (WalkRays calls it through the concrete type): a call per voxel
+  // costs more than the visit.
+  [[gnu::always_inline]] bool Visit(const VoxelKey& key, float log_odds) override {
     const VoxelKey& lo = rays_.box_lo;
     const VoxelKey& hi = rays_.box_hi;
     const bool in_box = key.x >= lo.x && key.x <= hi.x && key.y >= lo.y && key.y <= hi.y && key.z >= lo.z &&
@@ -88,7 +92,7 @@ class MetricScorer final : public RayScorer {
   double Result() const override { return metric_.Result(); }
 
  private:
-  bool VisitInBox(const VoxelKey& key, float log_odds) {
+  [[gnu::always_inline]] bool VisitInBox(const VoxelKey& key, float log_odds) {
     const VoxelState state = map_.StateOf(log_odds);
     static const double kUnknownEntropy = gain_detail::Entropy(0.5);
     double p = 0.5, h = Metric::kNeedsEntropy ? kUnknownEntropy : 0.0;
@@ -110,25 +114,37 @@ class MetricScorer final : public RayScorer {
     return visibility_ >= gain_detail::kMinVisibility;
   }
 
-  /* p and H(p) of a log-odds, remembered for the last known value met: a map's known
-     voxels take few distinct values (sums of the hit and miss steps, clamped), so runs of
-     them cost no exp() or log(). */
+  static constexpr size_t kMemoSize = 64;
+  struct Memo {
+    bool valid = false;
+    uint32_t bits = 0;
+    double p = 0.5, h = 0.0;
+  };
+  /* p and H(p) of a log-odds, remembered in a small table by the value's bits: a map's
+     known voxels take few distinct values (sums of the hit and miss steps, clamped), so
+     runs of them cost no exp() or log(), and a ray crossing voxels of a few values in turn
+     (the keep-thin map's many small miss steps) keeps them all. */
   void Known(float log_odds, double* p, double* h) {
-    if (log_odds != memo_log_odds_) {   // NaN (unknown) never equals: the caller handles it
-      memo_log_odds_ = log_odds;
-      memo_p_ = gain_detail::Probability(log_odds);
-      memo_h_ = Metric::kNeedsEntropy ? gain_detail::Entropy(memo_p_) : 0.0;
-    }
-    *p = memo_p_;
-    *h = memo_h_;
+    uint32_t bits;
+    std::memcpy(&bits, &log_odds, sizeof bits);
+    Memo& m = memo_[(bits ^ (bits >> 13)) & (kMemoSize - 1)];
+    if (!m.valid || m.bits != bits) Fill(&m, bits, log_odds);   // NaN (unknown) never gets here
+    *p = m.p;
+    *h = m.h;
+  }
+  /* Out of line, so that the per-voxel path stays small enough to be inlined into the walk. */
+  [[gnu::noinline]] static void Fill(Memo* m, uint32_t bits, float log_odds) {
+    m->valid = true;
+    m->bits = bits;
+    m->p = gain_detail::Probability(log_odds);
+    m->h = Metric::kNeedsEntropy ? gain_detail::Entropy(m->p) : 0.0;
   }
 
   const SemanticMap& map_;
   const GainRays rays_;
   const float occupied_log_odds_;
   Metric metric_;
-  float memo_log_odds_ = std::numeric_limits<float>::quiet_NaN();
-  double memo_p_ = 0.5, memo_h_ = 0.0;
+  Memo memo_[kMemoSize];
   // The current ray.
   RayOutcome outcome_;
   double visibility_ = 1.0;
