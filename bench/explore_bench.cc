@@ -7,8 +7,8 @@
 //
 // explore.frontier_goal: the frontiers clustered and a goal chosen with its path
 // (ClusterFrontiers + ChooseFrontierGoal), ours only. It agrees when the clusters equal
-// those of the set recomputed from scratch and the goal and every pose of its path stand
-// on traversable cells.
+// those of the set recomputed from scratch and the goal, every pose of its path and the
+// straight segments between them stay on traversable cells (of a grid built afresh).
 #include <sstream>
 
 #include "bench/bench_registry.h"
@@ -97,15 +97,19 @@ BenchResult RunFrontierGoal(const BenchOptions& options) {
     goal = ChooseFrontierGoal(map, clusters, &reacher, scene.last.robot_pose, state, params,
                               std::chrono::steady_clock::now() + std::chrono::seconds(5), [] { return false; });
   });
-  // Independently of the choice: the goal stands on a traversable cell of the grid, every
-  // pose of its path does too, and the clusters are those of the frontier set recomputed
-  // from scratch.
+  // Independently of the choice: the goal, every pose of its path and the segments between
+  // them stay on traversable cells of a grid built afresh, and the clusters are those of
+  // the frontier set recomputed from scratch.
   const std::vector<FrontierCluster> expected =
       ClusterFrontiers(FindFrontiers(map.nav_grid()), map.keys(), params.min_cluster_cells);
   result.agree = goal.found && !goal.path.empty() && clusters.size() == expected.size();
   for (size_t i = 0; result.agree && i < clusters.size(); ++i) result.agree = clusters[i].cells == expected[i].cells;
   const GridReach grid(map, scene.last.robot_pose, false);
-  for (const Pose2D& p : goal.path) result.agree = result.agree && grid.Traversable(p.x, p.y);
+  for (size_t i = 0; i < goal.path.size(); ++i) {
+    const Pose2D& p = goal.path[i];
+    result.agree = result.agree && grid.Traversable(p.x, p.y);
+    if (i > 0) result.agree = result.agree && grid.SegmentTraversable(goal.path[i - 1].x, goal.path[i - 1].y, p.x, p.y);
+  }
   std::ostringstream detail;
   detail << clusters.size() << " clusters; goal ";
   if (goal.found) {

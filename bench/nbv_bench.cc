@@ -1,21 +1,29 @@
 // nbv.info_gain_8x320x240: the unobserved-voxel gains of the 8 S-AvE candidates of the
 // nearest object, 320 x 240 rays each, on a prof_office map built from five captures (the
 // spawn and a turn on the spot): ours (ComputeGain: rays that cannot reach the target's
-// box skipped, the stretch before it skipped where the occlusion grid shows it clear,
-// each walk stopped past it, flat voxel lookups) against what an OctoMap user writes for
-// the same gains on the same map as an octomap::OcTree: each ray culled by a slab test
-// against the box, computeRayKeys from the camera to just past the box (or to the range),
-// search() per key, fed to the same scorer. Both on one thread; ours on the servers'
-// threads beside, as the planner runs the candidates. They agree when every score is equal.
+// box skipped, the start of the stretch before it skipped as far as the occlusion grid
+// shows it clear, each walk stopped where it leaves the box, flat voxel lookups) against
+// what an OctoMap user writes for the same gains on the same map as an octomap::OcTree:
+// each ray culled by a slab test against the box, computeRayKeys from the camera to just
+// past the box (or to the range), search() per key, fed to the same scorer. Both on one
+// thread; ours on the servers' threads beside, as the planner runs the candidates.
+//
+// They agree when every gain is within one ray's worth (1 + 1e-4 of it) of the baseline's:
+// a ray cut short past the box has a float direction a rounding away from the full ray's,
+// so where two axes' boundaries nearly tie its walk may step in the other order. That ours
+// equals the walk of every ray to the range bit for bit is the unit tests' to check
+// (GainReferenceTest); the detail says how far apart the two are here.
 //
 // nbv.next_best_view_s_ave: a whole S-AvE NextBestView decision on that map (target,
 // candidates, gains, reachability, path); ours only, on one thread and on the servers'.
-// It agrees when the decision matches one worked out beside it: the target is the
-// nearest object (box centre to the camera), every candidate that got a gain has the
-// OctoMap walk's gain, and the goal is the candidate of highest gain among those not
-// proven unreachable, with a path.
+// It agrees when the decision matches one worked out beside it with the OctoMap walk's
+// gains (CheckDecision says how). Which candidates are reachable is the planner's own
+// verdict there: the reachability checks have unit tests against references of their own
+// (tests/unit/reach_test.cc).
 #include <octomap/OcTree.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <thread>
 
@@ -124,6 +132,9 @@ std::vector<GainQuery> Queries(const Scene& scene) {
   return queries;
 }
 
+/* Whether two gains of one query agree: within one ray's worth (see the file's comment). */
+bool GainsAgree(double ours, double theirs) { return std::abs(ours - theirs) <= 1.0 + 1e-4 * std::abs(theirs); }
+
 /* The baseline's gain of one query: OctoMap's ray keys and search() per key. */
 double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const GainQuery& query) {
   MetricScorer<UnobservedVoxel> scorer(map, query);   // the metric's own scorer, as ComputeGain calls it
@@ -180,21 +191,27 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   result.baseline_ms = bench::MedianMs(options, [&] {
     for (size_t i = 0; i < queries.size(); ++i) theirs[i] = OctoMapGain(map, *tree, queries[i]);
   }, 3);
-  result.agree = ours == theirs;
+  double largest = 0.0;
+  result.agree = true;
+  for (size_t i = 0; i < ours.size(); ++i) {
+    result.agree = result.agree && GainsAgree(ours[i], theirs[i]);
+    largest = std::max(largest, std::abs(ours[i] - theirs[i]));
+  }
   std::ostringstream detail;
   detail.precision(1);
   detail << std::fixed << "gains";
   for (const double g : ours) detail << " " << g;
+  detail << "; largest difference from the baseline's " << largest;
   result.detail = detail.str();
   return result;
 }
 
 /* Whether `decision`, from the spawn with the default parameters, is the one worked out
    beside it: the objects nearer than its target each have no candidate that passes the
-   cheap reachability checks with an OctoMap gain at the threshold (S-AvE processes them
-   as reconstructed or unreachable), and among the target's candidates every one that got
-   a gain has the OctoMap walk's, and the goal has the highest of those not proven
-   unreachable by their path search. */
+   cheap reachability checks with an OctoMap-walk gain at the threshold (S-AvE processes
+   them as reconstructed or unreachable); every candidate of the target that got a gain has
+   the OctoMap walk's (GainsAgree); and the goal has the highest gain among the candidates
+   no path search ruled out, with a path. */
 bool CheckDecision(const Scene& scene, const NbvRequest& request, const NbvDecision& decision) {
   const SemanticMap& map = scene.session->map();
   if (decision.done || decision.path.empty() || decision.candidates.empty()) return false;
@@ -207,7 +224,7 @@ bool CheckDecision(const Scene& scene, const NbvRequest& request, const NbvDecis
     for (const CandidateView& v : views.candidates) {
       std::string why;
       if (reacher.Check({v.x, v.y, v.yaw}, {}, &why) != Reach::kUnchecked) continue;
-      if (OctoMapGain(map, *tree, QueryOf(scene, views.circle, v)) >= p.gain_threshold) return false;
+      if (OctoMapGain(map, *tree, QueryOf(scene, views.circle, v)) >= p.gain_threshold + 1.0) return false;
     }
   }
   double best = -1.0;
@@ -215,7 +232,7 @@ bool CheckDecision(const Scene& scene, const NbvRequest& request, const NbvDecis
   for (const ScoredCandidate& c : decision.candidates) {
     const bool scored = c.reach == Reach::kUnchecked || c.reach == Reach::kReachable || c.reach == Reach::kNoPath;
     if (!scored) continue;
-    if (OctoMapGain(map, *tree, QueryOf(scene, decision.circle, c.view)) != c.gain) return false;
+    if (!GainsAgree(c.gain, OctoMapGain(map, *tree, QueryOf(scene, decision.circle, c.view)))) return false;
     if (c.reach == Reach::kReachable) goal = &c;
     if (c.reach != Reach::kNoPath) best = std::max(best, c.gain);
   }

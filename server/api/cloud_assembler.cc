@@ -88,15 +88,9 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
       return InvalidField("chunk.instance_classes[" + std::to_string(id) + "]", "must be 1-64 characters");
     }
   }
-  // All checks passed: only now does the chunk become part of the cloud. The first chunk
-  // reserves the whole announced cloud (the chunks before the last are equally full), so
-  // the later ones are copied in place, not grown into fresh memory.
+  // All checks passed: only now does the chunk become part of the cloud.
   const size_t old_size = cloud_.size();
-  if (received_ == 0) {
-    const size_t announced = std::min<size_t>(max_points_, size_t{num_chunks_} * points);
-    cloud_.xyz_W.reserve(3 * announced);
-    cloud_.instance_ids.reserve(announced);
-  }
+  if (received_ == 0) announced_points_ = std::min<size_t>(max_points_, size_t{num_chunks_} * points);
   if (points > 0) {   // memcpy may not take the null data() of an empty vector, even for 0 bytes
     cloud_.xyz_W.resize(3 * (old_size + points));
     cloud_.instance_ids.resize(old_size + points);
@@ -106,6 +100,11 @@ grpc::Status CloudAssembler::Add(const v1::IntegrateScanRequest& request) {
   for (const auto& [id, name] : chunk.instance_classes()) cloud_.classes[id] = name;
   ++received_;
   return grpc::Status::OK;
+}
+
+void CloudAssembler::ReserveAnnounced() {
+  cloud_.xyz_W.reserve(3 * announced_points_);
+  cloud_.instance_ids.reserve(announced_points_);
 }
 
 grpc::Status CloudAssembler::Finish(LabelledCloud* cloud) {

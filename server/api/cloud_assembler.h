@@ -31,6 +31,14 @@ class CloudAssembler {
   const std::string& session_id() const { return session_id_; }
   /* The client's scan id, empty when it gave none. */
   const std::string& scan_id() const { return scan_id_; }
+  /* The cloud the first chunk announces, in points: its own times the chunk count (the
+     chunks before the last are equally full), at most max_points. 0 before it arrived. */
+  size_t announced_points() const { return announced_points_; }
+  static constexpr size_t kBytesPerPoint = 16;   // xyz and an instance id
+  /* Reserves the announced cloud, so the later chunks are copied into place instead of
+     growing the buffers into fresh pages. The caller charges it to its memory budget
+     first: the announcement is the client's word, not bytes that arrived. */
+  void ReserveAnnounced();
   /* OK when all announced chunks arrived; moves the cloud out. */
   grpc::Status Finish(LabelledCloud* cloud);
 
@@ -38,6 +46,7 @@ class CloudAssembler {
   size_t max_points_;
   uint32_t received_ = 0;
   uint32_t num_chunks_ = 0;
+  size_t announced_points_ = 0;
   std::string session_id_;
   std::string scan_id_;
   LabelledCloud cloud_;

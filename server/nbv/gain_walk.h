@@ -7,6 +7,7 @@
 //   double Result() const;                                  // after the last ray
 // and optionally
 //   bool RayDone() const;   // true once nothing further along the ray can change its score
+//                           // (EndRay then sees the outcome up to the voxel it said so at)
 // MetricScorer<Metric> runs the part every metric shares (the in-box test, p and H(p),
 // the visibility product, where a ray ends) and calls the metric's members directly:
 // the metric is chosen once per query, when ComputeGain picks its compute function, so
@@ -99,9 +100,6 @@ class MetricScorer final : public RayScorer {
     if (!std::isnan(log_odds)) Known(log_odds, &p, &h);
     outcome_.hit_box = true;
     metric_.InBox(InBoxVoxel{key, state, visibility_, p, h, first_in_box_, previous_unknown_, seen_known_in_box_}, map_);
-    if constexpr (EndsRaysEarly<Metric>::value) {
-      if (metric_.RayDone()) return false;   // the rest of the ray would score nothing
-    }
     first_in_box_ = false;
     if (state != VoxelState::kUnknown) seen_known_in_box_ = true;
     if (state == VoxelState::kOccupied) {
@@ -109,6 +107,10 @@ class MetricScorer final : public RayScorer {
       return false;   // the ray ends on the surface
     }
     previous_unknown_ = state == VoxelState::kUnknown;
+    // The ray's outcome is up to date with this voxel: a metric that is done ends it here.
+    if constexpr (EndsRaysEarly<Metric>::value) {
+      if (metric_.RayDone()) return false;
+    }
     visibility_ *= 1.0 - p;
     // Below this the voxels further along cannot show in any score: the ray ends.
     return visibility_ >= gain_detail::kMinVisibility;
@@ -152,8 +154,8 @@ class MetricScorer final : public RayScorer {
 };
 
 /* The fast walk of a query's rays with one scorer: rays that cannot reach the target's
-   box are skipped, the stretch before the box is skipped when the occlusion grid shows
-   it clear, and each ray stops past the box. */
+   box are skipped, the start of the stretch before the box is skipped as far as the
+   occlusion grid shows it clear, and each ray stops where it leaves the box. */
 template <class Scorer>
 double WalkRays(const SemanticMap& map, const GainQuery& query) {
   Scorer scorer(map, query);

@@ -89,9 +89,9 @@ struct RayOutcome {
   bool ended_occupied = false;   // on an occupied in-box voxel
 };
 
-/* Scores the voxels of a query's rays, whatever walks them: ComputeGain, or a reference
-   that walks every ray to the camera's range (tests, and the benchmark's OctoMap
-   baseline). Feed each ray's voxels in order with Visit() until it returns false, then
+/* Scores the voxels of a query's rays, whatever walks them: ComputeGain, a reference
+   that walks every ray to the camera's range (tests), or the benchmark's OctoMap
+   baseline. Feed each ray's voxels in order with Visit() until it returns false, then
    EndRay(); Result() after the last ray. Made by a metric's GainMetricInfo::make. */
 class RayScorer {
  public:
@@ -115,7 +115,8 @@ struct GainMetricInfo {
   std::string name;          // as NextBestViewRequest.gain_metric takes it
   std::string description;   // one line
   /* The gain of a query: the fast walk (skipping rays that cannot reach the box and
-     stopping each ray past it) with this metric's scorer chosen once, not per voxel. */
+     stopping each ray where it leaves it) with this metric's scorer chosen once, not per
+     voxel. */
   double (*compute)(const SemanticMap& map, const GainQuery& query) = nullptr;
   /* The metric's scorer, for walks made elsewhere. */
   std::unique_ptr<RayScorer> (*make)(const SemanticMap& map, const GainQuery& query) = nullptr;

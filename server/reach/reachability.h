@@ -39,7 +39,8 @@ class FootprintChecker {
   std::unique_ptr<Impl> impl_;
 };
 
-/* Cells reachable from the robot over the navigation grid. */
+/* Cells reachable from the robot over the navigation grid. It copies the grid's answers
+   for its window when built: valid while the map does not change (one decision). */
 class GridReach {
  public:
   /* Searches from `start` over the known grid plus `margin_m` around it. */

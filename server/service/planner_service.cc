@@ -60,17 +60,28 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
       if (!calls_.pool->Submit([this] { IntegrateOnPool(); })) End(calls_.pool->BusyStatus());
       return;
     }
-    const size_t bytes = request_.chunk().xyz().size() + request_.chunk().instance_ids().size();
-    if (!service_->ReserveScanBytes(bytes)) {
-      return End(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                              "the planner buffers its limit of " +
-                                  std::to_string(service_->limits().max_buffered_scan_bytes >> 20) +
-                                  " MiB of scans still arriving (planner.max_buffered_scan_mib); retry later"));
+    // The budget is charged for the bytes that arrived, beyond what a reserve at the first
+    // chunk charged already.
+    received_ += request_.chunk().xyz().size() + request_.chunk().instance_ids().size();
+    if (received_ > reserved_) {
+      if (!service_->ReserveScanBytes(received_ - reserved_)) {
+        return End(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                "the planner buffers its limit of " +
+                                    std::to_string(service_->limits().max_buffered_scan_bytes >> 20) +
+                                    " MiB of scans still arriving (planner.max_buffered_scan_mib); retry later"));
+      }
+      reserved_ = received_;
     }
-    reserved_ += bytes;
     grpc::Status status = assembler_.Add(request_);
     if (status.ok() && session_ == nullptr) {
       status = service_->FindSession(principal_, "session_id", assembler_.session_id(), &session_);
+      // A stream for a session that exists: the whole announced cloud is reserved at once
+      // when the budget takes it, else the chunks grow the buffers as they come.
+      const size_t announced = assembler_.announced_points() * CloudAssembler::kBytesPerPoint;
+      if (status.ok() && announced > reserved_ && service_->ReserveScanBytes(announced - reserved_)) {
+        reserved_ = announced;
+        assembler_.ReserveAnnounced();
+      }
     }
     if (!status.ok()) return End(status);
     ReadNext();
@@ -139,6 +150,7 @@ class IntegrateScanReactor final : public grpc::ServerReadReactor<v1::IntegrateS
   rpc::Watchdog::Id timer_ = 0;
   std::atomic<bool> cancelled_{false};
   size_t reserved_ = 0;   // of the service's buffered scan bytes; touched by one callback at a time
+  size_t received_ = 0;   // payload bytes of the chunks read so far
   std::mutex mutex_;   // guards finished_
   bool finished_ = false;
 };

@@ -98,8 +98,8 @@ std::vector<v1::CaptureResponse> CaptureMessages(const CaptureData& capture, con
   }
   const v1::Pose sensor_pose = ToProto(sim.camera().CameraPose(capture.robot_pose));
   auto chunks = rpc::SplitCloud(world.name + "/capture-" + std::to_string(capture.sequence), sensor_pose,
-                                      capture.sim_time_s, capture.image.xyz_W.data(), capture.image.point_ids.data(),
-                                      capture.image.point_ids.size(), classes);
+                                capture.sim_time_s, capture.image.xyz_W.data(), capture.image.point_ids.data(),
+                                capture.image.point_ids.size(), classes);
   std::vector<v1::CaptureResponse> messages(chunks.size());
   for (size_t i = 0; i < chunks.size(); ++i) messages[i].mutable_chunk()->Swap(&chunks[i]);   // moved, not copied
   v1::CaptureResponse& first = messages.front();

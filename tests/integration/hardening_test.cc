@@ -552,6 +552,52 @@ TEST_F(HardeningTest, ScansStillArrivingAreBufferedUpToTheirLimit) {
   EXPECT_EQ(incomplete.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << incomplete.error_message();   // 1 of 2 chunks
 }
 
+// The first chunk reserves the whole cloud it announces only as the buffer budget allows,
+// so a client's word costs what its bytes would.
+TEST_F(HardeningTest, TheCloudAFirstChunkAnnouncesIsChargedToTheScanBufferLimit) {
+  StartPlanner("planner:\n  max_buffered_scan_mib: 2\n");
+  CreateSession("robot");
+  const auto open = [&](grpc::ClientContext* context, v1::IntegrateScanResponse* response, uint32_t num_chunks,
+                        size_t points) {
+    auto writer = stub_->IntegrateScan(context, response);
+    v1::IntegrateScanRequest request;
+    request.set_session_id("robot");
+    v1::LabelledCloudChunk* chunk = request.mutable_chunk();
+    chunk->set_frame_id("big");
+    chunk->set_num_chunks(num_chunks);
+    chunk->mutable_sensor_pose()->mutable_position()->set_z(0.6);
+    chunk->set_xyz(std::string(12 * points, '\0'));
+    chunk->set_instance_ids(std::string(4 * points, '\0'));
+    writer->Write(request);
+    return writer;
+  };
+  // 20,000 points (0.32 MB) announcing 4 chunks: 1.28 MB is reserved of the 2 MiB.
+  grpc::ClientContext first_context, second_context, third_context;
+  v1::IntegrateScanResponse first_response, second_response, third_response;
+  auto first = open(&first_context, &first_response, 4, 20000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // 56,250 more points (0.9 MB): 2.18 MB in all, over the limit; the 0.32 MB that arrived
+  // and these would have fitted.
+  auto second = open(&second_context, &second_response, 1, 56250);
+  const grpc::Status refused = second->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
+  // An announcement the budget cannot take is not reserved: 0.32 MB announcing 4096
+  // chunks leaves room for the next stream's 0.32 MB.
+  first_context.TryCancel();
+  first->Finish();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  auto big = open(&third_context, &third_response, 4096, 20000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  grpc::ClientContext fourth_context;
+  v1::IntegrateScanResponse fourth_response;
+  auto fourth = open(&fourth_context, &fourth_response, 1, 20000);
+  fourth->WritesDone();
+  const grpc::Status fitted = fourth->Finish();
+  EXPECT_TRUE(fitted.ok()) << fitted.error_message();   // a complete cloud of one chunk
+  third_context.TryCancel();
+  big->Finish();
+}
+
 // A reader that stopped reading an ExecutePath stream froze the simulator for everyone.
 TEST_F(HardeningTest, AStalledPathReaderHoldsUpNoOneAndIsEndedAtTheIdleLimit) {
   StartSim("server:\n  stream_idle_timeout_s: 2\n");

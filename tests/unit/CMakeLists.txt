@@ -17,7 +17,7 @@ target_compile_definitions(nbv_core_test PRIVATE SAVE_ONTOLOGY_FILE="${PROJECT_S
 
 save_test(frontiers_test SOURCES frontiers_test.cc LIBS save_planner_core save_sim_core LABELS unit)
 target_compile_definitions(frontiers_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
-save_test(frontier_goals_test SOURCES frontier_goals_test.cc LIBS save_planner_core LABELS unit)
+save_test(frontier_goals_test SOURCES frontier_goals_test.cc reach_test.cc LIBS save_planner_core LABELS unit)
 save_test(metrics_test SOURCES metrics_test.cc LIBS save_metrics LABELS unit)
 save_test(benchmark_report_test SOURCES benchmark_report_test.cc LIBS save_client LABELS unit)
 save_test(sweep_test SOURCES sweep_test.cc LIBS save_client LABELS unit)

@@ -31,6 +31,26 @@ grpc::Status Feed(CloudAssembler& assembler, const std::vector<v1::IntegrateScan
   return assembler.Finish(&cloud);
 }
 
+TEST(CloudAssemblerTest, TheFirstChunkAnnouncesItsPointsTimesTheChunksAtMostTheLimit) {
+  // Three chunks, the first full: 3 x 65,536 announced for 2 x 65,536 + 10 sent.
+  const auto stream = MakeStream(2 * rpc::kPointsPerChunk + 10);
+  ASSERT_EQ(stream.size(), 3u);
+  CloudAssembler assembler(1'000'000);
+  EXPECT_EQ(assembler.announced_points(), 0u);
+  ASSERT_TRUE(assembler.Add(stream[0]).ok());
+  EXPECT_EQ(assembler.announced_points(), 3 * rpc::kPointsPerChunk);
+  assembler.ReserveAnnounced();   // the chunks then land in place, the cloud the same
+  for (size_t i = 1; i < stream.size(); ++i) ASSERT_TRUE(assembler.Add(stream[i]).ok());
+  LabelledCloud cloud;
+  ASSERT_TRUE(assembler.Finish(&cloud).ok());
+  EXPECT_EQ(cloud.size(), 2 * rpc::kPointsPerChunk + 10);
+  EXPECT_GE(cloud.xyz_W.capacity(), 3 * 3 * rpc::kPointsPerChunk);
+  // A limit below the announcement caps it.
+  CloudAssembler small(150'000);
+  ASSERT_TRUE(small.Add(stream[0]).ok());
+  EXPECT_EQ(small.announced_points(), 150'000u);
+}
+
 TEST(CloudAssemblerTest, JoinsChunksInOrder) {
   const auto stream = MakeStream(rpc::kPointsPerChunk + 10);
   ASSERT_EQ(stream.size(), 2u);
