@@ -12,6 +12,7 @@ find_package(ompl REQUIRED)              # only for OMPL_INCLUDE_DIRS, see below
 find_package(Bullet REQUIRED)            # CMake's FindBullet: Bullet's own config is broken
 find_package(GTest REQUIRED)
 find_package(yaml-cpp REQUIRED)          # configuration and world files
+find_package(assimp REQUIRED)            # assimp::assimp: COLLADA and STL meshes (sim/world/mesh_file.cc only)
 find_package(Threads REQUIRED)
 
 add_library(save_dep_octomap INTERFACE)

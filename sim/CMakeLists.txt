@@ -3,9 +3,9 @@
 # save-sim's service serves it; the client computes the oracle with it. Bullet's headers
 # stay in world/bullet_world.cc.
 add_library(save_sim_core STATIC
-  world/world_loader.cc world/ray_caster.cc world/bullet_world.cc
+  world/world_loader.cc world/mesh_file.cc world/ray_caster.cc world/bullet_world.cc
   sensors/depth_camera.cc sensors/laser_scanner.cc
   robot/motion.cc truth/ground_truth.cc truth/visibility_oracle.cc simulator.cc)
 target_include_directories(save_sim_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(save_sim_core PUBLIC save_common Eigen3::Eigen PRIVATE save::bullet)
+target_link_libraries(save_sim_core PUBLIC save_common Eigen3::Eigen PRIVATE save::bullet assimp::assimp)
 save_warnings(save_sim_core)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/yaml_file.h"
+#include "sim/world/mesh_file.h"
 
 namespace save::sim {
 namespace {
@@ -76,11 +77,23 @@ Part ReadPart(const YamlFile& file, const YAML::Node& node, const std::string& w
     part.z_max_m = z[1];
     if (z[1] <= z[0]) throw YamlError(Where(file, cyl["z"]) + ": '" + what + ".cylinder.z': z_max must exceed z_min");
   } else if (const YAML::Node mesh = node["mesh"]) {
-    CheckKeys(file, mesh, {"file"}, what + ".mesh");
+    CheckKeys(file, mesh, {"file", "scale"}, what + ".mesh");
     part.kind = Part::Kind::kMesh;
-    const fs::path obj = model_dir / ReadString(file, mesh, "file", "");
+    const fs::path path = model_dir / ReadString(file, mesh, "file", "");
+    const Eigen::Vector3d scale = mesh["scale"] ? ReadVec3(file, mesh["scale"], what + ".mesh.scale") : Eigen::Vector3d::Ones();
+    if ((scale.array() == 0.0).any()) {
+      throw YamlError(Where(file, mesh["scale"]) + ": '" + what + ".mesh.scale': no axis may be 0");
+    }
     try {
-      part.mesh = std::make_shared<TriangleMesh>(LoadObjFile(obj.string()));
+      // OBJ through the project's own reader (the worlds' meshes, unchanged); COLLADA,
+      // STL and the rest through assimp.
+      if (path.extension() == ".obj") {
+        TriangleMesh obj = LoadObjFile(path.string());
+        for (Eigen::Vector3d& v : obj.vertices) v = v.cwiseProduct(scale);
+        part.mesh = std::make_shared<TriangleMesh>(std::move(obj));
+      } else {
+        part.mesh = std::make_shared<TriangleMesh>(LoadMeshFile(path.string(), scale));
+      }
     } catch (const YamlError& e) {
       throw YamlError(Where(file, mesh) + ": '" + what + ".mesh.file': " + e.what());
     }

@@ -34,7 +34,7 @@ struct Aabb3 {
   bool empty() const { return (min.array() > max.array()).any(); }
 };
 
-/* Triangles of an OBJ file, in the model frame. */
+/* Triangles of a mesh file (OBJ, COLLADA, STL), in the model frame. */
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
