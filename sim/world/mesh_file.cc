@@ -5,6 +5,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <functional>
 
@@ -16,6 +17,13 @@ TriangleMesh LoadMeshFile(const std::string& path, const Eigen::Vector3d& scale,
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw YamlError(path + ": no such mesh file");
+  // assimp holds a whole file in memory before the triangles can be counted: a file this
+  // large (a 4 M-triangle binary STL is 200 MB) is refused before it is read.
+  const uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxMeshFileBytes) {
+    throw YamlError(path + ": " + std::to_string(bytes >> 20) + " MiB, more than the " +
+                    std::to_string(kMaxMeshFileBytes >> 20) + " MiB a mesh file may have");
+  }
   std::string extension = fs::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
   Assimp::Importer importer;
