@@ -61,14 +61,11 @@ bool ForEachRayKey(const KeyMath& math, float ox, float oy, float oz, float ex, 
     }
   }
   if (skip_until > 0.0) {
-    // The three axes advance in one loop: their sums do not depend on each other, so the
-    // core overlaps them (a dependent add each, instead of one axis after another).
-    while (t_max[0] < skip_until || t_max[1] < skip_until || t_max[2] < skip_until) {
-      for (int i = 0; i < 3; ++i) {
-        if (t_max[i] < skip_until) {
-          current[i] += step[i];
-          t_max[i] += t_delta[i];
-        }
+    for (int i = 0; i < 3; ++i) {
+      if (step[i] == 0) continue;
+      while (t_max[i] < skip_until) {
+        current[i] += step[i];
+        t_max[i] += t_delta[i];
       }
     }
   }

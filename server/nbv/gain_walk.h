@@ -118,8 +118,7 @@ class MetricScorer final : public RayScorer {
 
   static constexpr size_t kMemoSize = 64;
   struct Memo {
-    bool valid = false;
-    uint32_t bits = 0;
+    uint32_t bits = 0x7FC00000u;   // a NaN's: no known voxel's log-odds, so an empty slot
     double p = 0.5, h = 0.0;
   };
   /* p and H(p) of a log-odds, remembered in a small table by the value's bits: a map's
@@ -130,13 +129,12 @@ class MetricScorer final : public RayScorer {
     uint32_t bits;
     std::memcpy(&bits, &log_odds, sizeof bits);
     Memo& m = memo_[(bits ^ (bits >> 13)) & (kMemoSize - 1)];
-    if (!m.valid || m.bits != bits) Fill(&m, bits, log_odds);   // NaN (unknown) never gets here
+    if (m.bits != bits) Fill(&m, bits, log_odds);   // NaN (unknown) never gets here
     *p = m.p;
     *h = m.h;
   }
   /* Out of line, so that the per-voxel path stays small enough to be inlined into the walk. */
   [[gnu::noinline]] static void Fill(Memo* m, uint32_t bits, float log_odds) {
-    m->valid = true;
     m->bits = bits;
     m->p = gain_detail::Probability(log_odds);
     m->h = Metric::kNeedsEntropy ? gain_detail::Entropy(m->p) : 0.0;

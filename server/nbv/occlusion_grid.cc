@@ -44,10 +44,6 @@ bool OcclusionGrid::MayOcclude(const Eigen::Vector3d& p) const {
   return flags_[(static_cast<size_t>(cz) * ny_ + cy) * nx_ + cx] != 0;
 }
 
-bool OcclusionGrid::SegmentClear(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
-  return ClearUntil(origin, direction, length) >= length;
-}
-
 double OcclusionGrid::ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
   // Every point within half a sample spacing of a clear sample is within one cell index of
   // the sample's cell on every axis: the neighbours the flags include. The samples a

@@ -21,11 +21,9 @@ namespace save::planner {
 class OcclusionGrid {
  public:
   explicit OcclusionGrid(const SemanticMap& map);
-  /* Whether the segment from `origin` along unit `direction` for `length` metres is clear. */
-  bool SegmentClear(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
-  /* How far along the same segment no occupied voxel can be: `length` when it is all
-     clear, else up to half a cell past the last clear sample before the first that may
-     hold one (0 when that is the first). */
+  /* How far along the segment from `origin` along unit `direction` for `length` metres
+     no occupied voxel can be: `length` when it is all clear, else up to half a cell past
+     the last clear sample before the first that may hold one (0 when that is the first). */
   double ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
 
  private:

@@ -300,10 +300,8 @@ TEST(OcclusionGridTest, ASegmentIsClearUpToHalfACellPastTheLastClearSample) {
   // From x = 0.01 the samples fall at 0.01, 0.21, 0.41, 0.61 and 0.81 m; the last is in a
   // flagged cell, so the segment is clear up to half a spacing past 0.61: 3.5 x 0.2 m.
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 2.0), 0.7);
-  EXPECT_FALSE(grid.SegmentClear({0.01, 0.01, 0.01}, x, 2.0));
   // Ending at 0.51 m (samples 0.01, 0.21, 0.41, 0.51): all clear.
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 0.5), 0.5);
-  EXPECT_TRUE(grid.SegmentClear({0.01, 0.01, 0.01}, x, 0.5));
   // Starting in a flagged cell: nothing is known clear.
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.9, 0.01, 0.01}, x, 2.0), 0.0);
   // Passing 0.45 m above it (cells two up): clear all the way.

@@ -68,13 +68,19 @@ TEST(WorldLoaderTest, ErrorsNameFileLineAndField) {
       << LoadError(flat);
 }
 
+/* A world NAME_world of one object of model NAME, its box [0, 0, 0]-[1, 1, 1] and its one
+   part `part` (on line 5 of models/NAME.yaml); returns the world file. */
+std::string OnePartWorld(const TempWorldDir& dir, const std::string& name, const std::string& part) {
+  dir.Write("models/" + name + ".yaml", "model: " + name + "\nclass: plate\nbox: {min: [0, 0, 0], max: [1, 1, 1]}\n" +
+                                            "parts:\n  - " + part + "\n");
+  return dir.Write(name + "_world.yaml", "name: " + name + "_world\nobjects:\n  - {id: 1, name: p, model: " + name +
+                                             ", pose: [0, 0, 0, 0]}\n");
+}
+
 TEST(WorldLoaderTest, ReadsObjMeshes) {
   TempWorldDir dir("obj");
   dir.Write("models/tri.obj", "# a unit square as two faces\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
-  dir.Write("models/tri.yaml", "model: tri\nclass: plate\nbox: {min: [0, 0, 0], max: [1, 1, 0.01]}\n"
-                               "parts:\n  - {mesh: {file: tri.obj}}\n");
-  const WorldSpec world = LoadWorldFile(
-      dir.Write("mesh_world.yaml", "name: mesh_world\nobjects:\n  - {id: 1, name: p, model: tri, pose: [0, 0, 0.5, 0]}\n"));
+  const WorldSpec world = LoadWorldFile(OnePartWorld(dir, "tri", "{mesh: {file: tri.obj}}"));
   const Part& part = world.objects[0].model->parts[0];
   ASSERT_EQ(part.kind, Part::Kind::kMesh);
   EXPECT_EQ(part.mesh->triangles.size(), 2u);   // the quad fanned into two triangles
@@ -153,21 +159,14 @@ TEST(MeshFileTest, ReadsColladaAsGazeboDoesWithItsUnitAndUpAxis) {
 TEST(WorldLoaderTest, AModelPartMayBeAColladaMeshWithAScale) {
   TempWorldDir dir("dae_part");
   dir.Write("models/tri.dae", Collada(1.0, "Z_UP"));
-  dir.Write("models/tri.yaml", "model: tri\nclass: plate\nbox: {min: [0, 0, 0], max: [0.5, 1, 1.5]}\n"
-                               "parts:\n  - {mesh: {file: tri.dae, scale: [0.5, 0.5, 0.5]}}\n");
-  const WorldSpec world = LoadWorldFile(
-      dir.Write("dae_world.yaml", "name: dae_world\nobjects:\n  - {id: 1, name: p, model: tri, pose: [0, 0, 0, 0]}\n"));
+  const WorldSpec world = LoadWorldFile(OnePartWorld(dir, "tri", "{mesh: {file: tri.dae, scale: [0.5, 0.5, 0.5]}}"));
   const Part& part = world.objects[0].model->parts[0];
   ASSERT_EQ(part.kind, Part::Kind::kMesh);
   EXPECT_NEAR(part.BoundsM().max.z(), 1.5, 1e-6);   // the corner at z 3, halved
   // A zero scale and a missing mesh say where.
-  dir.Write("models/flat.yaml", "model: flat\nclass: plate\nbox: {min: [0, 0, 0], max: [1, 1, 1]}\n"
-                                "parts:\n  - {mesh: {file: tri.dae, scale: [1, 0, 1]}}\n");
-  const std::string flat = dir.Write("flat_world.yaml", "name: flat_world\nobjects:\n  - {id: 1, name: p, model: flat, pose: [0, 0, 0, 0]}\n");
+  const std::string flat = OnePartWorld(dir, "flat", "{mesh: {file: tri.dae, scale: [1, 0, 1]}}");
   EXPECT_NE(LoadError(flat).find("flat.yaml:5: 'parts[0].mesh.scale': no axis may be 0"), std::string::npos) << LoadError(flat);
-  dir.Write("models/gone.yaml", "model: gone\nclass: plate\nbox: {min: [0, 0, 0], max: [1, 1, 1]}\n"
-                                "parts:\n  - {mesh: {file: gone.stl}}\n");
-  const std::string gone = dir.Write("gone_world.yaml", "name: gone_world\nobjects:\n  - {id: 1, name: p, model: gone, pose: [0, 0, 0, 0]}\n");
+  const std::string gone = OnePartWorld(dir, "gone", "{mesh: {file: gone.stl}}");
   EXPECT_NE(LoadError(gone).find("'parts[0].mesh.file': "), std::string::npos) << LoadError(gone);
   EXPECT_NE(LoadError(gone).find("gone.stl: no such mesh file"), std::string::npos) << LoadError(gone);
 }
