@@ -30,6 +30,7 @@ struct BenchResult {
   std::optional<double> baseline_ms;     // median of the library baseline, one thread, if there is one
   bool agree = false;                    // ours and the baseline gave the same answer
   std::string detail;                    // what was compared, sizes, spread
+  std::string skipped;                   // non-empty: the case's input is not on this machine (why)
 };
 
 struct Benchmark {

@@ -121,6 +121,16 @@ int main(int argc, char** argv) {
   }
   for (size_t i = 0; i < selected.size(); ++i) {
     const save::bench::BenchResult r = selected[i]->run(options);
+    if (!r.skipped.empty()) {
+      // Not run here (its input is missing): neither a result nor a failure.
+      if (json) {
+        results << (i ? ", " : "") << "{\"name\": " << JsonString(selected[i]->name) << ", \"skipped\": " << JsonString(r.skipped) << "}";
+      } else {
+        std::cout << std::left << std::setw(30) << selected[i]->name << std::right << std::setw(12) << "-" << std::setw(14) << "-"
+                  << std::setw(10) << "-" << std::setw(13) << "-" << std::setw(7) << "skip" << "  " << r.skipped << "\n";
+      }
+      continue;
+    }
     all_agree = all_agree && r.agree;
     const double speedup = r.baseline_ms ? *r.baseline_ms / r.ours_ms : NAN;
     if (json) {

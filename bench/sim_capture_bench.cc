@@ -5,7 +5,12 @@
 // one thread (Bullet's collision world is not thread-safe); ours on the servers' threads
 // beside.
 // They agree when >= 99.99 % of pixels have the same instance id and depths within 1 mm.
+// The sim.capture_gazebo_* cases do the same in the original S-AvE's Gazebo worlds, with
+// their meshes, when SAVE_GAZEBO_DIR holds them (skipped otherwise), and time the YAML
+// replica's capture beside.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include "bench/bench_registry.h"
@@ -30,8 +35,7 @@ double Agreement(const DepthImage& a, const DepthImage& b) {
   return double(same) / double(a.depth_m.size());
 }
 
-BenchResult Run(const BenchOptions& options) {
-  const WorldSpec world = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml");
+BenchResult Capture(const WorldSpec& world, const BenchOptions& options) {
   const Scene scene(world);
   const BulletWorld bullet(world, world.robot);
   const DepthCamera camera(world.camera, 1), threaded(world.camera);
@@ -61,8 +65,41 @@ BenchResult Run(const BenchOptions& options) {
   return result;
 }
 
+BenchResult Run(const BenchOptions& options) {
+  return Capture(LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/prof_office.yaml"), options);
+}
+
+/* The same capture in the original S-AvE's Gazebo world NAME (its meshes, as Gazebo renders
+   them) from SAVE_GAZEBO_DIR/worlds, against the YAML replica's capture, same pose. */
+BenchResult RunGazebo(const std::string& name, const BenchOptions& options) {
+  const char* gazebo = std::getenv("SAVE_GAZEBO_DIR");
+  const std::string path = gazebo == nullptr ? "" : std::string(gazebo) + "/worlds/" + name + ".world";
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::is_regular_file(path, ec)) {
+    BenchResult skipped;
+    skipped.skipped = "SAVE_GAZEBO_DIR has no worlds/" + name + ".world (the original S-AvE's Gazebo worlds)";
+    return skipped;
+  }
+  BenchResult result = Capture(LoadWorldFile(path), options);
+  const WorldSpec replica = LoadWorldFile(std::string(SAVE_WORLDS_DIR) + "/" + name + ".yaml");
+  const DepthCamera camera(replica.camera, 1);
+  const Scene scene(replica);
+  DepthImage image;
+  const double replica_ms = bench::MedianMs(options, [&] { camera.Render(scene, replica.spawn, nullptr, &image); });
+  std::ostringstream detail;
+  detail.precision(3);
+  detail << std::fixed << "; the YAML replica's capture " << replica_ms << " ms (" << scene.num_primitives()
+         << " primitives): the Gazebo world takes " << result.ours_ms / replica_ms << "x";
+  result.detail += detail.str();
+  return result;
+}
+
 }  // namespace
 
 SAVE_BENCHMARK("sim.capture_640x480", "a 640x480 labelled capture in prof_office: Scene BVH vs Bullet rayTest per ray", Run);
+SAVE_BENCHMARK("sim.capture_gazebo_prof_office", "the capture in the original's prof_office.world (meshes) vs Bullet, and vs the replica",
+               [](const BenchOptions& o) { return RunGazebo("prof_office", o); });
+SAVE_BENCHMARK("sim.capture_gazebo_rococolab", "the capture in the original's rococolab.world (meshes) vs Bullet, and vs the replica",
+               [](const BenchOptions& o) { return RunGazebo("rococolab", o); });
 
 }  // namespace save::sim

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "client/benchmark.h"
+#include "sim/world/world_flags.h"
 #include "client/commands.h"
 #include "client/map_profiles.h"
 #include "client/oracle.h"
@@ -281,6 +282,7 @@ struct BenchmarkFlags {
   double budget_sim_s = 0.0, depth_noise_m = 0.0;
   std::string map_profile;   // empty: the episodes' default
   bool no_plots = false;
+  sim::WorldOptionFlags world_flags;   // a Gazebo world's --model-path, --stand-in-boxes
 };
 
 /* The parser of `save benchmark`'s flags, writing into `f` (which must outlive it). */
@@ -306,7 +308,8 @@ FlagParser BenchmarkFlagParser(BenchmarkFlags& f) {
                   "a parameter grid, every combination its own series: 'camera-width=320,640;views-per-object=1,2' "
                   "(any of budget-sim-s, camera-width, depth-noise-m, map-profile, max-steps, views-per-object)");
   flags.AddString("human", &f.human_dir, "DIR", "include the `save teleop` runs found under DIR as the Human baseline");
-  flags.AddString("worlds-dir", &f.worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
+  flags.AddString("worlds-dir", &f.worlds_dir, "DIR", "world directory, YAML or Gazebo .world/.sdf files (default: " + DefaultWorldsDir() + ")");
+  f.world_flags.Add(&flags);
   flags.AddString("oracle-cache", &f.oracle_cache, "DIR",
                   "visibility oracle cache (default: " + DefaultOracleCacheDir() + "; --emit copies the oracles from it "
                   "into DIR/oracle, for the tasks)");
@@ -370,6 +373,10 @@ std::string FlagConflicts(const BenchmarkFlags& f, const FlagParser& flags) {
   if (f.emit == "kubernetes" && !f.worlds_dir.empty()) {
     return "--worlds-dir does not go with --emit kubernetes: the pods use the image's worlds";
   }
+  if (f.emit == "kubernetes" && (!f.world_flags.model_path.empty() || !f.world_flags.stand_in_boxes.empty() ||
+                                 f.world_flags.class_map != sim::kDefaultClassMap)) {
+    return "--model-path, --stand-in-boxes and --class-map do not go with --emit kubernetes: the pods use the image's worlds";
+  }
   if (f.jobs < 1 || f.jobs > 64) return "--jobs must be in [1, 64]";
   if (f.repeats < 1 || f.repeats > 100) return "--repeats must be in [1, 100]";
   if (f.task_cpus < 1 || f.task_cpus > 64) return "--task-cpus must be in [1, 64]";
@@ -389,6 +396,11 @@ bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* mat
   settings.strategies = SplitList(f.strategies_flag);
   settings.repeats = static_cast<int>(f.repeats);
   settings.worlds_dir = f.worlds_dir.empty() ? "" : std::filesystem::absolute(f.worlds_dir).lexically_normal().string();
+  sim::WorldLoadOptions world_options;
+  if (!f.world_flags.Parse(&world_options, error)) return false;
+  for (const std::string& dir : world_options.model_path) settings.model_path += (settings.model_path.empty() ? "" : ":") + dir;
+  settings.stand_in_boxes = world_options.stand_in_boxes;
+  if (f.world_flags.class_map != sim::kDefaultClassMap) settings.class_map = world_options.class_map;
   if (!ParseGrid(f.grid_flag, &settings.grid, error)) return false;
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.
@@ -425,6 +437,8 @@ bool PrepareOracles(const Matrix& matrix, const BenchmarkFlags& f, const std::st
     request.world = world;
     request.worlds_dir = worlds_dir;
     request.cache_dir = cache_dir;
+    std::string options_error;
+    f.world_flags.Parse(&request.world_options, &options_error);   // checked with the matrix's flags
     OracleAnswer answer;
     const auto progress = [&](uint64_t done, uint64_t total) {
       if (live) std::cerr << "\rvisibility oracle of " << world << ": pose " << done << " / " << total << std::flush;
@@ -613,7 +627,7 @@ int RunBenchmark(int argc, const char* const* argv) {
     if (!f.task_dir.empty() && !f.collect_dir.empty()) return flags.UsageError("--task and --collect exclude each other");
     for (const char* matrix_flag : {"out", "worlds", "strategies", "repeats", "grid", "emit", "jobs", "worlds-dir",
                                     "oracle-cache", "budget-sim-s", "max-steps", "camera-width", "depth-noise-m",
-                                    "views-per-object", "map-profile"}) {
+                                    "views-per-object", "map-profile", "model-path", "stand-in-boxes", "class-map"}) {
       if (flags.WasSet(matrix_flag)) {
         return flags.UsageError("--" + std::string(matrix_flag) + " does not go with --" +
                                 (f.task_dir.empty() ? "collect" : "task") + ": DIR/sweep.tsv holds the matrix");

@@ -15,5 +15,6 @@ int RunBenchmark(int argc, const char* const* argv);
 int RunTeleop(int argc, const char* const* argv);
 int RunLoad(int argc, const char* const* argv);
 int RunStrategies(int argc, const char* const* argv);
+int RunWorld(int argc, const char* const* argv);
 
 }  // namespace save::client

@@ -11,13 +11,14 @@ namespace save::client {
 
 bool EpisodeServers::Connect(const std::string& planner_address, const std::string& sim_address,
                              const std::string& worlds_dir, const std::string& log_dir, std::string* error,
-                             int compute_threads, const ClientSecurity& security) {
+                             int compute_threads, const ClientSecurity& security, const std::vector<std::string>& extra_sim_args) {
   std::string planner_at = planner_address, sim_at = sim_address;
   if (planner_at.empty()) {
     std::vector<std::string> planner_args, sim_args;
     if (compute_threads > 0) planner_args = {"--compute-threads", std::to_string(compute_threads)};
     sim_args = planner_args;
     if (!worlds_dir.empty()) sim_args.insert(sim_args.end(), {"--worlds", worlds_dir});
+    sim_args.insert(sim_args.end(), extra_sim_args.begin(), extra_sim_args.end());
     planner_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-planner", planner_args,
                                                        log_dir + "/planner.log");
     sim_process_ = std::make_unique<ServerProcess>(ExecutableDir() + "/save-sim", sim_args, log_dir + "/sim.log");
@@ -35,11 +36,12 @@ bool EpisodeServers::Connect(const std::string& planner_address, const std::stri
   return true;
 }
 
-void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
-                  EpisodeOptions* options) {
+void AttachOracle(const std::string& worlds_dir, const sim::WorldLoadOptions& world_options, const std::string& cache_dir,
+                  bool live, const std::string& command, EpisodeOptions* options) {
   OracleRequest request;
   request.world = options->world;
   request.worlds_dir = worlds_dir;
+  request.world_options = world_options;
   request.cache_dir = cache_dir;
   request.resolution_m = options->resolution_m;
   request.with_surfaces = true;   // the episode's precision
@@ -63,6 +65,20 @@ void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, b
   }
 }
 
+std::string ResolveWorldFile(bool worlds_given, const std::string& sim_address, std::string* world, std::string* worlds_dir) {
+  std::string dir, name;
+  if (!sim::SplitWorldPath(*world, &dir, &name)) return "";
+  if (worlds_given) return "--world is a file's path, whose directory is the world directory: drop --worlds";
+  if (!sim_address.empty()) {
+    return "--world as a file's path needs the simulator this command starts: drop --sim, or give a name the running one knows";
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(*world, ec)) return "--world: no such file " + *world;
+  *worlds_dir = dir;
+  *world = name;
+  return "";
+}
+
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
                     std::string* error, bool* usage_error) {
   std::error_code ec;
@@ -72,8 +88,13 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
     return false;
   }
   CatchStopSignals();
+  sim::WorldLoadOptions world_options;
+  if (!setup.world_flags.Parse(&world_options, error)) {
+    if (usage_error != nullptr) *usage_error = true;
+    return false;
+  }
   if (!servers->Connect(setup.planner_address, setup.sim_address, setup.worlds_dir, setup.out, error,
-                        setup.compute_threads, setup.security)) {
+                        setup.compute_threads, setup.security, setup.world_flags.Args())) {
     return false;
   }
   if (setup.check_strategy) {
@@ -96,7 +117,7 @@ bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* option
       return false;
     }
   }
-  if (!setup.no_oracle) AttachOracle(setup.worlds_dir, setup.oracle_cache, live, setup.command, options);
+  if (!setup.no_oracle) AttachOracle(setup.worlds_dir, world_options, setup.oracle_cache, live, setup.command, options);
   return true;
 }
 

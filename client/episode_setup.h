@@ -13,6 +13,7 @@
 #include "client/channel.h"
 #include "client/episode.h"
 #include "client/server_process.h"
+#include "sim/world/world_flags.h"
 
 namespace save::client {
 
@@ -23,9 +24,10 @@ class EpisodeServers {
      logs in log_dir/{planner,sim}.log. False with `error` when they do not come up. */
   /* compute_threads > 0 is passed to servers it starts (--compute-threads). */
   /* `security`: TLS and token for servers given by address (the ones it starts need none). */
+  /* `sim_args`: more flags for the simulator it starts (--model-path, --stand-in-boxes). */
   bool Connect(const std::string& planner_address, const std::string& sim_address, const std::string& worlds_dir,
                const std::string& log_dir, std::string* error, int compute_threads = 0,
-               const ClientSecurity& security = {});
+               const ClientSecurity& security = {}, const std::vector<std::string>& sim_args = {});
   bool embedded() const { return planner_process_ != nullptr; }
   v1::Planner::Stub& planner() { return *planner_; }
   v1::Simulator::Stub& sim() { return *sim_; }
@@ -38,8 +40,8 @@ class EpisodeServers {
 
 /* Loads (or computes and caches) the oracle of options->world into options->visible.
    On failure the episode runs without it: a warning on stderr, ori_achievable null. */
-void AttachOracle(const std::string& worlds_dir, const std::string& cache_dir, bool live, const std::string& command,
-                  EpisodeOptions* options);
+void AttachOracle(const std::string& worlds_dir, const sim::WorldLoadOptions& world_options, const std::string& cache_dir,
+                  bool live, const std::string& command, EpisodeOptions* options);
 
 /* What `save explore` and `save teleop` do before their loop: create `out`, catch
    SIGINT/SIGTERM (they end the episode in order), connect or start the servers (logs in
@@ -56,7 +58,14 @@ struct EpisodeSetup {
   int compute_threads = 0;                 // for the servers it starts; 0 = their default
   ClientSecurity security;                 // for servers given by address
   bool check_strategy = true;              // options->strategy must be one the planner knows
+  sim::WorldOptionFlags world_flags;       // a Gazebo world's --model-path, --stand-in-boxes: for the
+                                           // simulator it starts and the oracle
 };
+/* `--world` given as a world file's path (sim::SplitWorldPath): sets `worlds_dir` to its
+   directory and `world` to its name. The error to report when that cannot be (a --worlds
+   given too, or a simulator given by address), else "". */
+std::string ResolveWorldFile(bool worlds_given, const std::string& sim_address, std::string* world, std::string* worlds_dir);
+
 bool PrepareEpisode(const EpisodeSetup& setup, bool live, EpisodeOptions* options, EpisodeServers* servers,
                     std::string* error, bool* usage_error = nullptr);
 

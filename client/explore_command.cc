@@ -43,7 +43,9 @@ int RunExplore(int argc, const char* const* argv) {
                    "DIR/map.ot and the layers of map.png in DIR/map/ (docs/metrics.md, docs/benchmark.md);\n"
                    "--plot draws DIR/map.png with the ORI figure. ori_achievable comes from the visibility oracle of the world\n"
                    "(save oracle), computed on first use and cached.");
-  flags.AddString("world", &options.world, "NAME", "world to explore (required; see worlds/)");
+  flags.AddString("world", &options.world, "NAME|FILE",
+                  "world to explore (required): a name in the world directory (see worlds/), or a world file's path, "
+                  "YAML or Gazebo .world/.sdf, whose directory becomes the world directory");
   flags.AddString("strategy", &options.strategy, "NAME", "a strategy the planner knows (save strategies lists them; default s-ave)");
   flags.AddString("out", &out, "DIR", "where the episode's files go (required)");
   flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
@@ -77,6 +79,8 @@ int RunExplore(int argc, const char* const* argv) {
   flags.AddInt("compute-threads", &compute_threads, "N",
                "threads each server it starts computes one call on, [0, 64] (default 0: the cores, at most 2; "
                "save benchmark gives its episodes their share)");
+  sim::WorldOptionFlags world_flags;
+  world_flags.Add(&flags);
   ClientSecurity security;
   AddSecurityFlags(&flags, &security);
   flags.AddDouble("reconnect-s", &options.planner_retry.reconnect_s, "S",
@@ -85,6 +89,7 @@ int RunExplore(int argc, const char* const* argv) {
   options.planner_retry.reconnect_s = 30.0;
   flags.SetEpilog(
       "Example: save explore --world prof_office --strategy s-ave --out runs/office\n"
+      "         save explore --world ~/gazebo/office.world --model-path ~/gazebo/models --out runs/gz\n"
       "Ctrl-C (or SIGTERM) ends the episode early: the files are written with end_reason\n"
       "INTERRUPTED and the servers it started are stopped. When a server fails mid-episode the\n"
       "files hold the steps so far, end_reason ERROR.\n"
@@ -93,6 +98,9 @@ int RunExplore(int argc, const char* const* argv) {
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   if (options.world.empty()) return flags.UsageError("--world is required");
   if (out.empty()) return flags.UsageError("--out is required");
+  if (const std::string e = ResolveWorldFile(flags.WasSet("worlds"), sim_address, &options.world, &worlds_dir); !e.empty()) {
+    return flags.UsageError(e);
+  }
   // The flags a benchmark passes to its episodes are checked against the table its grid
   // is checked against (client/sweep.h), so the two can never disagree on a range.
   for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
@@ -139,9 +147,18 @@ int RunExplore(int argc, const char* const* argv) {
   EpisodeServers servers;
   std::string connect_error;
   bool usage_error = false;
-  if (!PrepareEpisode({"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle,
-                       static_cast<int>(compute_threads), security},
-                      live, &options, &servers, &connect_error, &usage_error)) {
+  EpisodeSetup setup;
+  setup.command = "save explore";
+  setup.planner_address = planner_address;
+  setup.sim_address = sim_address;
+  setup.worlds_dir = worlds_dir;
+  setup.oracle_cache = oracle_cache;
+  setup.out = out;
+  setup.no_oracle = no_oracle;
+  setup.compute_threads = static_cast<int>(compute_threads);
+  setup.security = security;
+  setup.world_flags = world_flags;
+  if (!PrepareEpisode(setup, live, &options, &servers, &connect_error, &usage_error)) {
     if (usage_error) return flags.UsageError(connect_error);
     std::cerr << "save explore: " << connect_error << "\n";
     return 1;

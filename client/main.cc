@@ -23,6 +23,7 @@ constexpr Command kCommands[] = {
     {"oracle", "compute (and cache) which truth voxels a reachable camera pose can see", save::client::RunOracle},
     {"strategies", "the strategies, gain metrics and tunables a planner knows", save::client::RunStrategies},
     {"load", "put a planner under a fleet's load: errors, latency percentiles, memory", save::client::RunLoad},
+    {"world", "read a world file (YAML or Gazebo SDF): show it, or convert it to YAML", save::client::RunWorld},
 };
 
 void PrintUsage(std::ostream& out) {

@@ -26,17 +26,21 @@ bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(
   const std::string worlds_dir = request.worlds_dir.empty() ? DefaultWorldsDir() : request.worlds_dir;
   std::vector<std::string> scan_errors;
   std::string path, known;
-  for (const sim::WorldEntry& entry : sim::ScanWorlds(worlds_dir, &scan_errors)) {
+  for (const sim::WorldEntry& entry : sim::ScanWorlds(worlds_dir, &scan_errors, request.world_options)) {
     if (entry.name == request.world) path = entry.path;
     known += (known.empty() ? "" : ", ") + entry.name;
   }
   if (path.empty()) {
     *error = "no world '" + request.world + "' in " + worlds_dir + " (known: " + (known.empty() ? "none" : known) + ")";
+    // A file of that name that did not read says why.
+    for (const std::string& e : scan_errors) {
+      if (e.find("/" + request.world + ".") != std::string::npos) *error += "; " + e;
+    }
     return false;
   }
   sim::WorldSpec world;
   try {
-    world = sim::LoadWorldFile(path);
+    world = sim::LoadWorldFile(path, request.world_options);
   } catch (const std::exception& e) {
     *error = e.what();
     return false;

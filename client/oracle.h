@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/truth/visibility_oracle.h"
+#include "sim/world/world_loader.h"
 
 namespace save::client {
 
@@ -26,6 +27,7 @@ std::string DefaultOracleCacheDir();
 struct OracleRequest {
   std::string world;
   std::string worlds_dir;    // empty = DefaultWorldsDir()
+  sim::WorldLoadOptions world_options;   // for a Gazebo world: as the simulator's --model-path, --stand-in-boxes
   std::string cache_dir;     // empty = DefaultOracleCacheDir()
   double resolution_m = 0.05;
   sim::VisibilityOptions options;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "client/commands.h"
+#include "client/episode_setup.h"
 #include "client/oracle.h"
 #include "common/flags.h"
 
@@ -21,7 +22,7 @@ int RunOracle(int argc, const char* const* argv) {
                    "(which includes the sampling options); save explore, save teleop and save benchmark\n"
                    "read the entry of the default options at 0.05 m, so other options only make\n"
                    "separate entries for study.");
-  flags.AddString("world", &request.world, "NAME", "world to analyse (required)");
+  flags.AddString("world", &request.world, "NAME|FILE", "world to analyse (required): a name, or a world file's path");
   flags.AddString("worlds", &request.worlds_dir, "DIR", "world directory (default: " + DefaultWorldsDir() + ")");
   flags.AddString("cache", &request.cache_dir, "DIR", "cache directory (default: " + DefaultOracleCacheDir() + ")");
   flags.AddDouble("resolution", &request.resolution_m, "M", "voxel size, as the planner session's (default 0.05)");
@@ -29,11 +30,17 @@ int RunOracle(int argc, const char* const* argv) {
   flags.AddInt("yaw-steps", &yaw_steps, "N", "yaws per position (default 12)");
   flags.AddInt("image-width", &image_width, "PX", "render width, field of view unchanged (default 320)");
   flags.AddBool("recompute", &recompute, "ignore the cache and compute again");
+  sim::WorldOptionFlags world_flags;
+  world_flags.Add(&flags);
   flags.SetEpilog("Example: save oracle --world prof_office\n"
                   "Exit codes: 0 success, 1 when the world does not load or the cache cannot be written,\n"
                   "2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   if (request.world.empty()) return flags.UsageError("--world is required");
+  if (const std::string e = ResolveWorldFile(flags.WasSet("worlds"), "", &request.world, &request.worlds_dir); !e.empty()) {
+    return flags.UsageError(e);
+  }
+  if (std::string e; !world_flags.Parse(&request.world_options, &e)) return flags.UsageError(e);
   if (!(request.resolution_m >= 0.01 && request.resolution_m <= 1.0)) return flags.UsageError("--resolution must be in [0.01, 1]");
   if (!(request.options.pose_step_m >= 0.05 && request.options.pose_step_m <= 2.0)) return flags.UsageError("--pose-step must be in [0.05, 2]");
   if (yaw_steps < 1 || yaw_steps > 360) return flags.UsageError("--yaw-steps must be in [1, 360]");

@@ -242,6 +242,9 @@ std::vector<std::string> EpisodeArgs(const Matrix& matrix, const Episode& episod
                                    "--seed",       std::to_string(episode.repeat),
                                    "--oracle-cache", oracle_cache};
   if (!matrix.settings.worlds_dir.empty()) args.insert(args.end(), {"--worlds", matrix.settings.worlds_dir});
+  if (!matrix.settings.model_path.empty()) args.insert(args.end(), {"--model-path", matrix.settings.model_path});
+  if (!matrix.settings.stand_in_boxes.empty()) args.insert(args.end(), {"--stand-in-boxes", matrix.settings.stand_in_boxes});
+  if (!matrix.settings.class_map.empty()) args.insert(args.end(), {"--class-map", matrix.settings.class_map});
   for (const auto* flags : {&matrix.settings.common, &episode.flags}) {
     for (const auto& [name, value] : *flags) args.insert(args.end(), {"--" + name, value});
   }
@@ -261,6 +264,9 @@ bool WriteSweepFile(const Matrix& matrix, const std::string& path, std::string* 
   for (const auto& [name, values] : s.grid) out << "grid\t" << name << "\t" << Join(values, '\t') << "\n";
   for (const auto& [name, value] : s.common) out << "flag\t" << name << "\t" << value << "\n";
   if (!s.worlds_dir.empty()) out << "worlds_dir\t" << s.worlds_dir << "\n";
+  if (!s.model_path.empty()) out << "model_path\t" << s.model_path << "\n";
+  if (!s.stand_in_boxes.empty()) out << "stand_in_boxes\t" << s.stand_in_boxes << "\n";
+  if (!s.class_map.empty()) out << "class_map\t" << s.class_map << "\n";
   out << "oracle_cache\t" << s.oracle_cache << "\n";
   for (const Episode& e : matrix.episodes) {
     out << "episode\t" << e.index << "\t" << e.world << "\t" << e.strategy << "\t" << e.params << "\t" << e.repeat << "\t"
@@ -329,6 +335,15 @@ bool ReadSweepFile(const std::string& path, Matrix* matrix, std::string* error) 
     } else if (key == "worlds_dir") {
       if (f.size() != 1 || f[0].empty()) return fail("expected worlds_dir\\tDIR");
       s.worlds_dir = f[0];
+    } else if (key == "model_path") {
+      if (f.size() != 1 || f[0].empty()) return fail("expected model_path\tDIR[:DIR]");
+      s.model_path = f[0];
+    } else if (key == "stand_in_boxes") {
+      if (f.size() != 1 || f[0].empty()) return fail("expected stand_in_boxes\tFILE");
+      s.stand_in_boxes = f[0];
+    } else if (key == "class_map") {
+      if (f.size() != 1 || f[0].empty()) return fail("expected class_map\tFILE");
+      s.class_map = f[0];
     } else if (key == "oracle_cache") {
       if (f.size() != 1 || f[0].empty()) return fail("expected oracle_cache\tDIR");
       s.oracle_cache = f[0];

@@ -31,6 +31,9 @@ struct MatrixSettings {
   // Flags every episode gets (name without --, value), already checked.
   std::vector<std::pair<std::string, std::string>> common;
   std::string worlds_dir;   // empty: the binaries' default
+  // A Gazebo world's --model-path, --stand-in-boxes and --class-map for every episode
+  // (absolute; empty: none, and for the class map the episodes' default).
+  std::string model_path, stand_in_boxes, class_map;
   // The visibility oracles' cache the episodes read: relative to the benchmark directory
   // (a sweep's "oracle", filled once before its tasks start) or absolute.
   std::string oracle_cache = "oracle";

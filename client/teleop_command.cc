@@ -266,7 +266,7 @@ int RunTeleop(int argc, const char* const* argv) {
                    "      a / left   turn left      d / right   turn right (the opposite key stops a turn)\n"
                    "      space / x  stop           + / -       speed up / down (25 % steps)\n"
                    "      q          quit and write the files");
-  flags.AddString("world", &options.world, "NAME", "world to drive in (required)");
+  flags.AddString("world", &options.world, "NAME|FILE", "world to drive in (required): a name, or a world file's path (as save explore)");
   flags.AddString("out", &out, "DIR", "where the files go (default runs/teleop-WORLD)");
   flags.AddString("planner", &planner_address, "HOST:PORT", "a running planner (default: start one)");
   flags.AddString("sim", &sim_address, "HOST:PORT", "a running simulator (default: start one)");
@@ -279,11 +279,15 @@ int RunTeleop(int argc, const char* const* argv) {
                   "drive by a script instead of the keyboard, e.g. 'w:5,d:1.5,w:3,q' (key, then sim seconds)");
   EpisodeSetup setup;
   setup.command = "save teleop";
+  setup.world_flags.Add(&flags);
   AddSecurityFlags(&flags, &setup.security);
   flags.SetEpilog("Example: save teleop --world prof_office --out runs/human/office1\n"
                   "Exit codes: 0 when the files were written, 1 when a server failed, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   if (options.world.empty()) return flags.UsageError("--world is required");
+  if (const std::string e = ResolveWorldFile(flags.WasSet("worlds"), sim_address, &options.world, &worlds_dir); !e.empty()) {
+    return flags.UsageError(e);
+  }
   if (out.empty()) out = "runs/teleop-" + options.world;
   if (planner_address.empty() != sim_address.empty()) return flags.UsageError("give both --planner and --sim, or neither");
   if (!(budget_sim_s >= 0.0 && budget_sim_s <= 1e7)) return flags.UsageError("--budget-sim-s must be in [0, 1e7]");

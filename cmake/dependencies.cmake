@@ -13,6 +13,7 @@ find_package(Bullet REQUIRED)            # CMake's FindBullet: Bullet's own conf
 find_package(GTest REQUIRED)
 find_package(yaml-cpp REQUIRED)          # configuration and world files
 find_package(assimp REQUIRED)            # assimp::assimp: COLLADA and STL meshes (sim/world/mesh_file.cc only)
+find_package(sdformat12 REQUIRED)        # sdformat12::sdformat12: Gazebo SDF worlds (sim/world/sdf_world.cc only)
 find_package(Threads REQUIRED)
 
 add_library(save_dep_octomap INTERFACE)

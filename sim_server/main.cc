@@ -1,11 +1,13 @@
 // save-sim: the simulation server. Serves save.v1.Simulator, health and reflection.
 #include "common/rpc/server_main.h"
+#include "sim/world/world_flags.h"
 #include "sim_server/service/simulator_service.h"
 
 int main(int argc, char** argv) {
   save::sim::SimulatorSettings settings;
   settings.worlds_dir = SAVE_DEFAULT_WORLDS_DIR;
   std::string worlds_flag;
+  save::sim::WorldOptionFlags world_flags;
   save::rpc::ServerProgram program;
   program.name = "save-sim";
   program.summary =
@@ -16,7 +18,9 @@ int main(int argc, char** argv) {
   program.readiness = "save.v1.Simulator";
   program.config_sections = {"simulator"};
   program.add_flags = [&](save::FlagParser& flags) {
-    flags.AddString("worlds", &worlds_flag, "DIR", std::string("directory of world files (default: ") + SAVE_DEFAULT_WORLDS_DIR + ")");
+    flags.AddString("worlds", &worlds_flag, "DIR",
+                    std::string("directory of world files, YAML or Gazebo .world/.sdf (default: ") + SAVE_DEFAULT_WORLDS_DIR + ")");
+    world_flags.Add(&flags);
   };
   program.read_config = [&](const save::YamlFile& file) {
     if (const YAML::Node sim = file.root["simulator"]) {
@@ -25,8 +29,9 @@ int main(int argc, char** argv) {
     }
   };
   program.make_service = [&](const save::FlagParser&, const save::rpc::CallContext& calls,
-                             std::unique_ptr<grpc::Service>* service, std::string*) {
+                             std::unique_ptr<grpc::Service>* service, std::string* error) {
     if (!worlds_flag.empty()) settings.worlds_dir = worlds_flag;
+    if (!world_flags.Parse(&settings.world_options, error)) return false;
     *service = std::make_unique<save::sim::SimulatorService>(settings, calls);
     return true;
   };

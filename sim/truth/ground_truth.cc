@@ -101,6 +101,12 @@ std::vector<VoxelKey> WorldSurfaceVoxels(const WorldSpec& world, double resoluti
   KeyCollector statics(PlacedPose{}, resolution);
   SampleStaticBox(world.floor, 0.25 * resolution, &statics);
   for (const StaticBox& wall : world.walls) SampleStaticBox(wall, 0.25 * resolution, &statics);
+  for (const auto& building : world.structure) {
+    Part part;
+    part.kind = Part::Kind::kMesh;
+    part.mesh = building;
+    SampleMesh(part, 0.25 * resolution, &statics);
+  }
   std::vector<VoxelKey> keys = statics.Take();
   for (const ObjectSurface& o : SurfaceVoxels(world, resolution, {})) keys.insert(keys.end(), o.keys.begin(), o.keys.end());
   std::sort(keys.begin(), keys.end());

@@ -153,7 +153,27 @@ BulletWorld::BulletWorld(const WorldSpec& spec, const RobotModel& robot) : impl_
   auto structure = std::make_unique<btTriangleMesh>();
   AddStaticBoxTriangles(spec.floor, structure.get());
   for (const StaticBox& wall : spec.walls) AddStaticBoxTriangles(wall, structure.get());
+  const auto add_building = [&spec](btTriangleMesh* mesh) {
+    for (const auto& building : spec.structure) {
+      for (const auto& tri : building->triangles) {
+        mesh->addTriangle(ToBt(building->vertices[tri[0]]), ToBt(building->vertices[tri[1]]), ToBt(building->vertices[tri[2]]));
+      }
+    }
+  };
+  add_building(structure.get());
   m.AddSurface(std::move(structure), 0);
+  if (!spec.structure.empty()) {
+    // The building's triangles are also what the robot's body is tested against: a static
+    // concave mesh, as Gazebo collides with it.
+    auto solid = std::make_unique<btTriangleMesh>();
+    add_building(solid.get());
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(solid.get(), true, true);
+    btCollisionShape* raw = shape.get();
+    m.meshes.push_back(std::move(solid));
+    m.shapes.push_back(std::move(shape));
+    m.AddObject(raw, YawTransform(Eigen::Vector3d::Zero(), 0), 0, kWorldGroup);
+    m.solids.push_back(m.objects.back().get());
+  }
   if (!spec.walls.empty()) {
     auto walls = std::make_unique<btCompoundShape>();
     for (const StaticBox& wall : spec.walls) {

@@ -178,10 +178,27 @@ inline float Intersect(const ScenePrimitive& p, const Eigen::Vector3f& o, const 
 
 }  // namespace
 
+namespace {
+ScenePrimitive TrianglePrimitive(uint32_t id, const Eigen::Vector3d& v0, const Eigen::Vector3d& v1, const Eigen::Vector3d& v2) {
+  ScenePrimitive p;
+  p.kind = ScenePrimitive::Kind::kTriangle;
+  p.instance_id = id;
+  p.a = v0.cast<float>();
+  p.b = (v1 - v0).cast<float>();
+  p.c = (v2 - v0).cast<float>();
+  return p;
+}
+}  // namespace
+
 std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world) {
   std::vector<ScenePrimitive> out;
   out.push_back(BoxPrimitive(0, world.floor.centre_W, world.floor.half_extents, world.floor.yaw));
   for (const StaticBox& wall : world.walls) out.push_back(BoxPrimitive(0, wall.centre_W, wall.half_extents, wall.yaw));
+  for (const auto& mesh : world.structure) {
+    for (const auto& tri : mesh->triangles) {
+      out.push_back(TrianglePrimitive(0, mesh->vertices[tri[0]], mesh->vertices[tri[1]], mesh->vertices[tri[2]]));
+    }
+  }
   for (const ObjectSpec& object : world.objects) {
     for (const Part& part : object.model->parts) {
       switch (part.kind) {
@@ -203,16 +220,9 @@ std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world) {
         }
         case Part::Kind::kMesh:
           for (const auto& tri : part.mesh->triangles) {
-            const Eigen::Vector3d v0 = object.pose.ToWorld(part.mesh->vertices[tri[0]]);
-            const Eigen::Vector3d v1 = object.pose.ToWorld(part.mesh->vertices[tri[1]]);
-            const Eigen::Vector3d v2 = object.pose.ToWorld(part.mesh->vertices[tri[2]]);
-            ScenePrimitive p;
-            p.kind = ScenePrimitive::Kind::kTriangle;
-            p.instance_id = object.id;
-            p.a = v0.cast<float>();
-            p.b = (v1 - v0).cast<float>();
-            p.c = (v2 - v0).cast<float>();
-            out.push_back(p);
+            out.push_back(TrianglePrimitive(object.id, object.pose.ToWorld(part.mesh->vertices[tri[0]]),
+                                            object.pose.ToWorld(part.mesh->vertices[tri[1]]),
+                                            object.pose.ToWorld(part.mesh->vertices[tri[2]])));
           }
           break;
       }

@@ -10,6 +10,7 @@
 
 #include "common/yaml_file.h"
 #include "sim/world/mesh_file.h"
+#include "sim/world/sdf_world.h"
 
 namespace save::sim {
 namespace {
@@ -255,6 +256,9 @@ Aabb3 WorldSpec::Bounds() const {
   Aabb3 box;
   ExtendByStaticBox(floor, &box);
   for (const StaticBox& wall : walls) ExtendByStaticBox(wall, &box);
+  for (const auto& building : structure) {
+    for (const Eigen::Vector3d& v : building->vertices) box.Extend(v);
+  }
   for (const ObjectSpec& object : objects) box.Extend(ObjectBoundsW(object));
   return box;
 }
@@ -301,7 +305,15 @@ TriangleMesh LoadObjFile(const std::string& path) {
   return mesh;
 }
 
-WorldSpec LoadWorldFile(const std::string& path) { return LoadWorld(LoadYamlFile(path)); }
+bool IsSdfWorldFile(const std::string& path) {
+  const std::string extension = fs::path(path).extension().string();
+  return extension == ".world" || extension == ".sdf";
+}
+
+WorldSpec LoadWorldFile(const std::string& path, const WorldLoadOptions& options) {
+  if (IsSdfWorldFile(path)) return LoadSdfWorld(path, options);
+  return LoadWorld(LoadYamlFile(path));
+}
 
 WorldSpec LoadWorld(const YamlFile& file) {
   const std::string& path = file.path;
@@ -322,7 +334,7 @@ WorldSpec LoadWorld(const YamlFile& file) {
 
   Aabb3 wall_extent;
   if (const YAML::Node walls = root["walls"]) {
-    CheckKeys(file, walls, {"height", "thickness", "segments", "boxes"}, "walls");
+    CheckKeys(file, walls, {"height", "thickness", "segments", "boxes", "meshes"}, "walls");
     const double height = Positive(file, walls, "height", 2.5, "walls.");
     const double thickness = Positive(file, walls, "thickness", 0.15, "walls.");
     if (const YAML::Node segments = walls["segments"]) {
@@ -358,6 +370,23 @@ WorldSpec LoadWorld(const YamlFile& file) {
         world.walls.push_back(AxisBox(min, max));
         wall_extent.Extend(min);
         wall_extent.Extend(max);
+      }
+    }
+    if (const YAML::Node meshes = walls["meshes"]) {
+      // A building's triangles in W (what `save world convert` writes for a Gazebo building).
+      if (!meshes.IsSequence()) throw YamlError(Where(file, meshes) + ": 'walls.meshes': expected a list of mesh files");
+      for (size_t i = 0; i < meshes.size(); ++i) {
+        const std::string what = "walls.meshes[" + std::to_string(i) + "]";
+        if (!meshes[i].IsScalar()) throw YamlError(Where(file, meshes[i]) + ": '" + what + "': expected a file name");
+        const fs::path mesh_path = fs::path(path).parent_path() / meshes[i].as<std::string>();
+        try {
+          auto mesh = std::make_shared<TriangleMesh>(mesh_path.extension() == ".obj" ? LoadObjFile(mesh_path.string())
+                                                                                   : LoadMeshFile(mesh_path.string()));
+          for (const Eigen::Vector3d& v : mesh->vertices) wall_extent.Extend(v);
+          world.structure.push_back(std::move(mesh));
+        } catch (const YamlError& e) {
+          throw YamlError(Where(file, meshes[i]) + ": '" + what + "': " + e.what());
+        }
       }
     }
   }
@@ -418,11 +447,40 @@ WorldSpec LoadWorld(const YamlFile& file) {
   return world;
 }
 
-std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors) {
+std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors, const WorldLoadOptions& options) {
   std::vector<WorldEntry> entries;
   std::error_code ec;
+  // Sorted paths, so which of two files of one name is taken never depends on the directory's order.
+  std::vector<fs::path> files;
   for (const auto& item : fs::directory_iterator(dir, ec)) {
-    if (!item.is_regular_file() || item.path().extension() != ".yaml") continue;
+    if (item.is_regular_file() && (item.path().extension() == ".yaml" || IsSdfWorldFile(item.path().string()))) {
+      files.push_back(item.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::set<std::string> taken;
+  for (const fs::path& file_path : files) {
+    const std::string name = file_path.stem().string();
+    // A Gazebo world's class list (NAME.classes.yaml, NAME_object_locations.yaml) is not a world.
+    const std::string file_name = file_path.filename().string();
+    const auto ends_with = [&](const std::string& tail) {
+      return file_name.size() > tail.size() && file_name.compare(file_name.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    if (ends_with(".classes.yaml") || ends_with("_object_locations.yaml")) continue;
+    if (IsSdfWorldFile(file_path.string())) {
+      try {
+        WorldEntry entry = ScanSdfWorld(file_path.string(), options);
+        if (!taken.insert(entry.name).second) {
+          errors->push_back(file_path.string() + ": a second world named '" + entry.name + "'");
+          continue;
+        }
+        entries.push_back(std::move(entry));
+      } catch (const YamlError& e) {
+        errors->push_back(e.what());
+      }
+      continue;
+    }
+    const auto item = fs::directory_entry(file_path);
     try {
       const YamlFile file = LoadYamlFile(item.path().string());
       RequireMap(file, file.root, "world");
@@ -435,6 +493,7 @@ std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::stri
       entry.description = ReadString(file, file.root, "description", "");
       const YAML::Node objects = file.root["objects"];
       entry.num_objects = objects && objects.IsSequence() ? static_cast<uint32_t>(objects.size()) : 0;
+      if (!taken.insert(entry.name).second) throw YamlError(entry.path + ": a second world named '" + entry.name + "'");
       entries.push_back(std::move(entry));
     } catch (const YamlError& e) {
       errors->push_back(e.what());

@@ -10,8 +10,26 @@
 
 namespace save::sim {
 
-/* Reads a world file and the model files it uses. */
-WorldSpec LoadWorldFile(const std::string& path);
+/* How a Gazebo world's references are found (docs/worlds.md); YAML worlds ignore it. */
+struct WorldLoadOptions {
+  // Directories searched for model://NAME/..., before those of $GAZEBO_MODEL_PATH and
+  // then the world file's own models/ and ../models/.
+  std::vector<std::string> model_path;
+  // A CSV of model boxes, `model,min_x,min_y,min_z,max_x,max_y,max_z[,note]` in the model
+  // frame: a mesh of model://MODEL/ that is missing is replaced by MODEL's box, and the
+  // world's notes say so. Empty: a missing mesh is an error.
+  std::string stand_in_boxes;
+  // A YAML file `models: {MODEL: CLASS, ...}`: the class of an object whose class comes
+  // from its model's name (ontology/model_classes.yaml). Empty: the model's name.
+  std::string class_map;
+};
+
+/* A Gazebo world: a file ending in .world or .sdf. */
+bool IsSdfWorldFile(const std::string& path);
+
+/* Reads a world file and the files it uses: YAML (a world and its models) or, by its
+   extension, a Gazebo SDF world and its meshes (sim/world/sdf_world.h). */
+WorldSpec LoadWorldFile(const std::string& path, const WorldLoadOptions& options = {});
 /* The same from a parsed file: its path names the world (the file name's stem) and the
    directory its models are found in. */
 WorldSpec LoadWorld(const YamlFile& file);
@@ -26,9 +44,11 @@ struct WorldEntry {
   std::string path;
 };
 
-/* The worlds of a directory: every *.yaml directly in it, read only as far as the name,
-   description and object count, sorted by name. Files that cannot be read are skipped
-   and described in `errors`. */
-std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors);
+/* The worlds of a directory: every *.yaml, *.world and *.sdf directly in it, read only
+   as far as the name, description and object count (a Gazebo world's meshes are not
+   read), sorted by name. Files that cannot be read, and a second file of a name already
+   taken, are skipped and described in `errors`. */
+std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors,
+                                   const WorldLoadOptions& options = {});
 
 }  // namespace save::sim

@@ -1,5 +1,5 @@
-// A world as the simulator core sees it once its YAML has been read: static boxes (floor
-// and walls, instance id 0) and placed objects made of primitives, each primitive also
+// A world as the simulator core sees it once its file (YAML or Gazebo SDF) has been read:
+// static boxes (floor and walls, instance id 0), a building's triangles (instance 0) and placed objects made of primitives, each primitive also
 // available in the world frame for ray casting, collision and ground truth.
 //
 // Frames: W is the world (z up, floor at z = 0); M is an object's model frame, placed at
@@ -95,10 +95,16 @@ struct WorldSpec {
   Pose2D spawn;
   StaticBox floor;
   std::vector<StaticBox> walls;
+  // The building as triangle meshes in W (instance 0, like the walls): a Gazebo world's
+  // building model. Empty for the YAML worlds.
+  std::vector<std::shared_ptr<const TriangleMesh>> structure;
   std::vector<ObjectSpec> objects;      // by ascending id
   RobotModel robot;                     // world defaults with the file's overrides
   CameraModel camera;
   LaserModel laser;
+  // What the reader left out or stood in, one line each (a Gazebo world's decals, its
+  // models missing from the class list, stand-in boxes for missing meshes).
+  std::vector<std::string> notes;
 
   const ObjectSpec* FindObject(uint32_t id) const;
   /* The box of everything: floor, walls and objects. */

@@ -133,7 +133,7 @@ grpc::ServerUnaryReactor* SimulatorService::ListWorlds(grpc::CallbackServerConte
                                                        const v1::ListWorldsRequest*, v1::ListWorldsResponse* response) {
   return rpc::Unary(calls_, context, [=](const std::string&) {
     std::vector<std::string> errors;
-    for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
+    for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors, settings_.world_options)) {
       v1::WorldSummary* world = response->add_worlds();
       world->set_name(entry.name);
       world->set_description(entry.description);
@@ -154,7 +154,7 @@ grpc::Status SimulatorService::Load(const v1::LoadWorldRequest& request, v1::Loa
   SAVE_RETURN_IF_ERROR(CheckLoadWorld(request));
   std::vector<std::string> errors;
   std::string path, known;
-  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors)) {
+  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors, settings_.world_options)) {
     if (entry.name == request.world()) path = entry.path;
     known += (known.empty() ? "" : ", ") + entry.name;
   }
@@ -164,7 +164,7 @@ grpc::Status SimulatorService::Load(const v1::LoadWorldRequest& request, v1::Loa
   }
   WorldSpec world;
   try {
-    world = LoadWorldFile(path);
+    world = LoadWorldFile(path, settings_.world_options);
   } catch (const YamlError& e) {
     SAVE_LOG(kWarning) << "LoadWorld '" << request.world() << "': " << e.what();
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,

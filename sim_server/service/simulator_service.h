@@ -16,12 +16,14 @@
 #include "common/rpc/call_context.h"
 #include "save/v1/simulator.grpc.pb.h"
 #include "sim/simulator.h"
+#include "sim/world/world_loader.h"
 
 namespace save::sim {
 
 /* Settings of one simulator process; the `simulator:` section of its --config file. */
 struct SimulatorSettings {
-  std::string worlds_dir;   // where <name>.yaml world files are found
+  std::string worlds_dir;   // where <name>.yaml, <name>.world and <name>.sdf world files are found
+  WorldLoadOptions world_options;   // how a Gazebo world's model:// URIs and missing meshes are handled
 };
 
 class SimulatorService final : public v1::Simulator::CallbackService {

@@ -88,6 +88,46 @@ TEST(ExploreCliUsageTest, ArgumentErrorsExitTwoNamingTheFlag) {
   EXPECT_NE(out.find("no world 'atlantis'"), std::string::npos) << out;
 }
 
+/* `save explore --world FILE.world`: a Gazebo world by its path, its directory the world
+   directory; `save world` shows and converts it. */
+TEST(ExploreCliUsageTest, AGazeboWorldRunsByItsPathAndConverts) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("explore_sdf_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string world = std::string(SAVE_TEST_DATA_DIR) + "/sdf/small_room.world";
+  std::string out;
+  ASSERT_EQ(RunSave({"explore", "--world", world, "--out", (dir / "run").string(), "--max-steps", "3", "--no-oracle"}, &out), 0) << out;
+  const std::string summary = ReadAll(dir / "run" / "summary.json");
+  EXPECT_EQ(JsonValue(summary, "world"), "small_room");
+  EXPECT_EQ(JsonValue(summary, "objects_total"), "5");
+  // A path and --worlds contradict each other; a path must exist.
+  EXPECT_EQ(RunSave({"explore", "--world", world, "--worlds", SAVE_WORLDS_DIR, "--out", (dir / "x").string()}, &out), 2);
+  EXPECT_NE(out.find("drop --worlds"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", (dir / "none.world").string(), "--out", (dir / "x").string()}, &out), 2);
+  EXPECT_NE(out.find("--world: no such file"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"explore", "--world", world, "--out", (dir / "x").string(), "--model-path", (dir / "nowhere").string()}, &out), 2);
+  EXPECT_NE(out.find("--model-path: "), std::string::npos) << out;
+
+  ASSERT_EQ(RunSave({"world", "show", world}, &out), 0) << out;
+  EXPECT_NE(out.find("5 objects in a building"), std::string::npos) << out;
+  EXPECT_NE(out.find("1\ttable_1\ttable\t"), std::string::npos) << out;
+  EXPECT_NE(out.find("note: left out model 'rug'"), std::string::npos) << out;
+  const std::string yaml = (dir / "small.yaml").string();
+  ASSERT_EQ(RunSave({"world", "convert", world, yaml}, &out), 0) << out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "small_models" / "crate.yaml"));
+  ASSERT_EQ(RunSave({"world", "show", yaml}, &out), 0) << out;
+  EXPECT_NE(out.find("world small"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"world", "convert", world, yaml}, &out), 1);
+  EXPECT_NE(out.find("exists (--force replaces it)"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"world", "convert", world, yaml, "--force"}, &out), 0) << out;
+  EXPECT_EQ(RunSave({"world", "convert", yaml, (dir / "again.yaml").string()}, &out), 2);
+  EXPECT_NE(out.find("convert reads a Gazebo world"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"world", "paint", world}, &out), 2);
+  EXPECT_NE(out.find("unknown subcommand 'paint'"), std::string::npos) << out;
+  EXPECT_EQ(RunSave({"world", "show", (dir / "none.world").string()}, &out), 1);
+  EXPECT_NE(out.find("no such world file"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
 class ExploreCliTest : public testing::TwoServersTest {};
 
 /* One oracle cache for the tests of this file, in whichever process they run: entries are

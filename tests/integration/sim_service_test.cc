@@ -1,6 +1,11 @@
 // save-sim through gRPC: every RPC on the shipped worlds, its bad-request codes, and a
 // capture through the service equal to the library's.
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -209,6 +214,87 @@ TEST_F(SimServiceTest, CancellingExecutePathStopsTheRobotWhereItIs) {
   v1::DriveResponse driven;
   ASSERT_TRUE(stub_->Drive(Context().get(), drive, &driven).ok());
   EXPECT_GT(driven.result().final_pose().x(), -1.5 + 0.01);
+}
+
+/* A simulator serving a directory of Gazebo worlds: the reader behind ListWorlds and
+   LoadWorld, a world whose mesh is missing refused without harm, and --stand-in-boxes. */
+TEST(SimServiceSdfTest, ServesGazeboWorldsAndRefusesABrokenOneUnharmed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / ("sim_service_sdf_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sdf = std::string(SAVE_TEST_DATA_DIR) + "/sdf";
+  fs::copy(sdf, dir, fs::copy_options::recursive);
+  // broken.world: small_room with its crate's mesh gone.
+  {
+    std::ifstream in(sdf + "/small_room.world");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string world = text.str();
+    for (size_t at; (at = world.find("crate/meshes/crate.obj")) != std::string::npos;) world.replace(at, 22, "crate/meshes/gone.dae");
+    std::ofstream(dir / "broken.world") << world;
+  }
+  std::ofstream(dir / "boxes.csv") << "crate,-0.2,-0.2,0,0.2,0.2,0.4\n";
+  for (const bool stand_ins : {false, true}) {
+    std::vector<std::string> args = {"--worlds", dir.string()};
+    if (stand_ins) args.insert(args.end(), {"--stand-in-boxes", (dir / "boxes.csv").string()});
+    client::ServerProcess server(SAVE_SIM_BIN, args, (dir / ("sim" + std::to_string(stand_ins) + ".log")).string());
+    std::string error;
+    ASSERT_TRUE(server.Start(std::chrono::seconds(30), &error)) << error;
+    auto stub = v1::Simulator::NewStub(client::MakeChannel(server.address()));
+    const auto context = [] {
+      auto c = std::make_unique<grpc::ClientContext>();
+      c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+      return c;
+    };
+    // Both are listed: the scan reads no mesh. In broken.world the room is not named after
+    // the file, so it is an object too.
+    v1::ListWorldsResponse worlds;
+    ASSERT_TRUE(stub->ListWorlds(context().get(), v1::ListWorldsRequest(), &worlds).ok());
+    std::map<std::string, uint32_t> counts;
+    for (const auto& w : worlds.worlds()) counts[w.name()] = w.num_objects();
+    EXPECT_EQ(counts, (std::map<std::string, uint32_t>{{"broken", 6}, {"small_room", 5}}));
+    v1::LoadWorldRequest load;
+    v1::LoadWorldResponse loaded;
+    load.set_world("broken");
+    const grpc::Status broken = stub->LoadWorld(context().get(), load, &loaded);
+    if (!stand_ins) {
+      EXPECT_EQ(broken.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+      EXPECT_NE(broken.error_message().find("the file of world 'broken' is malformed"), std::string::npos) << broken.error_message();
+    } else {
+      EXPECT_TRUE(broken.ok()) << broken.error_message();
+    }
+    // The good world loads, its objects and classes from the file, and a capture from the
+    // spawn at the room's centre sees the walls (instance 0) and objects.
+    load.set_world("small_room");
+    loaded.Clear();
+    ASSERT_TRUE(stub->LoadWorld(context().get(), load, &loaded).ok());
+    ASSERT_EQ(loaded.objects_size(), 5);
+    EXPECT_EQ(loaded.objects(0).name(), "table_1");
+    EXPECT_EQ(loaded.objects(0).class_name(), "table");
+    EXPECT_NEAR(loaded.bounds().max().z(), 2.5, 1e-9);
+    auto capture_context = context();
+    auto reader = stub->Capture(capture_context.get(), v1::CaptureRequest());
+    v1::CaptureResponse message;
+    std::set<uint32_t> seen;
+    while (reader->Read(&message)) {
+      const size_t n = message.chunk().instance_ids().size() / 4;
+      for (size_t i = 0; i < n; ++i) {
+        uint32_t id;
+        std::memcpy(&id, message.chunk().instance_ids().data() + 4 * i, 4);
+        seen.insert(id);
+      }
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+    EXPECT_TRUE(seen.count(0));   // the walls
+    EXPECT_GE(seen.size(), 2u);   // and at least one object ahead (+x: the table)
+  }
+  // A --model-path that is no directory stops the server before it serves.
+  client::ServerProcess bad(SAVE_SIM_BIN, {"--worlds", dir.string(), "--model-path", (dir / "nowhere").string()},
+                            (dir / "bad.log").string());
+  std::string error;
+  EXPECT_FALSE(bad.Start(std::chrono::seconds(30), &error));
+  fs::remove_all(dir);
 }
 
 }  // namespace

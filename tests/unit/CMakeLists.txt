@@ -3,7 +3,7 @@ save_test(common_test SOURCES flags_test.cc yaml_file_test.cc validate_test.cc c
 save_test(planner_service_test SOURCES session_store_test.cc cloud_assembler_test.cc planner_requests_test.cc
           LIBS save_planner_service LABELS unit)
 save_test(sim_service_test SOURCES sim_requests_test.cc LIBS save_sim_service LABELS unit)
-save_test(sim_core_test SOURCES sim_world_test.cc sim_sensors_test.cc sim_motion_test.cc worlds_test.cc
+save_test(sim_core_test SOURCES sim_world_test.cc sdf_world_test.cc sim_sensors_test.cc sim_motion_test.cc worlds_test.cc
           visibility_oracle_test.cc
           LIBS save_sim_core save::octomap LABELS unit)
 target_compile_definitions(sim_core_test PRIVATE SAVE_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"

@@ -207,16 +207,17 @@ TEST(MeshFileTest, ReadsStlAndRefusesWhatItCannotRender) {
 }
 
 TEST(MeshFileTest, AModelsColladaMeshHasTheBoundsGazeboGivesIt) {
-  // The original S-AvE's desk_shared model, when a Gazebo model path holds it; its box
-  // as Gazebo reports it: (-0.405, -0.705, 0.002) to (0.405, 0.705, 0.757).
+  // The original S-AvE's desk_shared model, when SAVE_GAZEBO_DIR/models or a Gazebo model
+  // path holds it; its box as Gazebo reports it: (-0.405, -0.705, 0.002) to (0.405, 0.705, 0.757).
+  const char* gazebo = std::getenv("SAVE_GAZEBO_DIR");
   const char* model_path = std::getenv("GAZEBO_MODEL_PATH");
   std::string mesh_path;
-  std::stringstream paths(model_path ? model_path : "");
+  std::stringstream paths((gazebo ? std::string(gazebo) + "/models:" : "") + (model_path ? model_path : ""));
   for (std::string dir; std::getline(paths, dir, ':');) {
     const std::string candidate = dir + "/desk_shared/meshes/model.dae";
     if (!dir.empty() && std::filesystem::exists(candidate)) mesh_path = candidate;
   }
-  if (mesh_path.empty()) GTEST_SKIP() << "no desk_shared model on GAZEBO_MODEL_PATH";
+  if (mesh_path.empty()) GTEST_SKIP() << "no desk_shared model in SAVE_GAZEBO_DIR/models or on GAZEBO_MODEL_PATH";
   const Aabb3 box = BoundsOf(LoadMeshFile(mesh_path));
   EXPECT_NEAR(box.min.x(), -0.405, 0.002);
   EXPECT_NEAR(box.min.y(), -0.705, 0.002);
