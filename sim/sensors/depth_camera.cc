@@ -65,18 +65,14 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   const auto* scene = dynamic_cast<const Scene*>(&caster);
   const double f = model_.FocalPx();
   const double cx = 0.5 * model_.width_px, cy = 0.5 * model_.height_px;
-  // Each tile's hierarchy is built anew, at O(n log n) in the primitives it keeps: worth it
-  // for rooms of boxes, not for rooms of meshes, which are cast against the whole scene's
-  // hierarchy instead (measured in sim.capture_*: tiles 2.9x faster with 117 primitives,
-  // 4.3-9x slower with 171 k-540 k triangles, where the whole frustum's hierarchy alone
-  // costs more than the casts it saves).
-  if (scene && scene->num_primitives() <= kMaxTiledPrimitives) {
+  // A large scene's tiles are pruned from its own hierarchy (Scene::Visible): a view's
+  // worth of it first would cost as much as the tiles.
+  if (scene && scene->num_primitives() <= Scene::kMaxRebuiltPrimitives) {
     visible = scene->Visible(X_WC, static_cast<float>(cx / f), static_cast<float>(cy / f), range_max);
   }
-  const bool tiled = visible.has_value();
-  const Scene* whole = scene;
-  const int tile_w = tiled ? kTilePx : model_.width_px;
-  const int tile_h = tiled ? kTilePx : 1;
+  const Scene* tiles_of = visible ? &*visible : scene;
+  const int tile_w = tiles_of ? kTilePx : model_.width_px;
+  const int tile_h = tiles_of ? kTilePx : 1;
   // One stretch of a row: its rays are cast together (against the tile's Scene in one
   // call), then turned into depths and points.
   struct RowScratch {
@@ -140,7 +136,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
       for (int u_begin = 0; u_begin < model_.width_px; u_begin += tile_w) {
         const int u_end = std::min(model_.width_px, u_begin + tile_w);
         std::optional<Scene> tile;
-        if (tiled) {
+        if (tiles_of) {
           // Pixel (u, v) looks along (f, cx - u - 0.5, cy - v - 0.5): the tile's rays span
           // these slopes (widened by a little for the rounding of the unit directions).
           constexpr float kSlack = 1e-5f;
@@ -148,9 +144,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
                                        static_cast<float>((cx - u_begin - 0.5) / f) + kSlack,
                                        static_cast<float>((cy - v_end + 0.5) / f) - kSlack,
                                        static_cast<float>((cy - v_begin - 0.5) / f) + kSlack, range_max};
-          tile = visible->Visible(X_WC, pyramid);
+          tile = tiles_of->Visible(X_WC, pyramid);
         }
-        const Scene* target = tile ? &*tile : whole;
+        const Scene* target = tile ? &*tile : nullptr;
         for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin], rays);
       }
     }

@@ -64,9 +64,6 @@ class DepthCamera {
   // Against a Scene the image is cast in tiles of this many pixels a side, each against
   // the part of the scene inside the tile's own pyramid.
   static constexpr int kTilePx = 48;
-  // A scene of more primitives is cast whole, row by row, not in tiles (Render says why):
-  // far above the box worlds' 117-166, far below a mesh world's 100 k and more.
-  static constexpr size_t kMaxTiledPrimitives = 4096;
   CameraModel model_;
   int threads_ = 1;
   std::vector<Eigen::Vector3f> directions_C_;   // unit pixel rays in C, row-major

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -293,6 +294,7 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
     }
     return all_behind || all_far || all_left || all_right || all_up || all_down;
   };
+  if (primitives_.size() > kMaxRebuiltPrimitives) return Pruned(X_WC, pyramid);
   std::vector<ScenePrimitive> kept;
   int stack[kMaxStack];
   int top = 0;
@@ -314,6 +316,103 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
   Scene visible;
   visible.large_ = large_;
   visible.BuildFrom(kept);
+  return visible;
+}
+
+Scene Scene::Pruned(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const {
+  // The test of Visible() with its six faces as planes in W: f(p) = n . p + d, linear in
+  // p, is smallest over a box at n . centre - |n| . half extents, so one dot product per
+  // face decides what eight transformed corners do.
+  const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
+  const Eigen::Matrix3f R = X_CW.linear();
+  const Eigen::Vector3f t = X_CW.translation();
+  constexpr float kMargin = 1e-3f;
+  // In C, each face's "beyond" side is g(c) > kMargin for g linear in c = R p + t.
+  const Eigen::Vector3f faces_C[6] = {{-1, 0, 0},                 // behind: -x
+                                      {1, 0, 0},                  // far: x - depth_max
+                                      {-pyramid.y_hi, 1, 0},      // left: y - y_hi x
+                                      {pyramid.y_lo, -1, 0},      // right: y_lo x - y
+                                      {-pyramid.z_hi, 0, 1},      // up: z - z_hi x
+                                      {pyramid.z_lo, 0, -1}};     // down: z_lo x - z
+  const float offsets_C[6] = {0, -pyramid.depth_max, 0, 0, 0, 0};
+  Eigen::Vector3f normal_W[6], abs_W[6];
+  float offset_W[6];
+  for (int f = 0; f < 6; ++f) {
+    normal_W[f] = R.transpose() * faces_C[f];
+    abs_W[f] = normal_W[f].cwiseAbs();
+    offset_W[f] = faces_C[f].dot(t) + offsets_C[f];
+  }
+  const auto outside = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    const Eigen::Vector3f centre = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+    for (int f = 0; f < 6; ++f) {
+      if (normal_W[f].dot(centre) - abs_W[f].dot(half) + offset_W[f] > kMargin) return true;
+    }
+    return false;
+  };
+  // First the hierarchy restricted to the pyramid, with explicit children: a node whose
+  // box is outside goes with its subtree, a leaf keeps the primitives whose boxes are
+  // inside, and a node left with one child is that child.
+  struct Kept {
+    Eigen::Vector3f min, max;
+    int left = -1, right = -1;   // children in `kept`; both -1 for a leaf
+    int first = 0, count = 0;    // a leaf's primitives in `chosen`
+  };
+  std::vector<Kept> kept;
+  std::vector<int> chosen;
+  const std::function<int(int)> keep = [&](int index) -> int {
+    const Node& node = nodes_[index];
+    if (outside(node.min, node.max)) return -1;
+    if (node.count > 0) {
+      Kept leaf;
+      leaf.min = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+      leaf.max = -leaf.min;
+      leaf.first = static_cast<int>(chosen.size());
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        Eigen::Vector3f a, b;
+        Bounds(primitives_[i], &a, &b);
+        if (outside(a, b)) continue;
+        chosen.push_back(i);
+        leaf.min = leaf.min.cwiseMin(a);
+        leaf.max = leaf.max.cwiseMax(b);
+      }
+      leaf.count = static_cast<int>(chosen.size()) - leaf.first;
+      if (leaf.count == 0) return -1;
+      kept.push_back(leaf);
+      return static_cast<int>(kept.size()) - 1;
+    }
+    const int left = keep(index + 1), right = keep(node.first);
+    if (left < 0 || right < 0) return left < 0 ? right : left;
+    Kept inner;
+    inner.min = kept[left].min.cwiseMin(kept[right].min);
+    inner.max = kept[left].max.cwiseMax(kept[right].max);
+    inner.left = left;
+    inner.right = right;
+    kept.push_back(inner);
+    return static_cast<int>(kept.size()) - 1;
+  };
+  Scene visible;
+  visible.large_ = large_;
+  const int root = nodes_.empty() ? -1 : keep(0);
+  if (root < 0) return visible;
+  // Then laid out as every hierarchy is: a left child follows its parent, the primitives
+  // in leaf order.
+  visible.nodes_.reserve(kept.size());
+  visible.primitives_.reserve(chosen.size());
+  const std::function<void(int)> lay = [&](int k) {
+    const Kept& node = kept[k];
+    const int index = static_cast<int>(visible.nodes_.size());
+    visible.nodes_.push_back(Node{node.min, node.max, 0, 0});
+    if (node.left < 0) {
+      visible.nodes_[index].first = static_cast<int32_t>(visible.primitives_.size());
+      visible.nodes_[index].count = node.count;
+      for (int i = node.first; i < node.first + node.count; ++i) visible.primitives_.push_back(primitives_[chosen[i]]);
+      return;
+    }
+    lay(node.left);
+    visible.nodes_[index].first = static_cast<int32_t>(visible.nodes_.size());
+    lay(node.right);
+  };
+  lay(root);
   return visible;
 }
 

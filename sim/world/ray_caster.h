@@ -11,6 +11,7 @@
 //   if (hit.hit) ... hit.t is the distance, hit.instance_id the object (0 = wall/floor)
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -70,6 +71,11 @@ class Scene final : public RayCaster {
     float y_lo, y_hi, z_lo, z_hi, depth_max;
   };
   Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
+  /* Up to this many primitives Visible() builds a new hierarchy over what it keeps (a
+     room of boxes: a few per tile, the tightest tree); over it, it prunes this scene's own
+     hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where
+     rebuilding cost 6x the casts it saved). */
+  static constexpr size_t kMaxRebuiltPrimitives = 4096;
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
   /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]), without a call
      per ray (an image's rows are cast this way). */
@@ -90,6 +96,9 @@ class Scene final : public RayCaster {
   Scene() = default;
   /* Cast's walk, inlined into both forms of Cast. */
   RayHit CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const;
+  /* Visible() of a large scene: this hierarchy pruned to the pyramid, its primitives
+     copied in leaf order, without a rebuild. */
+  Scene Pruned(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,

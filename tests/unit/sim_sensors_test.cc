@@ -216,6 +216,32 @@ TEST(SceneCullingTest, TheCamerasTilesKeepEveryPixelOfTheWholeSceneAndDropTheRes
   EXPECT_LT(tile.num_primitives(), visible.num_primitives());
 }
 
+TEST(SceneCullingTest, ALargeScenesPrunedTilesKeepEveryPixelOfTheWholeScene) {
+  // small_room.world's sphere alone is 4,096 triangles: more than a hierarchy is rebuilt
+  // for, so the tiles are the scene's own hierarchy pruned to each pyramid.
+  const WorldSpec world = LoadWorldFile(std::string(SAVE_TEST_DATA_DIR) + "/sdf/small_room.world");
+  const Scene scene(world);
+  ASSERT_GT(scene.num_primitives(), Scene::kMaxRebuiltPrimitives);
+  const WholeScene whole(scene);
+  const DepthCamera camera(CameraModel{}, 2);
+  for (const Pose2D pose : {world.spawn, Pose2D{0.5, -0.3, -1.4}, Pose2D{-1.0, 0.2, 2.0}}) {
+    const DepthImage culled = camera.Render(scene, pose, nullptr);
+    const DepthImage full = camera.Render(whole, pose, nullptr);
+    EXPECT_EQ(culled.instance_ids, full.instance_ids);
+    EXPECT_EQ(culled.xyz_W, full.xyz_W);   // bit for bit
+  }
+  // Facing the ball from 1.3 m, the image's top-left tile holds a part of the scene only,
+  // and the pyramid of the whole image not the walls behind the camera.
+  const Eigen::Isometry3d X_WC = camera.CameraPose(Pose2D{0.5, 0.5, -1.5707963267948966});
+  const float f = static_cast<float>(camera.model().FocalPx());
+  const Scene view = scene.Visible(X_WC, 320.0f / f, 240.0f / f, 5.0f);
+  EXPECT_LT(view.num_primitives(), scene.num_primitives());
+  const Scene tile = scene.Visible(X_WC, Scene::Pyramid{(320.0f - 48.0f) / f, 320.0f / f, (240.0f - 48.0f) / f,
+                                                        240.0f / f, 5.0f});
+  EXPECT_LT(tile.num_primitives(), view.num_primitives());
+  EXPECT_GT(tile.num_primitives(), 0u);
+}
+
 TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
   const std::vector<float> ranges = ScanLaser(LaserModel{}, scene_, Pose2D{0, 0, 0});
   ASSERT_EQ(ranges.size(), 512u);
