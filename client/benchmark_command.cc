@@ -400,7 +400,7 @@ bool MatrixOfFlags(const BenchmarkFlags& f, const FlagParser& flags, Matrix* mat
   if (!f.world_flags.Parse(&world_options, error)) return false;
   for (const std::string& dir : world_options.model_path) settings.model_path += (settings.model_path.empty() ? "" : ":") + dir;
   settings.stand_in_boxes = world_options.stand_in_boxes;
-  if (f.world_flags.class_map != sim::kDefaultClassMap) settings.class_map = world_options.class_map;
+  if (f.world_flags.class_map != sim::kDefaultClassMap) settings.class_map = world_options.class_map.empty() ? "none" : world_options.class_map;
   if (!ParseGrid(f.grid_flag, &settings.grid, error)) return false;
   // The pass-through flags: max-steps always (its default is the benchmark's), the others
   // when given. Each is checked as a grid value would be.

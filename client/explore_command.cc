@@ -147,17 +147,8 @@ int RunExplore(int argc, const char* const* argv) {
   EpisodeServers servers;
   std::string connect_error;
   bool usage_error = false;
-  EpisodeSetup setup;
-  setup.command = "save explore";
-  setup.planner_address = planner_address;
-  setup.sim_address = sim_address;
-  setup.worlds_dir = worlds_dir;
-  setup.oracle_cache = oracle_cache;
-  setup.out = out;
-  setup.no_oracle = no_oracle;
-  setup.compute_threads = static_cast<int>(compute_threads);
-  setup.security = security;
-  setup.world_flags = world_flags;
+  const EpisodeSetup setup{"save explore", planner_address, sim_address, worlds_dir, oracle_cache, out, no_oracle,
+                           static_cast<int>(compute_threads), security, /*check_strategy=*/true, world_flags};
   if (!PrepareEpisode(setup, live, &options, &servers, &connect_error, &usage_error)) {
     if (usage_error) return flags.UsageError(connect_error);
     std::cerr << "save explore: " << connect_error << "\n";

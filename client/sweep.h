@@ -32,7 +32,7 @@ struct MatrixSettings {
   std::vector<std::pair<std::string, std::string>> common;
   std::string worlds_dir;   // empty: the binaries' default
   // A Gazebo world's --model-path, --stand-in-boxes and --class-map for every episode
-  // (absolute; empty: none, and for the class map the episodes' default).
+  // (absolute; empty: not given, the episodes' defaults; the class map may be "none").
   std::string model_path, stand_in_boxes, class_map;
   // The visibility oracles' cache the episodes read: relative to the benchmark directory
   // (a sweep's "oracle", filled once before its tasks start) or absolute.

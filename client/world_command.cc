@@ -77,7 +77,7 @@ int RunWorld(int argc, const char* const* argv) {
   flags.AddBool("force", &force, "convert: replace OUT.yaml and OUT_models/ when they exist");
   flags.AddDouble("resolution", &resolution, "M", "compare: the voxel and floor-cell size (default 0.05, as the planner's)");
   flags.AllowPositional("ARGS");
-  flags.SetEpilog("Example: save world convert --model-path ~/gazebo/models office.world office.yaml\n"
+  flags.SetEpilog("Example: save world convert --model-path ~/gazebo/models office.world office_edit.yaml\n"
                   "Exit codes: 0 success, 1 when the world cannot be read or written, 2 on a usage error.\n");
   if (const int code = flags.ParseOrExit(argc, argv, 2); code >= 0) return code;
   const std::vector<std::string>& args = flags.positional();
@@ -108,7 +108,7 @@ int RunWorld(int argc, const char* const* argv) {
     std::cout << "wrote " << args[2] << ": " << world.objects.size() << " objects\n";
     for (const std::string& note : world.notes) std::cout << "note: " << note << "\n";
     return 0;
-  } catch (const YamlError& e) {
+  } catch (const std::exception& e) {   // YamlError, or what a library throws on a strange file
     std::cerr << "save world: " << e.what() << "\n";
     return 1;
   }

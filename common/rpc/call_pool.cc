@@ -1,6 +1,9 @@
 #include "common/rpc/call_pool.h"
 
 #include <chrono>
+#include <exception>
+
+#include "common/log.h"
 
 namespace save::rpc {
 
@@ -75,7 +78,20 @@ grpc::ServerUnaryReactor* RunUnary(CallPool* pool, grpc::CallbackServerContext* 
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const bool queued = pool->Submit([reactor, context, work = std::move(work)] {
     grpc::Status status = ClientGone(context);
-    if (status.ok()) status = work();
+    if (status.ok()) {
+      // The last line of defence: a handler validates first and maps its errors, but
+      // whatever escapes a library (a malformed file's exception, an allocation that
+      // fails) ends this call, not the server.
+      try {
+        status = work();
+      } catch (const std::exception& e) {
+        SAVE_LOG(kError) << "a call failed with an exception: " << e.what();
+        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
+      } catch (...) {
+        SAVE_LOG(kError) << "a call failed with an unknown exception";
+        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
+      }
+    }
     reactor->Finish(status);
   });
   if (!queued) reactor->Finish(pool->BusyStatus());

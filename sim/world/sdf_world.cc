@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -71,6 +72,7 @@ std::map<std::string, std::string> ReadClassMap(const std::string& path) {
   const YAML::Node models = Require(file, file.root, "models");
   if (!models.IsMap()) throw YamlError(Where(file, models) + ": 'models': expected a map of model names to classes");
   for (const auto& item : models) {
+    if (!item.first.IsScalar()) throw YamlError(Where(file, item.first) + ": 'models': a model name must be a plain name");
     const std::string model = item.first.as<std::string>();
     if (!item.second.IsScalar() || Sanitized(item.second.as<std::string>()) != item.second.as<std::string>()) {
       throw YamlError(Where(file, item.second) + ": 'models." + model + "': the class must be [A-Za-z0-9_.-]");
@@ -111,6 +113,7 @@ ClassList ReadClassList(const std::string& path) {
   }
   std::vector<std::string> names;
   for (const auto& item : file.root) {
+    if (!item.first.IsScalar()) throw YamlError(Where(file, item.first) + ": an instance name must be a plain name");
     const std::string name = item.first.as<std::string>();
     std::string cls;
     if (item.second.IsScalar()) {
@@ -142,6 +145,12 @@ ClassList ReadClassList(const std::string& path) {
     list.prefix = cut == std::string::npos ? "" : common.substr(0, cut + 1);
   }
   return list;
+}
+
+/* The find callback of the load running on this thread, for sdformat's global one. */
+const std::function<std::string(const std::string&)>*& CurrentFind() {
+  thread_local const std::function<std::string(const std::string&)>* current = nullptr;
+  return current;
 }
 
 /* model:// and file URIs on the search path. */
@@ -176,7 +185,8 @@ class UriResolver {
   /* For sdformat's <include>: "model://NAME[/rest]" -> a path, "" when unknown. */
   std::string Find(const std::string& uri) const {
     const std::string scheme = "model://";
-    if (uri.rfind(scheme, 0) != 0) return fs::exists(uri) ? uri : "";
+    std::error_code ec;   // a name too long for the file system is simply not found
+    if (uri.rfind(scheme, 0) != 0) return fs::exists(uri, ec) ? uri : "";
     const std::string rest = uri.substr(scheme.size());
     const size_t slash = rest.find('/');
     const std::string dir = ModelDir(rest.substr(0, slash));
@@ -301,7 +311,31 @@ class Reader {
     std::error_code ec;
     if (!fs::is_regular_file(path_, ec)) throw YamlError(path_ + ": no such world file");
     sdf::ParserConfig config;
-    config.SetFindCallback([this](const std::string& uri) { return resolver_.Find(uri); });
+    // sdformat reports an <include> it cannot find inside an included model only on its
+    // console: the URIs the search misses are kept, and are an error. An include inside
+    // an included model is looked up through sdformat's process-wide callback, which
+    // reaches this reader through a thread-local pointer (loads on other threads have
+    // their own).
+    std::vector<std::string> unresolved;
+    const auto find = [this, &unresolved](const std::string& uri) {
+      const std::string found = resolver_.Find(uri);
+      if (found.empty()) unresolved.push_back(uri);
+      return found;
+    };
+    config.SetFindCallback(find);
+    const std::function<std::string(const std::string&)> nested = find;
+    CurrentFind() = &nested;
+    static const bool global = [] {
+      sdf::setFindCallback([](const std::string& uri) {
+        const auto* current = CurrentFind();
+        return current != nullptr ? (*current)(uri) : std::string();
+      });
+      return true;
+    }();
+    (void)global;
+    struct Reset {
+      ~Reset() { CurrentFind() = nullptr; }
+    } reset;
     sdf::Root root;
     const sdf::Errors errors = root.Load(path_, config);
     if (!errors.empty()) {
@@ -311,6 +345,10 @@ class Reader {
         text += e.FilePath().value_or(path_) + (e.LineNumber() ? ":" + std::to_string(*e.LineNumber()) : "") + ": " + e.Message();
       }
       throw YamlError(path_ + ": not a valid SDF world: " + text);
+    }
+    if (!unresolved.empty()) {
+      throw YamlError(path_ + ": <include> '" + unresolved.front() + "' is not on the model path (searched " + resolver_.Searched() +
+                      "; --model-path or GAZEBO_MODEL_PATH adds directories)");
     }
     if (root.WorldCount() == 0) throw YamlError(path_ + ": no <world> in the file (a model file is not a world)");
     const sdf::World& w = *root.WorldByIndex(0);
@@ -364,7 +402,9 @@ class Reader {
         building.emplace_back(&model, X_WM);
         if (with_meshes) {
           auto mesh = std::make_shared<TriangleMesh>();
+          stand_in_.reset();
           for (const Shape& s : shapes) AddShapeTriangles(s, mesh.get());
+          if (stand_in_) AppendBox(stand_in_->min, stand_in_->max, X_WM, mesh.get());
           if (!mesh->triangles.empty()) world.structure.push_back(std::move(mesh));
         }
         continue;
@@ -388,9 +428,26 @@ class Reader {
         auto spec = std::make_shared<ModelSpec>();
         spec->name = Sanitized(MeshModel(shapes).empty() ? WithoutNumericSuffix(model.Name()) : MeshModel(shapes));
         spec->class_name = object.class_name;
+        stand_in_.reset();
         for (Shape& s : shapes) {
           s.X = X_PW * s.X;
           AddShapeParts(s, &spec->parts);
+        }
+        if (stand_in_) {
+          // In the model's frame, which is the object's but for a roll or pitch.
+          const Eigen::Isometry3d X_PM = X_PW * X_WM;
+          Part part;
+          if (IsIdentity(X_PM.linear())) {
+            part.kind = Part::Kind::kBox;
+            part.box_min_M = X_PM.translation() + stand_in_->min;
+            part.box_max_M = X_PM.translation() + stand_in_->max;
+          } else {
+            auto box = std::make_shared<TriangleMesh>();
+            AppendBox(stand_in_->min, stand_in_->max, X_PM, box.get());
+            part.kind = Part::Kind::kMesh;
+            part.mesh = std::move(box);
+          }
+          spec->parts.push_back(std::move(part));
         }
         for (const Part& p : spec->parts) spec->reference_box_M.Extend(p.BoundsM());
         object.model = std::move(spec);
@@ -417,7 +474,7 @@ class Reader {
 
  private:
   struct StateModel {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    std::optional<Eigen::Isometry3d> pose;            // in W; none: the model's own <pose>
     std::map<std::string, Eigen::Isometry3d> links;   // in W
   };
 
@@ -430,6 +487,7 @@ class Reader {
       StateModel s;
       const std::string name = m->Get<std::string>("name");
       if (m->HasElement("pose")) s.pose = ToEigen(m->Get<ignition::math::Pose3d>("pose"));
+      if (s.pose && !s.pose->matrix().allFinite()) throw YamlError(At(path_, m) + ": <state> model '" + name + "': the pose must be finite");
       if (m->HasElement("scale")) {
         const ignition::math::Vector3d scale = m->Get<ignition::math::Vector3d>("scale");
         if (std::abs(scale.X() - 1) > 1e-9 || std::abs(scale.Y() - 1) > 1e-9 || std::abs(scale.Z() - 1) > 1e-9) {
@@ -452,7 +510,7 @@ class Reader {
   }
 
   Eigen::Isometry3d ModelPose(const sdf::Model& model) const {
-    if (const auto it = state_.find(model.Name()); it != state_.end()) return it->second.pose;
+    if (const auto it = state_.find(model.Name()); it != state_.end() && it->second.pose) return *it->second.pose;
     ignition::math::Pose3d pose;
     const sdf::Errors errors = model.SemanticPose().Resolve(pose);
     if (!errors.empty()) throw YamlError(At(path_, model.Element()) + ": model '" + model.Name() + "': pose: " + errors.front().Message());
@@ -527,8 +585,9 @@ class Reader {
     return Sanitized(WithoutNumericSuffix(model_name));
   }
 
-  /* The triangles of a mesh shape (cached by file and scale), or the stand-in's box. */
-  void MeshTriangles(const Shape& s, TriangleMesh* mesh, std::optional<Aabb3>* stand_in) {
+  /* The triangles of a mesh shape (cached by file and scale); a missing one with a
+     stand-in sets stand_in_ instead. */
+  void MeshTriangles(const Shape& s, TriangleMesh* mesh) {
     const sdf::Mesh& m = *s.geometry->MeshShape();
     if (!m.Submesh().empty()) throw YamlError(s.where + ": mesh '" + m.Uri() + "': <submesh> is not supported");
     const Eigen::Vector3d scale = ToEigen(m.Scale());
@@ -544,21 +603,19 @@ class Reader {
                         resolver_.Searched() + "; --model-path or GAZEBO_MODEL_PATH adds directories)");
       }
       file = slash == std::string::npos ? dir : (fs::path(dir) / rest.substr(slash + 1)).string();
-    } else if (uri.rfind("file://", 0) == 0) {
-      file = uri.substr(7);
-    } else if (uri.find("://") != std::string::npos) {
+    } else if (uri.find("://") != std::string::npos && uri.rfind("file://", 0) != 0) {
       throw YamlError(s.where + ": mesh '" + uri + "': only model://, file:// and plain paths are supported");
     } else {
+      // file:// and plain paths, relative ones to the file that names them.
+      const std::string named = uri.rfind("file://", 0) == 0 ? uri.substr(7) : uri;
       const std::string base = m.FilePath().empty() ? path_ : m.FilePath();
-      file = fs::path(uri).is_absolute() ? uri : (fs::path(base).parent_path() / uri).string();
+      file = fs::path(named).is_absolute() ? named : (fs::path(base).parent_path() / named).string();
     }
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
       if (const auto box = stand_ins_.find(model_name); !model_name.empty() && box != stand_ins_.end()) {
-        Aabb3 scaled;
-        scaled.Extend(box->second.min.cwiseProduct(scale));
-        scaled.Extend(box->second.max.cwiseProduct(scale));
-        *stand_in = scaled;
+        // The model's box, in the model's frame, once however many of its meshes are missing.
+        if (!stand_in_) stand_in_ = box->second;
         notes_.push_back("stand-in box for the missing mesh " + file + " (" + s.where + ")");
         return;
       }
@@ -623,17 +680,7 @@ class Reader {
       default: break;
     }
     auto mesh = std::make_shared<TriangleMesh>();
-    std::optional<Aabb3> stand_in;
-    AddShapeTriangles(s, mesh.get(), &stand_in);
-    if (stand_in && IsIdentity(R)) {
-      Part part;
-      part.kind = Part::Kind::kBox;
-      part.box_min_M = t + stand_in->min;
-      part.box_max_M = t + stand_in->max;
-      parts->push_back(std::move(part));
-      return;
-    }
-    if (stand_in) AppendBox(stand_in->min, stand_in->max, s.X, mesh.get());
+    AddShapeTriangles(s, mesh.get());
     if (mesh->triangles.empty()) return;
     Part part;
     part.kind = Part::Kind::kMesh;
@@ -641,13 +688,18 @@ class Reader {
     parts->push_back(std::move(part));
   }
 
+  /* The shape's triangles, counted against the world's budget. */
   void AddShapeTriangles(const Shape& s, TriangleMesh* mesh) {
-    std::optional<Aabb3> stand_in;
-    AddShapeTriangles(s, mesh, &stand_in);
-    if (stand_in) AppendBox(stand_in->min, stand_in->max, s.X, mesh);
+    const size_t before = mesh->triangles.size();
+    AppendShapeTriangles(s, mesh);
+    triangles_ += mesh->triangles.size() - before;
+    if (triangles_ > kMaxMeshTriangles) {
+      throw YamlError(s.where + ": the world's meshes pass " + std::to_string(kMaxMeshTriangles) +
+                      " triangles, more than a world may have");
+    }
   }
 
-  void AddShapeTriangles(const Shape& s, TriangleMesh* mesh, std::optional<Aabb3>* stand_in) {
+  void AppendShapeTriangles(const Shape& s, TriangleMesh* mesh) {
     switch (s.geometry->Type()) {
       case sdf::GeometryType::BOX: {
         const Eigen::Vector3d size = ToEigen(s.geometry->BoxShape()->Size());
@@ -665,7 +717,7 @@ class Reader {
         CheckSize(s, "sphere", {s.geometry->SphereShape()->Radius()});
         AppendSphere(s.geometry->SphereShape()->Radius(), s.X, mesh);
         return;
-      case sdf::GeometryType::MESH: MeshTriangles(s, mesh, stand_in); return;
+      case sdf::GeometryType::MESH: MeshTriangles(s, mesh); return;
       case sdf::GeometryType::PLANE: throw YamlError(s.where + ": a plane is supported only as a model of planes alone (the ground)");
       case sdf::GeometryType::CAPSULE: throw YamlError(s.where + ": geometry 'capsule' is not supported (box, cylinder, sphere, mesh)");
       case sdf::GeometryType::ELLIPSOID: throw YamlError(s.where + ": geometry 'ellipsoid' is not supported (box, cylinder, sphere, mesh)");
@@ -684,7 +736,6 @@ class Reader {
     for (const ObjectSpec& o : world->objects) extent.Extend(ObjectBoundsW(o));
     extent.Extend(Eigen::Vector3d(world->spawn.x, world->spawn.y, 0));
     Eigen::Vector2d lo = extent.min.head<2>() - Eigen::Vector2d::Constant(0.5), hi = extent.max.head<2>() + Eigen::Vector2d::Constant(0.5);
-    double top = 0.0;
     if (ground.empty()) {
       world->notes.push_back("no ground plane: a floor at z = 0 under the world");
     } else {
@@ -696,14 +747,22 @@ class Reader {
       const sdf::Plane& plane = *s.geometry->PlaneShape();
       const Eigen::Vector3d normal = s.X.linear() * ToEigen(plane.Normal()).normalized();
       if (normal.z() < 1.0 - 1e-9) throw YamlError(s.where + ": the ground plane must face up (normal 0 0 1)");
-      top = s.X.translation().z();
-      const Eigen::Vector2d half(0.5 * plane.Size().X(), 0.5 * plane.Size().Y());
-      const Eigen::Vector2d c = s.X.translation().head<2>();
-      lo = lo.cwiseMax(c - half);
-      hi = hi.cwiseMin(c + half);
-      if ((hi.array() <= lo.array()).any()) throw YamlError(s.where + ": the ground plane lies outside the world");
+      // The world frame has its floor at z = 0 (the robot, the camera's height, the
+      // navigation band all stand on it).
+      if (std::abs(s.X.translation().z()) > 1e-6) {
+        throw YamlError(s.where + ": the ground plane must lie at z = 0, not " + std::to_string(s.X.translation().z()));
+      }
+      // A plane without <size> is infinite to Gazebo's physics (sdformat's default is 1 x 1).
+      const sdf::ElementPtr element = plane.Element();
+      if (element && element->HasElement("size") && element->GetElement("size")->GetExplicitlySetInFile()) {
+        const Eigen::Vector2d half(0.5 * plane.Size().X(), 0.5 * plane.Size().Y());
+        const Eigen::Vector2d c = s.X.translation().head<2>();
+        lo = lo.cwiseMax(c - half);
+        hi = hi.cwiseMin(c + half);
+        if ((hi.array() <= lo.array()).any()) throw YamlError(s.where + ": the ground plane lies outside the world");
+      }
     }
-    world->floor.centre_W = {0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), top - 0.025};
+    world->floor.centre_W = {0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), -0.025};
     world->floor.half_extents = {0.5 * (hi.x() - lo.x()), 0.5 * (hi.y() - lo.y()), 0.025};
     world->floor.yaw = 0.0;
   }
@@ -713,6 +772,8 @@ class Reader {
   UriResolver resolver_;
   std::map<std::string, StateModel> state_;
   std::map<std::string, Aabb3> stand_ins_;
+  std::optional<Aabb3> stand_in_;   // the box standing in for the current model's missing meshes
+  size_t triangles_ = 0;            // the world's, against kMaxMeshTriangles
   std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;
 
  public:
@@ -735,6 +796,7 @@ WorldSpec LoadSdfWorld(const std::string& path, const WorldLoadOptions& options)
   Reader reader(path, options);
   WorldSpec world = reader.Read(true);
   world.notes.insert(world.notes.end(), reader.notes_.begin(), reader.notes_.end());
+  CheckWorldExtent(world);
   return world;
 }
 

@@ -16,7 +16,7 @@ void WorldOptionFlags::Add(FlagParser* flags) {
                    "mesh of model://MODEL/ is replaced by MODEL's box (default: a missing mesh is an error)");
   flags->AddString("class-map", &class_map, "FILE",
                    "for Gazebo worlds: model name -> ontology class, for objects classed by their model "
-                   "(default " + std::string(kDefaultClassMap) + "; '' for none)");
+                   "(default " + std::string(kDefaultClassMap) + "; 'none': the models' own names)");
 }
 
 bool WorldOptionFlags::Parse(WorldLoadOptions* options, std::string* error) const {
@@ -42,7 +42,7 @@ bool WorldOptionFlags::Parse(WorldLoadOptions* options, std::string* error) cons
     options->stand_in_boxes = fs::absolute(stand_in_boxes, ec).string();
   }
   options->class_map.clear();
-  if (!class_map.empty()) {
+  if (!class_map.empty() && class_map != "none") {
     std::error_code ec;
     if (fs::is_regular_file(class_map, ec)) {
       options->class_map = fs::absolute(class_map, ec).string();
@@ -63,7 +63,7 @@ std::vector<std::string> WorldOptionFlags::Args() const {
   for (const std::string& dir : options.model_path) joined += (joined.empty() ? "" : ":") + dir;
   if (!joined.empty()) args.insert(args.end(), {"--model-path", joined});
   if (!options.stand_in_boxes.empty()) args.insert(args.end(), {"--stand-in-boxes", options.stand_in_boxes});
-  if (class_map != kDefaultClassMap) args.insert(args.end(), {"--class-map", options.class_map});
+  if (class_map != kDefaultClassMap) args.insert(args.end(), {"--class-map", options.class_map.empty() ? "none" : options.class_map});
   return args;
 }
 

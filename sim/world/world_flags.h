@@ -18,7 +18,7 @@ extern const char* const kDefaultClassMap;
 struct WorldOptionFlags {
   std::string model_path;       // DIR[:DIR...]
   std::string stand_in_boxes;   // FILE
-  std::string class_map = kDefaultClassMap;   // FILE; "" for none
+  std::string class_map = kDefaultClassMap;   // FILE; "none" (or "") for none
   void Add(FlagParser* flags);
   /* False with `error` when a directory or the file does not exist. */
   bool Parse(WorldLoadOptions* options, std::string* error) const;

@@ -305,6 +305,22 @@ TriangleMesh LoadObjFile(const std::string& path) {
   return mesh;
 }
 
+void CheckWorldExtent(const WorldSpec& world) {
+  const Aabb3 box = world.Bounds();
+  const double reach = std::max(box.min.cwiseAbs().maxCoeff(), box.max.cwiseAbs().maxCoeff());
+  const double spawn = std::max(std::abs(world.spawn.x), std::abs(world.spawn.y));
+  // A NaN would slip through the bounds' min and max: every pose is checked itself.
+  for (const ObjectSpec& o : world.objects) {
+    if (!std::isfinite(o.pose.x) || !std::isfinite(o.pose.y) || !std::isfinite(o.pose.z) || !std::isfinite(o.pose.yaw)) {
+      throw YamlError(world.source_path + ": object '" + o.name + "': its pose is not finite");
+    }
+  }
+  if (!(reach <= kMaxWorldExtentM) || !(spawn <= kMaxWorldExtentM) || !std::isfinite(world.spawn.yaw)) {
+    throw YamlError(world.source_path + ": the world reaches " + (std::isfinite(reach) ? std::to_string(reach) + " m" : "a non-finite coordinate") +
+                    " from the origin; a world must lie within " + std::to_string(int(kMaxWorldExtentM)) + " m of it");
+  }
+}
+
 bool IsSdfWorldFile(const std::string& path) {
   const std::string extension = fs::path(path).extension().string();
   return extension == ".world" || extension == ".sdf";
@@ -444,6 +460,7 @@ WorldSpec LoadWorld(const YamlFile& file) {
   if (const YAML::Node robot = root["robot"]) ReadRobotOverrides(file, robot, &world.robot);
   if (const YAML::Node camera = root["camera"]) ReadCameraOverrides(file, camera, &world.camera);
   if (const YAML::Node laser = root["laser"]) ReadLaserOverrides(file, laser, &world.laser);
+  CheckWorldExtent(world);
   return world;
 }
 
@@ -477,6 +494,8 @@ std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::stri
         entries.push_back(std::move(entry));
       } catch (const YamlError& e) {
         errors->push_back(e.what());
+      } catch (const std::exception& e) {   // what sdformat, yaml-cpp or the file system throw
+        errors->push_back(file_path.string() + ": " + e.what());
       }
       continue;
     }
@@ -497,6 +516,8 @@ std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::stri
       entries.push_back(std::move(entry));
     } catch (const YamlError& e) {
       errors->push_back(e.what());
+    } catch (const std::exception& e) {
+      errors->push_back(file_path.string() + ": " + e.what());
     }
   }
   if (ec) errors->push_back(dir + ": cannot list: " + ec.message());

@@ -34,6 +34,13 @@ WorldSpec LoadWorldFile(const std::string& path, const WorldLoadOptions& options
    directory its models are found in. */
 WorldSpec LoadWorld(const YamlFile& file);
 
+/* A world reaches at most this far from the origin on any axis: well inside the voxel
+   keys' range (1,638 m at 5 cm), which the map, the truth and the oracle rely on. */
+inline constexpr double kMaxWorldExtentM = 1000.0;
+/* Throws YamlError naming the world's file unless everything in it is finite and within
+   kMaxWorldExtentM. Both readers call it. */
+void CheckWorldExtent(const WorldSpec& world);
+
 /* Reads an OBJ file's vertices and faces (polygons are fanned into triangles). */
 TriangleMesh LoadObjFile(const std::string& path);
 

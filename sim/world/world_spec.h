@@ -107,7 +107,7 @@ struct WorldSpec {
   std::vector<std::string> notes;
 
   const ObjectSpec* FindObject(uint32_t id) const;
-  /* The box of everything: floor, walls and objects. */
+  /* The box of everything: floor, walls, the building's triangles and objects. */
   Aabb3 Bounds() const;
 };
 

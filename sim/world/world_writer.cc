@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "common/yaml_file.h"
@@ -71,6 +72,15 @@ void WriteYamlWorld(const WorldSpec& world, const std::string& out_path, bool ov
   const std::string models_name = name + "_models";
   const fs::path models = dir / models_name;
   std::error_code ec;
+  // save-sim serves a directory's worlds by name: a Gazebo world of this name beside the
+  // output would hide it.
+  for (const char* extension : {".world", ".sdf"}) {
+    const fs::path other = dir / (name + extension);
+    if (fs::exists(other, ec)) {
+      throw YamlError(out_path + ": " + other.string() + " is a world of the same name in the same directory; "
+                      "choose another name for the YAML world");
+    }
+  }
   if (!overwrite && (fs::exists(out, ec) || fs::exists(models, ec))) {
     throw YamlError(out_path + ": " + (fs::exists(out, ec) ? out_path : models.string()) + " exists (--force replaces it)");
   }
@@ -81,20 +91,31 @@ void WriteYamlWorld(const WorldSpec& world, const std::string& out_path, bool ov
   fs::create_directories(models, ec);
   if (ec) throw YamlError(models.string() + ": cannot create: " + ec.message());
 
-  // One model file per distinct model: objects of one Gazebo model share it.
-  std::map<std::string, std::vector<std::shared_ptr<const ModelSpec>>> written;   // base name -> variants
+  // One model file per distinct model: objects of one Gazebo model share it. A model of
+  // the same name with other parts (a Gazebo model scaled or placed differently in two
+  // objects) becomes NAME_v2, NAME_v3, ..., names no model has.
+  std::map<std::string, std::vector<std::pair<std::shared_ptr<const ModelSpec>, std::string>>> written;
   std::map<const ModelSpec*, std::string> file_of;
+  std::set<std::string> taken;
+  for (const ObjectSpec& object : world.objects) taken.insert(object.model->name);
   for (const ObjectSpec& object : world.objects) {
     const ModelSpec& spec = *object.model;
     if (file_of.count(&spec)) continue;
     auto& variants = written[spec.name];
     std::string model_name;
-    for (size_t v = 0; v < variants.size() && model_name.empty(); ++v) {
-      if (SameParts(*variants[v], spec)) model_name = v == 0 ? spec.name : spec.name + "_v" + std::to_string(v + 1);
+    for (const auto& [variant, variant_name] : variants) {
+      if (SameParts(*variant, spec)) {
+        model_name = variant_name;
+        break;
+      }
     }
     if (model_name.empty()) {
-      variants.push_back(object.model);
-      model_name = variants.size() == 1 ? spec.name : spec.name + "_v" + std::to_string(variants.size());
+      model_name = spec.name;
+      for (int v = 2; !variants.empty(); ++v) {
+        model_name = spec.name + "_v" + std::to_string(v);
+        if (taken.insert(model_name).second) break;
+      }
+      variants.emplace_back(object.model, model_name);
       std::ostringstream text;
       text << "# " << model_name << ".yaml: written by save world convert from " << world.source_path << "\n"
            << "model: " << model_name << "\nclass: " << spec.class_name << "\n";
@@ -149,8 +170,11 @@ void WriteYamlWorld(const WorldSpec& world, const std::string& out_path, bool ov
     }
     if (!world.structure.empty()) {
       text << "  meshes:\n";
+      // In a directory of their own: no model's file can be named like them.
+      fs::create_directories(models / "building", ec);
+      if (ec) throw YamlError((models / "building").string() + ": cannot create: " + ec.message());
       for (size_t i = 0; i < world.structure.size(); ++i) {
-        const std::string file = models_name + "/structure_" + std::to_string(i) + ".obj";
+        const std::string file = models_name + "/building/" + std::to_string(i) + ".obj";
         WriteFile(dir / file, ObjText(*world.structure[i]));
         text << "    - " << file << "\n";
       }

@@ -159,13 +159,17 @@ grpc::Status SimulatorService::Load(const v1::LoadWorldRequest& request, v1::Loa
     known += (known.empty() ? "" : ", ") + entry.name;
   }
   if (path.empty()) {
-    // The server's directories are its own business: the client learns the names only.
+    // A file of that name that did not read says why, in the log: the server's
+    // directories are its own business, the client learns the names only.
+    for (const std::string& e : errors) {
+      if (e.find("/" + request.world() + ".") != std::string::npos) SAVE_LOG(kWarning) << "LoadWorld '" << request.world() << "': " << e;
+    }
     return FieldError(grpc::StatusCode::NOT_FOUND, "world", "no world '" + request.world() + "' (known: " + known + ")");
   }
   WorldSpec world;
   try {
     world = LoadWorldFile(path, settings_.world_options);
-  } catch (const YamlError& e) {
+  } catch (const std::exception& e) {   // YamlError, and whatever a library throws on a strange file
     SAVE_LOG(kWarning) << "LoadWorld '" << request.world() << "': " << e.what();
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                         "the file of world '" + request.world() + "' is malformed (the server's log says where)");

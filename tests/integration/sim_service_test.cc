@@ -235,6 +235,9 @@ TEST(SimServiceSdfTest, ServesGazeboWorldsAndRefusesABrokenOneUnharmed) {
     std::ofstream(dir / "broken.world") << world;
   }
   std::ofstream(dir / "boxes.csv") << "crate,-0.2,-0.2,0,0.2,0.2,0.4\n";
+  // hostile.world: a class list whose key is a list (yaml-cpp throws on reading it).
+  fs::copy_file(dir / "small_room.world", dir / "hostile.world");
+  std::ofstream(dir / "hostile.classes.yaml") << "? [a, b]\n: chair\n";
   for (const bool stand_ins : {false, true}) {
     std::vector<std::string> args = {"--worlds", dir.string()};
     if (stand_ins) args.insert(args.end(), {"--stand-in-boxes", (dir / "boxes.csv").string()});
@@ -253,7 +256,11 @@ TEST(SimServiceSdfTest, ServesGazeboWorldsAndRefusesABrokenOneUnharmed) {
     ASSERT_TRUE(stub->ListWorlds(context().get(), v1::ListWorldsRequest(), &worlds).ok());
     std::map<std::string, uint32_t> counts;
     for (const auto& w : worlds.worlds()) counts[w.name()] = w.num_objects();
-    EXPECT_EQ(counts, (std::map<std::string, uint32_t>{{"broken", 6}, {"small_room", 5}}));
+    EXPECT_EQ(counts, (std::map<std::string, uint32_t>{{"broken", 6}, {"small_room", 5}}));   // not hostile
+    v1::LoadWorldRequest hostile;
+    hostile.set_world("hostile");
+    v1::LoadWorldResponse unloaded;
+    EXPECT_EQ(stub->LoadWorld(context().get(), hostile, &unloaded).error_code(), grpc::StatusCode::NOT_FOUND);
     v1::LoadWorldRequest load;
     v1::LoadWorldResponse loaded;
     load.set_world("broken");

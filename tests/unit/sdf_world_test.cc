@@ -307,6 +307,97 @@ TEST(SdfWorldTest, BadReferencesAndGeometriesAreClearErrors) {
   EXPECT_NE(LoadError(dir.path() + "/none.world").find("no such world file"), std::string::npos);
 }
 
+TEST(SdfWorldTest, StatePosesOfLinksWinAndAModelWithoutOneKeepsItsOwn) {
+  TempWorldDir dir("sdf_state");
+  // The crate's link saved 0.25 m above its model: its mesh spans z 0.25..0.65.
+  std::string path = BrokenCopy(dir, "<link name=\"link\"><pose>-1.2 0.8 0 0 0 0.5</pose></link>",
+                                "<link name=\"link\"><pose>-1.2 0.8 0.25 0 0 0.5</pose></link>");
+  const WorldSpec lifted_world = LoadWorldFile(path);
+  const ObjectSpec& lifted = Named(lifted_world, "crate");
+  EXPECT_NEAR(lifted.pose.z, 0.0, 1e-12);
+  EXPECT_NEAR(ObjectBoundsW(lifted).min.z(), 0.25, 1e-6);
+  EXPECT_NEAR(ObjectBoundsW(lifted).max.z(), 0.65, 1e-6);
+  // A <state> model without a <pose> (and its link without one): the model's own pose.
+  path = BrokenCopy(dir, "<pose>-1.2 0.8 0 0 0 0.5</pose>\n        <scale>1 1 1</scale>\n        <link name=\"link\"><pose>-1.2 0.8 0 0 0 0.5</pose></link>",
+                    "<scale>1 1 1</scale>\n        <link name=\"link\"></link>");
+  const WorldSpec own_world = LoadWorldFile(path);
+  const ObjectSpec& own = Named(own_world, "crate");
+  EXPECT_NEAR(own.pose.x, -1.0, 1e-12);
+  EXPECT_NEAR(own.pose.y, -1.0, 1e-12);
+  EXPECT_NEAR(own.pose.yaw, 0.0, 1e-12);
+}
+
+TEST(SdfWorldTest, AStandInIsTheModelsBoxInTheModelsFrameOnce) {
+  TempWorldDir dir("sdf_stand_in");
+  // Two missing meshes on a link 0.5 m up, one of them 0.2 m further up: the stand-in is
+  // still the model's one box, in the model's frame, z 0..0.4.
+  const std::string path = dir.Write("two.world", R"(<?xml version="1.0"?><sdf version="1.6"><world name="default">
+    <model name="crate_1"><static>true</static><pose>1 0 0 0 0 0</pose>
+      <link name="l"><pose>0 0 0.5 0 0 0</pose>
+        <collision name="c"><geometry><box><size>0.1 0.1 0.1</size></box></geometry></collision>
+        <visual name="a"><geometry><mesh><uri>model://crate/meshes/a.dae</uri></mesh></geometry></visual>
+        <visual name="b"><pose>0 0 0.2 0 0 0</pose><geometry><mesh><uri>model://crate/meshes/b.dae</uri><scale>2 2 2</scale></mesh></geometry></visual>
+      </link></model></world></sdf>)");
+  fs::create_directories(dir.path() + "/models/crate/meshes");
+  WorldLoadOptions options;
+  options.stand_in_boxes = dir.Write("boxes.csv", "crate,-0.2,-0.2,0,0.2,0.2,0.4\n");
+  const WorldSpec world = LoadWorldFile(path, options);
+  ASSERT_EQ(world.objects.size(), 1u);
+  const ObjectSpec& crate = world.objects[0];
+  ASSERT_EQ(crate.model->parts.size(), 1u);
+  EXPECT_EQ(crate.model->parts[0].kind, Part::Kind::kBox);
+  EXPECT_NEAR(crate.model->parts[0].box_min_M.z(), 0.0, 1e-12);
+  EXPECT_NEAR(crate.model->parts[0].box_max_M.z(), 0.4, 1e-12);
+  EXPECT_NEAR(crate.model->parts[0].box_max_M.x(), 0.2, 1e-12);
+}
+
+TEST(SdfWorldTest, HostileFilesAreErrorsNotCrashes) {
+  TempWorldDir dir("sdf_hostile");
+  // A class list whose key is a list.
+  const std::string path = BrokenCopy(dir, "<world name=\"default\">", "<world name=\"default\">", "hostile");
+  dir.Write("hostile.classes.yaml", "? [a, b]\n: chair\n");
+  EXPECT_NE(LoadError(path).find("hostile.classes.yaml:1"), std::string::npos) << LoadError(path);
+  std::vector<std::string> errors;
+  EXPECT_TRUE(ScanWorlds(dir.path(), &errors).empty());
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("an instance name must be a plain name"), std::string::npos) << errors[0];
+  fs::remove(dir.path() + "/hostile.classes.yaml");
+  // An include of a name too long for the file system, and one that is nowhere.
+  const std::string include = dir.Write("inc.world", "<?xml version='1.0'?><sdf version='1.6'><world name='w'><include><uri>model://" +
+                                                         std::string(300, 'a') + "</uri></include></world></sdf>");
+  EXPECT_NE(LoadError(include), "");
+  // An include inside an included model that is nowhere: sdformat only prints it.
+  fs::create_directories(dir.path() + "/models/outer");
+  dir.Write("models/outer/model.sdf", "<?xml version='1.0'?><sdf version='1.6'><model name='outer'><include><uri>model://nothere</uri>"
+                                      "</include><link name='l'><collision name='c'><geometry><box><size>1 1 1</size></box></geometry>"
+                                      "</collision></link></model></sdf>");
+  dir.Write("models/outer/model.config", "<?xml version='1.0'?><model><name>outer</name><sdf version='1.6'>model.sdf</sdf></model>");
+  const std::string nested = dir.Write("nested.world", "<?xml version='1.0'?><sdf version='1.6'><world name='w'><include>"
+                                                       "<uri>model://outer</uri></include></world></sdf>");
+  EXPECT_NE(LoadError(nested).find("<include> 'model://nothere' is not on the model path"), std::string::npos) << LoadError(nested);
+  // A model 10 km out.
+  const std::string far = BrokenCopy(dir, "<pose>0.5 -0.8 0.1 0 0 0</pose>", "<pose>10000 -0.8 0.1 0 0 0</pose>", "far");
+  EXPECT_NE(LoadError(far).find("a world must lie within 1000 m"), std::string::npos) << LoadError(far);
+}
+
+TEST(SdfWorldTest, TheGroundPlaneIsTheFloorAtZeroAndUnboundedWithoutASize) {
+  TempWorldDir dir("sdf_ground");
+  // Without <size> the plane is infinite: the floor is the world's extent and margin.
+  std::string path = BrokenCopy(dir, "<plane><normal>0 0 1</normal><size>100 100</size></plane></geometry></collision>",
+                                "<plane><normal>0 0 1</normal></plane></geometry></collision>");
+  path = BrokenCopy(dir, "<plane><normal>0 0 1</normal><size>100 100</size></plane></geometry></visual>",
+                    "<plane><normal>0 0 1</normal></plane></geometry></visual>");
+  WorldSpec world = LoadWorldFile(path);
+  EXPECT_NEAR(world.floor.centre_W.x() + world.floor.half_extents.x(), 2.6, 1e-12);
+  // A small plane clips it.
+  path = BrokenCopy(dir, "<size>100 100</size></plane></geometry></visual>", "<size>2 2</size></plane></geometry></visual>");
+  world = LoadWorldFile(path);
+  EXPECT_NEAR(world.floor.centre_W.x() + world.floor.half_extents.x(), 1.0, 1e-12);
+  // A plane off z = 0 is refused.
+  path = BrokenCopy(dir, "<model name=\"ground_plane\">\n      <static>true</static>", "<model name=\"ground_plane\">\n      <static>true</static><pose>0 0 0.3 0 0 0</pose>");
+  EXPECT_NE(LoadError(path).find("the ground plane must lie at z = 0"), std::string::npos) << LoadError(path);
+}
+
 TEST(SdfWorldTest, TheModelPathFindsModelsElsewhere) {
   TempWorldDir dir("sdf_path");
   // The world alone, its models in a directory of their own.
@@ -357,6 +448,54 @@ TEST(SdfWorldTest, ConvertingToYamlGivesTheSameGeometry) {
     ASSERT_EQ(a[i].c, b[i].c) << i;
   }
   EXPECT_EQ(VisibilityFingerprint(world, 0.05, {}), VisibilityFingerprint(back, 0.05, {}));
+  // The building's meshes have a directory of their own; next to a Gazebo world of the
+  // same name the YAML world is refused (the simulator could serve only one of them).
+  EXPECT_TRUE(fs::is_regular_file(dir.path() + "/converted_models/building/0.obj"));
+  dir.Write("clash.world", "");
+  try {
+    WriteYamlWorld(world, dir.path() + "/clash.yaml");
+    ADD_FAILURE() << "wrote beside clash.world";
+  } catch (const YamlError& e) {
+    EXPECT_NE(std::string(e.what()).find("a world of the same name in the same directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SdfWorldTest, ModelsOfOneNameAndOtherPartsGetNamesNoModelHas) {
+  TempWorldDir dir("sdf_variants");
+  // chair (one box), a second chair of other size, and a model really named chair_v2.
+  const auto chair = [](double size, const std::string& name) {
+    auto spec = std::make_shared<ModelSpec>();
+    spec->name = name;
+    spec->class_name = "chair";
+    Part p;
+    p.box_min_M = Eigen::Vector3d::Zero();
+    p.box_max_M = Eigen::Vector3d::Constant(size);
+    spec->parts.push_back(p);
+    spec->reference_box_M.Extend(p.BoundsM());
+    return spec;
+  };
+  WorldSpec world = LoadWorldFile(kSmallRoom);
+  world.objects.clear();
+  const std::vector<std::pair<std::string, std::shared_ptr<ModelSpec>>> models = {
+      {"a", chair(0.5, "chair")}, {"b", chair(0.7, "chair")}, {"c", chair(0.9, "chair_v2")}, {"d", chair(0.5, "chair")}};
+  uint32_t id = 1;
+  for (const auto& [name, model] : models) {
+    ObjectSpec o;
+    o.id = id;
+    o.name = name;
+    o.class_name = "chair";
+    o.model = model;
+    o.pose = {double(id++), 0.0, 0.0, 0.0};
+    world.objects.push_back(o);
+  }
+  WriteYamlWorld(world, dir.path() + "/chairs.yaml");
+  const WorldSpec back = LoadWorldFile(dir.path() + "/chairs.yaml");
+  ASSERT_EQ(back.objects.size(), 4u);
+  EXPECT_EQ(back.objects[0].model->name, "chair");
+  EXPECT_EQ(back.objects[1].model->name, "chair_v3");   // chair_v2 is taken by a model of its own
+  EXPECT_EQ(back.objects[2].model->name, "chair_v2");
+  EXPECT_EQ(back.objects[3].model->name, "chair");      // the same parts as a's
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(back.objects[i].model->parts[0].box_max_M, world.objects[i].model->parts[0].box_max_M) << i;
 }
 
 /* The original S-AvE's published worlds, when SAVE_GAZEBO_DIR holds them. */
