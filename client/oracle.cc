@@ -24,18 +24,19 @@ std::string DefaultOracleCacheDir() {
 bool LoadOrComputeOracle(const OracleRequest& request, const std::function<void(uint64_t, uint64_t)>& progress,
                          OracleAnswer* answer, std::string* error) {
   const std::string worlds_dir = request.worlds_dir.empty() ? DefaultWorldsDir() : request.worlds_dir;
-  std::vector<std::string> scan_errors;
-  std::string path, known;
-  for (const sim::WorldEntry& entry : sim::ScanWorlds(worlds_dir, &scan_errors, request.world_options)) {
-    if (entry.name == request.world) path = entry.path;
-    known += (known.empty() ? "" : ", ") + entry.name;
+  std::string two;
+  const std::string path = sim::FindWorldFile(worlds_dir, request.world, &two);
+  if (!two.empty()) {
+    *error = two;
+    return false;
   }
   if (path.empty()) {
-    *error = "no world '" + request.world + "' in " + worlds_dir + " (known: " + (known.empty() ? "none" : known) + ")";
-    // A file of that name that did not read says why.
-    for (const std::string& e : scan_errors) {
-      if (e.find("/" + request.world + ".") != std::string::npos) *error += "; " + e;
+    std::vector<std::string> scan_errors;
+    std::string known;
+    for (const sim::WorldEntry& entry : sim::ScanWorlds(worlds_dir, &scan_errors, request.world_options)) {
+      known += (known.empty() ? "" : ", ") + entry.name;
     }
+    *error = "no world '" + request.world + "' in " + worlds_dir + " (known: " + (known.empty() ? "none" : known) + ")";
     return false;
   }
   sim::WorldSpec world;

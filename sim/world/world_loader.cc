@@ -321,6 +321,26 @@ void CheckWorldExtent(const WorldSpec& world) {
   }
 }
 
+std::string FindWorldFile(const std::string& dir, const std::string& name, std::string* error) {
+  error->clear();
+  if (!IsIdentifier(name) || name.find("..") != std::string::npos) return "";
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends_with(".classes") || ends_with("_object_locations")) return "";   // a class list, not a world
+  std::vector<std::string> found;
+  for (const char* extension : {".yaml", ".world", ".sdf"}) {
+    const fs::path candidate = fs::path(dir) / (name + extension);
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) found.push_back(candidate.string());
+  }
+  if (found.size() > 1) {
+    *error = "two files of world '" + name + "': " + found[0] + " and " + found[1];
+    return "";
+  }
+  return found.empty() ? "" : found.front();
+}
+
 bool IsSdfWorldFile(const std::string& path) {
   const std::string extension = fs::path(path).extension().string();
   return extension == ".world" || extension == ".sdf";

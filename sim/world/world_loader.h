@@ -51,6 +51,11 @@ struct WorldEntry {
   std::string path;
 };
 
+/* The file of world `name` in `dir` (NAME.yaml, NAME.world or NAME.sdf), found without
+   reading any other: "" when there is none, or when `name` is not a world name
+   ([A-Za-z0-9_.-]). When two exist, `error` says so and "" is returned. */
+std::string FindWorldFile(const std::string& dir, const std::string& name, std::string* error);
+
 /* The worlds of a directory: every *.yaml, *.world and *.sdf directly in it, read only
    as far as the name, description and object count (a Gazebo world's meshes are not
    read), sorted by name. Files that cannot be read, and a second file of a name already

@@ -152,18 +152,22 @@ grpc::ServerUnaryReactor* SimulatorService::LoadWorld(grpc::CallbackServerContex
 
 grpc::Status SimulatorService::Load(const v1::LoadWorldRequest& request, v1::LoadWorldResponse* response) {
   SAVE_RETURN_IF_ERROR(CheckLoadWorld(request));
-  std::vector<std::string> errors;
-  std::string path, known;
-  for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors, settings_.world_options)) {
-    if (entry.name == request.world()) path = entry.path;
-    known += (known.empty() ? "" : ", ") + entry.name;
+  // The world's own file, found by its name: the others are not read (a Gazebo world's
+  // SDF costs 100 ms and more to parse).
+  std::string two;
+  const std::string path = FindWorldFile(settings_.worlds_dir, request.world(), &two);
+  if (!two.empty()) {
+    SAVE_LOG(kWarning) << "LoadWorld: " << two;
+    return FieldError(grpc::StatusCode::FAILED_PRECONDITION, "world",
+                      "the server has two files of world '" + request.world() + "' (its log says which)");
   }
   if (path.empty()) {
-    // A file of that name that did not read says why, in the log: the server's
-    // directories are its own business, the client learns the names only.
-    for (const std::string& e : errors) {
-      if (e.find("/" + request.world() + ".") != std::string::npos) SAVE_LOG(kWarning) << "LoadWorld '" << request.world() << "': " << e;
+    std::vector<std::string> errors;
+    std::string known;
+    for (const WorldEntry& entry : ScanWorlds(settings_.worlds_dir, &errors, settings_.world_options)) {
+      known += (known.empty() ? "" : ", ") + entry.name;
     }
+    // The server's directories are its own business: the client learns the names only.
     return FieldError(grpc::StatusCode::NOT_FOUND, "world", "no world '" + request.world() + "' (known: " + known + ")");
   }
   WorldSpec world;

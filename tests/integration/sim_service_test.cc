@@ -260,7 +260,7 @@ TEST(SimServiceSdfTest, ServesGazeboWorldsAndRefusesABrokenOneUnharmed) {
     v1::LoadWorldRequest hostile;
     hostile.set_world("hostile");
     v1::LoadWorldResponse unloaded;
-    EXPECT_EQ(stub->LoadWorld(context().get(), hostile, &unloaded).error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(stub->LoadWorld(context().get(), hostile, &unloaded).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
     v1::LoadWorldRequest load;
     v1::LoadWorldResponse loaded;
     load.set_world("broken");

@@ -398,6 +398,21 @@ TEST(SdfWorldTest, TheGroundPlaneIsTheFloorAtZeroAndUnboundedWithoutASize) {
   EXPECT_NE(LoadError(path).find("the ground plane must lie at z = 0"), std::string::npos) << LoadError(path);
 }
 
+TEST(SdfWorldTest, AWorldIsFoundByItsNameAloneAndTwoFilesOfOneNameAreAnError) {
+  TempWorldDir dir("sdf_find");
+  std::string error;
+  const std::string world = dir.Write("office.world", ReadText(kSmallRoom));
+  dir.Write("office_object_locations.yaml", "a: b\n");
+  EXPECT_EQ(FindWorldFile(dir.path(), "office", &error), world);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(FindWorldFile(dir.path(), "office_object_locations", &error), "");   // a class list
+  EXPECT_EQ(FindWorldFile(dir.path(), "../office", &error), "");
+  EXPECT_EQ(FindWorldFile(dir.path(), "atlantis", &error), "");
+  dir.Write("office.yaml", "name: office\n");
+  EXPECT_EQ(FindWorldFile(dir.path(), "office", &error), "");
+  EXPECT_NE(error.find("two files of world 'office'"), std::string::npos) << error;
+}
+
 TEST(SdfWorldTest, TheModelPathFindsModelsElsewhere) {
   TempWorldDir dir("sdf_path");
   // The world alone, its models in a directory of their own.
