@@ -4,6 +4,7 @@
 #include "common/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -153,9 +154,15 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   };
   const int bands = (model_.height_px + tile_h - 1) / tile_h;
   const int threads = caster.thread_safe() ? std::min(threads_, bands) : 1;
+  // Bands are taken one at a time as threads come free: the sky above the walls costs a
+  // fraction of the furniture below, so halves of the image would not balance.
+  std::atomic<int> next_band{0};
+  const auto take_bands = [&] {
+    for (int band; (band = next_band.fetch_add(1)) < bands;) render_bands(band, band + 1);
+  };
   std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(render_bands, bands * t / threads, bands * (t + 1) / threads);
-  render_bands(0, bands / threads);
+  for (int t = 1; t < threads; ++t) workers.emplace_back(take_bands);
+  take_bands();
   for (auto& w : workers) w.join();
 
   size_t points = 0;
