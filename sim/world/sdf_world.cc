@@ -307,7 +307,6 @@ class Reader {
 
   /* Parses the file and sorts its models; reads meshes only with `with_meshes`. */
   WorldSpec Read(bool with_meshes) {
-    sdf::Console::Instance()->SetQuiet(true);
     std::error_code ec;
     if (!fs::is_regular_file(path_, ec)) throw YamlError(path_ + ": no such world file");
     sdf::ParserConfig config;
@@ -325,7 +324,8 @@ class Reader {
     config.SetFindCallback(find);
     const std::function<std::string(const std::string&)> nested = find;
     CurrentFind() = &nested;
-    static const bool global = [] {
+    static const bool global = [] {   // once per process, before any load's threads race on it
+      sdf::Console::Instance()->SetQuiet(true);
       sdf::setFindCallback([](const std::string& uri) {
         const auto* current = CurrentFind();
         return current != nullptr ? (*current)(uri) : std::string();
