@@ -33,10 +33,14 @@ bool Simulator::LoadWorld(WorldSpec world, std::string* error) {
              (object ? "'" + object->name + "'" : std::string("a wall"));
     return false;
   }
+  // Everything the new world needs is built before anything of the old one is let go: if
+  // a build throws (memory), the simulator keeps its old world whole.
+  auto scene = std::make_unique<Scene>(*spec);
+  auto camera = std::make_unique<DepthCamera>(spec->camera);
   if (active_) Abort(active_->id, "interrupted by LoadWorld");
-  scene_ = std::make_unique<Scene>(*spec);
+  scene_ = std::move(scene);
   bullet_ = std::move(bullet);
-  camera_ = std::make_unique<DepthCamera>(spec->camera);
+  camera_ = std::move(camera);
   world_ = std::move(spec);
   Reset();
   return true;

@@ -68,7 +68,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   const double cx = 0.5 * model_.width_px, cy = 0.5 * model_.height_px;
   // A large scene's tiles are pruned from its own hierarchy (Scene::Visible): a view's
   // worth of it first would cost as much as the tiles.
-  if (scene && scene->num_primitives() <= Scene::kMaxRebuiltPrimitives) {
+  if (scene && !scene->PrunesInVisible()) {
     visible = scene->Visible(X_WC, static_cast<float>(cx / f), static_cast<float>(cy / f), range_max);
   }
   const Scene* tiles_of = visible ? &*visible : scene;

@@ -53,6 +53,9 @@ TriangleMesh LoadMeshFile(const std::string& path, const Eigen::Vector3d& scale,
       const int base = static_cast<int>(mesh.vertices.size());
       for (unsigned v = 0; v < m->mNumVertices; ++v) {
         const aiVector3D p = X * m->mVertices[v];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+          throw YamlError(path + ": vertex " + std::to_string(v) + " of mesh " + std::to_string(node->mMeshes[i]) + " is not finite");
+        }
         mesh.vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
       }
       for (unsigned f = 0; f < m->mNumFaces; ++f) {

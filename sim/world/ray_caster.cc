@@ -294,7 +294,7 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
     }
     return all_behind || all_far || all_left || all_right || all_up || all_down;
   };
-  if (primitives_.size() > kMaxRebuiltPrimitives) return Pruned(X_WC, pyramid);
+  if (PrunesInVisible()) return Pruned(X_WC, pyramid);
   std::vector<ScenePrimitive> kept;
   int stack[kMaxStack];
   int top = 0;

@@ -76,6 +76,8 @@ class Scene final : public RayCaster {
      hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where
      rebuilding cost 6x the casts it saved). */
   static constexpr size_t kMaxRebuiltPrimitives = 4096;
+  /* Whether Visible() prunes this scene's hierarchy rather than building one. */
+  bool PrunesInVisible() const { return primitives_.size() > kMaxRebuiltPrimitives; }
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
   /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]), without a call
      per ray (an image's rows are cast this way). */

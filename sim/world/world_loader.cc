@@ -52,6 +52,15 @@ double Positive(const YamlFile& file, const YAML::Node& node, const std::string&
   return value;
 }
 
+/* A Gazebo world's class list (sim/world/sdf_world.h), which is not a world. */
+bool IsClassListFile(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return ends_with(".classes.yaml") || ends_with("_object_locations.yaml");
+}
+
 bool IsIdentifier(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; });
@@ -309,11 +318,24 @@ void CheckWorldExtent(const WorldSpec& world) {
   const Aabb3 box = world.Bounds();
   const double reach = std::max(box.min.cwiseAbs().maxCoeff(), box.max.cwiseAbs().maxCoeff());
   const double spawn = std::max(std::abs(world.spawn.x), std::abs(world.spawn.y));
-  // A NaN would slip through the bounds' min and max: every pose is checked itself.
+  // A NaN would slip through the bounds' min and max: every pose and vertex is checked
+  // itself (a NaN reaching the ray caster's hierarchy would index out of its bins).
+  const auto finite_mesh = [](const TriangleMesh& mesh) {
+    return std::all_of(mesh.vertices.begin(), mesh.vertices.end(), [](const Eigen::Vector3d& v) { return v.allFinite(); });
+  };
   for (const ObjectSpec& o : world.objects) {
     if (!std::isfinite(o.pose.x) || !std::isfinite(o.pose.y) || !std::isfinite(o.pose.z) || !std::isfinite(o.pose.yaw)) {
       throw YamlError(world.source_path + ": object '" + o.name + "': its pose is not finite");
     }
+    for (const Part& p : o.model->parts) {
+      const bool finite = p.kind == Part::Kind::kMesh ? finite_mesh(*p.mesh)
+                                                      : p.box_min_M.allFinite() && p.box_max_M.allFinite() && p.centre_M.allFinite() &&
+                                                            std::isfinite(p.radius_m) && std::isfinite(p.z_min_m) && std::isfinite(p.z_max_m);
+      if (!finite) throw YamlError(world.source_path + ": object '" + o.name + "': a part is not finite");
+    }
+  }
+  for (const auto& building : world.structure) {
+    if (!finite_mesh(*building)) throw YamlError(world.source_path + ": the building has a vertex that is not finite");
   }
   if (!(reach <= kMaxWorldExtentM) || !(spawn <= kMaxWorldExtentM) || !std::isfinite(world.spawn.yaw)) {
     throw YamlError(world.source_path + ": the world reaches " + (std::isfinite(reach) ? std::to_string(reach) + " m" : "a non-finite coordinate") +
@@ -323,16 +345,12 @@ void CheckWorldExtent(const WorldSpec& world) {
 
 std::string FindWorldFile(const std::string& dir, const std::string& name, std::string* error) {
   error->clear();
-  if (!IsIdentifier(name) || name.find("..") != std::string::npos) return "";
-  const auto ends_with = [&](const std::string& tail) {
-    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
-  };
-  if (ends_with(".classes") || ends_with("_object_locations")) return "";   // a class list, not a world
+  if (!IsIdentifier(name)) return "";   // no '/': the file is in `dir`
   std::vector<std::string> found;
   for (const char* extension : {".yaml", ".world", ".sdf"}) {
     const fs::path candidate = fs::path(dir) / (name + extension);
     std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) found.push_back(candidate.string());
+    if (fs::is_regular_file(candidate, ec) && !IsClassListFile(candidate)) found.push_back(candidate.string());
   }
   if (found.size() > 1) {
     *error = "two files of world '" + name + "': " + found[0] + " and " + found[1];
@@ -495,15 +513,18 @@ std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::stri
     }
   }
   std::sort(files.begin(), files.end());
+  // A Gazebo world's class list (NAME.classes.yaml, NAME_object_locations.yaml) is not a
+  // world; two files of one name are neither (as LoadWorld, FindWorldFile, sees them).
+  files.erase(std::remove_if(files.begin(), files.end(), [](const fs::path& p) { return IsClassListFile(p); }), files.end());
+  std::map<std::string, int> files_of;
+  for (const fs::path& file_path : files) ++files_of[file_path.stem().string()];
   std::set<std::string> taken;
   for (const fs::path& file_path : files) {
-    const std::string name = file_path.stem().string();
-    // A Gazebo world's class list (NAME.classes.yaml, NAME_object_locations.yaml) is not a world.
-    const std::string file_name = file_path.filename().string();
-    const auto ends_with = [&](const std::string& tail) {
-      return file_name.size() > tail.size() && file_name.compare(file_name.size() - tail.size(), tail.size(), tail) == 0;
-    };
-    if (ends_with(".classes.yaml") || ends_with("_object_locations.yaml")) continue;
+    if (files_of[file_path.stem().string()] > 1) {
+      errors->push_back(file_path.string() + ": another file in " + dir + " has the name '" + file_path.stem().string() +
+                        "' too; neither is a world until one is renamed");
+      continue;
+    }
     if (IsSdfWorldFile(file_path.string())) {
       try {
         WorldEntry entry = ScanSdfWorld(file_path.string(), options);

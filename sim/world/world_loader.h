@@ -58,8 +58,9 @@ std::string FindWorldFile(const std::string& dir, const std::string& name, std::
 
 /* The worlds of a directory: every *.yaml, *.world and *.sdf directly in it, read only
    as far as the name, description and object count (a Gazebo world's meshes are not
-   read), sorted by name. Files that cannot be read, and a second file of a name already
-   taken, are skipped and described in `errors`. */
+   read), sorted by name. Files that cannot be read, and both of two files of one name
+   (as FindWorldFile refuses them), are skipped and described in `errors`. A Gazebo
+   world's class lists (NAME.classes.yaml, NAME_object_locations.yaml) are not worlds. */
 std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors,
                                    const WorldLoadOptions& options = {});
 

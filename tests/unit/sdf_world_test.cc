@@ -375,6 +375,16 @@ TEST(SdfWorldTest, HostileFilesAreErrorsNotCrashes) {
   const std::string nested = dir.Write("nested.world", "<?xml version='1.0'?><sdf version='1.6'><world name='w'><include>"
                                                        "<uri>model://outer</uri></include></world></sdf>");
   EXPECT_NE(LoadError(nested).find("<include> 'model://nothere' is not on the model path"), std::string::npos) << LoadError(nested);
+  // A mesh with a vertex that is not a number (it would index out of the ray caster's bins).
+  {
+    TempWorldDir nan_dir("sdf_nan");
+    const std::string world = BrokenCopy(nan_dir, "<world name=\"default\">", "<world name=\"default\">");
+    const std::string obj = nan_dir.path() + "/models/crate/meshes/crate.obj";
+    std::string text = ReadText(obj);
+    text.replace(text.find("v -0.2 -0.2 0.0"), 15, "v nan -0.2 0.0");
+    std::ofstream(obj) << text;
+    EXPECT_NE(LoadError(world).find("is not finite"), std::string::npos) << LoadError(world);
+  }
   // A model 10 km out.
   const std::string far = BrokenCopy(dir, "<pose>0.5 -0.8 0.1 0 0 0</pose>", "<pose>10000 -0.8 0.1 0 0 0</pose>", "far");
   EXPECT_NE(LoadError(far).find("a world must lie within 1000 m"), std::string::npos) << LoadError(far);
@@ -411,6 +421,11 @@ TEST(SdfWorldTest, AWorldIsFoundByItsNameAloneAndTwoFilesOfOneNameAreAnError) {
   dir.Write("office.yaml", "name: office\n");
   EXPECT_EQ(FindWorldFile(dir.path(), "office", &error), "");
   EXPECT_NE(error.find("two files of world 'office'"), std::string::npos) << error;
+  // ListWorlds sees the same: neither file is a world until one is renamed.
+  std::vector<std::string> errors;
+  EXPECT_TRUE(ScanWorlds(dir.path(), &errors).empty());
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("has the name 'office' too"), std::string::npos) << errors[0];
 }
 
 TEST(SdfWorldTest, TheModelPathFindsModelsElsewhere) {
