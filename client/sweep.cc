@@ -305,6 +305,13 @@ bool ReadSweepFile(const std::string& path, Matrix* matrix, std::string* error) 
     *error = path + ":" + std::to_string(number) + ": " + what;
     return false;
   };
+  // The settings that hold one path each: the key, the member and what the value is.
+  const std::map<std::string, std::pair<std::string MatrixSettings::*, std::string>> paths = {
+      {"worlds_dir", {&MatrixSettings::worlds_dir, "DIR"}},
+      {"model_path", {&MatrixSettings::model_path, "DIR[:DIR]"}},
+      {"stand_in_boxes", {&MatrixSettings::stand_in_boxes, "FILE"}},
+      {"class_map", {&MatrixSettings::class_map, "FILE"}},
+      {"oracle_cache", {&MatrixSettings::oracle_cache, "DIR"}}};
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
@@ -332,21 +339,9 @@ bool ReadSweepFile(const std::string& path, Matrix* matrix, std::string* error) 
       if (f.size() != 2) return fail("expected flag\\tNAME\\tVALUE");
       if (!CheckEpisodeFlag(f[0], f[1], error)) return fail(*error);
       s.common.emplace_back(f[0], f[1]);
-    } else if (key == "worlds_dir") {
-      if (f.size() != 1 || f[0].empty()) return fail("expected worlds_dir\\tDIR");
-      s.worlds_dir = f[0];
-    } else if (key == "model_path") {
-      if (f.size() != 1 || f[0].empty()) return fail("expected model_path\tDIR[:DIR]");
-      s.model_path = f[0];
-    } else if (key == "stand_in_boxes") {
-      if (f.size() != 1 || f[0].empty()) return fail("expected stand_in_boxes\tFILE");
-      s.stand_in_boxes = f[0];
-    } else if (key == "class_map") {
-      if (f.size() != 1 || f[0].empty()) return fail("expected class_map\tFILE");
-      s.class_map = f[0];
-    } else if (key == "oracle_cache") {
-      if (f.size() != 1 || f[0].empty()) return fail("expected oracle_cache\tDIR");
-      s.oracle_cache = f[0];
+    } else if (const auto setting = paths.find(key); setting != paths.end()) {
+      if (f.size() != 1 || f[0].empty()) return fail("expected " + key + "\\t" + setting->second.second);
+      s.*(setting->second.first) = f[0];
     } else if (key == "episode") {
       if (f.size() != 6) return fail("expected episode\\tINDEX\\tWORLD\\tSTRATEGY\\tPARAMS\\tREPEAT\\tDIR");
       episodes.push_back(f);

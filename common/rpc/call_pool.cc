@@ -73,25 +73,24 @@ grpc::Status ClientGone(grpc::CallbackServerContext* context) {
   return grpc::Status::OK;
 }
 
+grpc::Status Guarded(const std::function<grpc::Status()>& work) {
+  const grpc::Status failed(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
+  try {
+    return work();
+  } catch (const std::exception& e) {
+    SAVE_LOG(kError) << "a call failed with an exception: " << e.what();
+  } catch (...) {
+    SAVE_LOG(kError) << "a call failed with an unknown exception";
+  }
+  return failed;
+}
+
 grpc::ServerUnaryReactor* RunUnary(CallPool* pool, grpc::CallbackServerContext* context,
                                    std::function<grpc::Status()> work) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const bool queued = pool->Submit([reactor, context, work = std::move(work)] {
     grpc::Status status = ClientGone(context);
-    if (status.ok()) {
-      // The last line of defence: a handler validates first and maps its errors, but
-      // whatever escapes a library (a malformed file's exception, an allocation that
-      // fails) ends this call, not the server.
-      try {
-        status = work();
-      } catch (const std::exception& e) {
-        SAVE_LOG(kError) << "a call failed with an exception: " << e.what();
-        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
-      } catch (...) {
-        SAVE_LOG(kError) << "a call failed with an unknown exception";
-        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
-      }
-    }
+    if (status.ok()) status = Guarded(work);
     reactor->Finish(status);
   });
   if (!queued) reactor->Finish(pool->BusyStatus());

@@ -68,6 +68,12 @@ class CallPool {
 grpc::ServerUnaryReactor* RunUnary(CallPool* pool, grpc::CallbackServerContext* context,
                                    std::function<grpc::Status()> work);
 
+/* work(), or INTERNAL when it throws (logged): the last line of defence of every unary
+   call and stream producer. A handler validates first and maps its errors, but whatever
+   escapes a library (a malformed file's exception, an allocation that fails) ends this
+   call, not the server. */
+grpc::Status Guarded(const std::function<grpc::Status()>& work);
+
 /* The status of a call whose client is gone or out of time, or OK while it waits. */
 grpc::Status ClientGone(grpc::CallbackServerContext* context);
 

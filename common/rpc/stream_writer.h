@@ -21,14 +21,12 @@
 
 #include <chrono>
 #include <deque>
-#include <exception>
 #include <functional>
 #include <mutex>
 #include <string>
 
 #include <grpcpp/grpcpp.h>
 
-#include "common/log.h"
 #include "common/rpc/call_pool.h"
 #include "common/rpc/watchdog.h"
 
@@ -90,19 +88,7 @@ class StreamWriter final : public grpc::ServerWriteReactor<Message> {
   void RunProducer() {
     batch_ = Batch();
     grpc::Status status = ClientGone(context_);
-    if (status.ok()) {
-      // As RunUnary: what escapes a producer (an allocation that fails) ends this stream,
-      // not the server.
-      try {
-        status = produce_(&batch_);
-      } catch (const std::exception& e) {
-        SAVE_LOG(kError) << "a stream failed with an exception: " << e.what();
-        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
-      } catch (...) {
-        SAVE_LOG(kError) << "a stream failed with an unknown exception";
-        status = grpc::Status(grpc::StatusCode::INTERNAL, "the server could not complete the call (its log says why)");
-      }
-    }
+    if (status.ok()) status = Guarded([this] { return produce_(&batch_); });
     if (!status.ok()) return End(status);
     Next();
   }

@@ -505,59 +505,43 @@ WorldSpec LoadWorld(const YamlFile& file) {
 std::vector<WorldEntry> ScanWorlds(const std::string& dir, std::vector<std::string>* errors, const WorldLoadOptions& options) {
   std::vector<WorldEntry> entries;
   std::error_code ec;
-  // Sorted paths, so which of two files of one name is taken never depends on the directory's order.
   std::vector<fs::path> files;
   for (const auto& item : fs::directory_iterator(dir, ec)) {
     if (item.is_regular_file() && (item.path().extension() == ".yaml" || IsSdfWorldFile(item.path().string()))) {
       files.push_back(item.path());
     }
   }
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end());   // the errors in the same order whatever the directory's
   // A Gazebo world's class list (NAME.classes.yaml, NAME_object_locations.yaml) is not a
   // world; two files of one name are neither (as LoadWorld, FindWorldFile, sees them).
   files.erase(std::remove_if(files.begin(), files.end(), [](const fs::path& p) { return IsClassListFile(p); }), files.end());
   std::map<std::string, int> files_of;
   for (const fs::path& file_path : files) ++files_of[file_path.stem().string()];
-  std::set<std::string> taken;
   for (const fs::path& file_path : files) {
-    if (files_of[file_path.stem().string()] > 1) {
-      errors->push_back(file_path.string() + ": another file in " + dir + " has the name '" + file_path.stem().string() +
+    const std::string stem = file_path.stem().string();
+    if (files_of[stem] > 1) {
+      errors->push_back(file_path.string() + ": another file in " + dir + " has the name '" + stem +
                         "' too; neither is a world until one is renamed");
       continue;
     }
-    if (IsSdfWorldFile(file_path.string())) {
-      try {
-        WorldEntry entry = ScanSdfWorld(file_path.string(), options);
-        if (!taken.insert(entry.name).second) {
-          errors->push_back(file_path.string() + ": a second world named '" + entry.name + "'");
-          continue;
-        }
-        entries.push_back(std::move(entry));
-      } catch (const YamlError& e) {
-        errors->push_back(e.what());
-      } catch (const std::exception& e) {   // what sdformat, yaml-cpp or the file system throw
-        errors->push_back(file_path.string() + ": " + e.what());
-      }
-      continue;
-    }
-    const auto item = fs::directory_entry(file_path);
     try {
-      const YamlFile file = LoadYamlFile(item.path().string());
+      if (IsSdfWorldFile(file_path.string())) {
+        entries.push_back(ScanSdfWorld(file_path.string(), options));
+        continue;
+      }
+      const YamlFile file = LoadYamlFile(file_path.string());
       RequireMap(file, file.root, "world");
       WorldEntry entry;
-      entry.path = item.path().string();
+      entry.path = file_path.string();
       entry.name = ReadString(file, file.root, "name", "");
-      if (entry.name != item.path().stem().string()) {
-        throw YamlError(Where(file, file.root) + ": 'name': must equal the file name '" + item.path().stem().string() + "'");
-      }
+      if (entry.name != stem) throw YamlError(Where(file, file.root) + ": 'name': must equal the file name '" + stem + "'");
       entry.description = ReadString(file, file.root, "description", "");
       const YAML::Node objects = file.root["objects"];
       entry.num_objects = objects && objects.IsSequence() ? static_cast<uint32_t>(objects.size()) : 0;
-      if (!taken.insert(entry.name).second) throw YamlError(entry.path + ": a second world named '" + entry.name + "'");
       entries.push_back(std::move(entry));
     } catch (const YamlError& e) {
       errors->push_back(e.what());
-    } catch (const std::exception& e) {
+    } catch (const std::exception& e) {   // what sdformat, yaml-cpp or the file system throw
       errors->push_back(file_path.string() + ": " + e.what());
     }
   }
