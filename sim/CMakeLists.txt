@@ -6,6 +6,9 @@ add_library(save_sim_core STATIC
   world/world_loader.cc world/mesh_file.cc world/sdf_world.cc world/world_writer.cc world/world_flags.cc world/ray_caster.cc world/bullet_world.cc
   sensors/depth_camera.cc sensors/laser_scanner.cc
   robot/motion.cc truth/ground_truth.cc truth/visibility_oracle.cc truth/world_compare.cc simulator.cc)
+# The ray caster's packets of rays must compute in each lane what one ray computes alone:
+# no fused multiply-adds where the compiler would choose them differently.
+set_source_files_properties(world/ray_caster.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(save_sim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(save_sim_core PUBLIC save_common Eigen3::Eigen PRIVATE save::bullet assimp::assimp sdformat12::sdformat12)
 target_compile_definitions(save_sim_core PRIVATE SAVE_DEFAULT_CLASS_MAP="${SAVE_DATA_DIR}/ontology/model_classes.yaml")

@@ -60,7 +60,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   std::vector<uint8_t>& kind = pixel_kind_scratch_;
   kind.assign(n, 0);
 
-  // Against a Scene, each tile of kTilePx x kTilePx pixels casts against only what its own
+  // Against a Scene, each tile of tile_px x tile_px pixels casts against only what its own
   // pyramid holds: the same hits, a few boxes instead of the room's hierarchy.
   std::optional<Scene> visible;
   const auto* scene = dynamic_cast<const Scene*>(&caster);
@@ -72,8 +72,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     visible = scene->Visible(X_WC, static_cast<float>(cx / f), static_cast<float>(cy / f), range_max);
   }
   const Scene* tiles_of = visible ? &*visible : scene;
-  const int tile_w = tiles_of ? kTilePx : model_.width_px;
-  const int tile_h = tiles_of ? kTilePx : 1;
+  const int tile_px = scene && scene->PrunesInVisible() ? kPrunedTilePx : kTilePx;
+  const int tile_w = tiles_of ? tile_px : model_.width_px;
+  const int tile_h = tiles_of ? tile_px : 1;
   // One stretch of a row: its rays are cast together (against the tile's Scene in one
   // call), then turned into depths and points.
   struct RowScratch {
@@ -124,8 +125,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   };
   // A band of tile rows; each image row keeps its own noise stream across the tiles, so the
   // noise does not depend on the tiling or on how the bands are split between threads.
-  const auto render_bands = [&](int band_begin, int band_end) {
-    RowScratch rays;
+  const auto render_bands = [&](int band_begin, int band_end, RowScratch& rays, Scene& tile) {
     for (int band = band_begin; band < band_end; ++band) {
       const int v_begin = band * tile_h, v_end = std::min(model_.height_px, v_begin + tile_h);
       std::vector<std::mt19937_64> rngs;
@@ -136,7 +136,6 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
       }
       for (int u_begin = 0; u_begin < model_.width_px; u_begin += tile_w) {
         const int u_end = std::min(model_.width_px, u_begin + tile_w);
-        std::optional<Scene> tile;
         if (tiles_of) {
           // Pixel (u, v) looks along (f, cx - u - 0.5, cy - v - 0.5): the tile's rays span
           // these slopes (widened by a little for the rounding of the unit directions).
@@ -145,9 +144,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
                                        static_cast<float>((cx - u_begin - 0.5) / f) + kSlack,
                                        static_cast<float>((cy - v_end + 0.5) / f) - kSlack,
                                        static_cast<float>((cy - v_begin - 0.5) / f) + kSlack, range_max};
-          tile = tiles_of->Visible(X_WC, pyramid);
+          tiles_of->Visible(X_WC, pyramid, &tile);
         }
-        const Scene* target = tile ? &*tile : nullptr;
+        const Scene* target = tiles_of ? &tile : nullptr;
         for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin], rays);
       }
     }
@@ -158,7 +157,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   // fraction of the furniture below, so halves of the image would not balance.
   std::atomic<int> next_band{0};
   const auto take_bands = [&] {
-    for (int band; (band = next_band.fetch_add(1)) < bands;) render_bands(band, band + 1);
+    RowScratch rays;
+    Scene tile;   // each tile's scene in turn, in the storage of the one before
+    for (int band; (band = next_band.fetch_add(1)) < bands;) render_bands(band, band + 1, rays, tile);
   };
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) workers.emplace_back(take_bands);

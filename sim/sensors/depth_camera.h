@@ -62,8 +62,12 @@ class DepthCamera {
 
  private:
   // Against a Scene the image is cast in tiles of this many pixels a side, each against
-  // the part of the scene inside the tile's own pyramid.
-  static constexpr int kTilePx = 48;
+  // the part of the scene inside the tile's own pyramid: smaller tiles for a scene of
+  // primitives, whose tiles are built anew, larger ones for a scene of meshes, whose tiles
+  // are pruned from its hierarchy (Scene::PrunesInVisible). Each is the fastest of 24, 32,
+  // 48 and 64 px on the worlds of their kind.
+  static constexpr int kTilePx = 32;
+  static constexpr int kPrunedTilePx = 48;
   CameraModel model_;
   int threads_ = 1;
   std::vector<Eigen::Vector3f> directions_C_;   // unit pixel rays in C, row-major

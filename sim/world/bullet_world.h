@@ -5,7 +5,7 @@
 // callback) is the library baseline the camera benchmark and tests compare Scene with.
 //
 // Not thread-safe: Debian's Bullet is built without BT_THREADSAFE, so one BulletWorld
-// must be used by one thread at a time (engineering-notes.md section 5). Bullet's headers
+// must be used by one thread at a time. Bullet's headers
 // stay inside bullet_world.cc.
 #pragma once
 

@@ -4,6 +4,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <type_traits>
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include <Eigen/Geometry>
 
@@ -64,37 +69,162 @@ void Bounds(const ScenePrimitive& p, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
   }
 }
 
-/* Slab test against [lo, hi]; the entry distance, or +inf when missed within (0, t_max]. */
-inline float SlabEntry(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& o,
-                       const Eigen::Vector3f& inv, float t_max) {
-  float t0 = 0.0f, t1 = t_max;
-  for (int k = 0; k < 3; ++k) {
-    float a = (lo[k] - o[k]) * inv[k];
-    float b = (hi[k] - o[k]) * inv[k];
-    if (a > b) std::swap(a, b);
-    // NaN (0 * inf, origin exactly on a slab plane of a parallel ray) must not reject:
-    // the comparisons below are written so that NaN keeps the interval.
-    t0 = a > t0 ? a : t0;
-    t1 = b < t1 ? b : t1;
+// The ray-primitive tests are written once, for a lane type F: float for one ray, F8 for a
+// packet of eight rays from one origin, held as two F4s (the vector extension GCC and clang
+// share: SSE on x86-64, NEON on arm64). An operation on a packet is the same IEEE operation
+// in each lane (this file is built without floating-point contraction), so a ray gets the
+// same numbers in a packet as alone.
+using F4 = float __attribute__((vector_size(16)));
+using M4 = int32_t __attribute__((vector_size(16)));   // a lane mask: all ones or all zeros
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+inline float Select(bool m, float a, float b) { return m ? a : b; }
+inline F4 Select(M4 m, F4 a, F4 b) {
+  return reinterpret_cast<F4>((reinterpret_cast<M4>(a) & m) | (reinterpret_cast<M4>(b) & ~m));
+}
+inline float Abs(float a) { return std::abs(a); }
+inline F4 Abs(F4 a) { return reinterpret_cast<F4>(reinterpret_cast<M4>(a) & (M4{} + 0x7fffffff)); }
+/* a > b ? a : b, and a < b ? a : b, lane by lane (so b when either is NaN): what SSE's
+   maxps and minps compute. */
+inline float Max2(float a, float b) { return a > b ? a : b; }
+inline float Min2(float a, float b) { return a < b ? a : b; }
+inline F4 Max2(F4 a, F4 b) {
+#if defined(__SSE__)
+  return _mm_max_ps(a, b);
+#else
+  return Select(a > b, a, b);
+#endif
+}
+inline F4 Min2(F4 a, F4 b) {
+#if defined(__SSE__)
+  return _mm_min_ps(a, b);
+#else
+  return Select(a < b, a, b);
+#endif
+}
+inline bool Any(M4 m) {
+#if defined(__SSE__)
+  return __builtin_ia32_movmskps(reinterpret_cast<F4>(m)) != 0;
+#else
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
+#endif
+}
+inline float Min(F4 a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
+
+/* Eight lanes as two F4s: eight rays share one walk of the hierarchy, with the arithmetic
+   of two. */
+constexpr int kLanes = 8;
+struct M8 {
+  M4 a, b;
+  int32_t operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
+};
+inline M8 operator&(M8 x, M8 y) { return {x.a & y.a, x.b & y.b}; }
+inline M8 operator|(M8 x, M8 y) { return {x.a | y.a, x.b | y.b}; }
+inline M8& operator|=(M8& x, M8 y) { return x = x | y; }
+inline M8 operator~(M8 x) { return {~x.a, ~x.b}; }
+inline M8 operator&(M8 x, int32_t y) { return {x.a & y, x.b & y}; }
+struct F8 {
+  F4 a, b;
+  float operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
+  void Set(int l, float x) {
+    if (l < 4) {
+      a[l] = x;
+    } else {
+      b[l - 4] = x;
+    }
   }
-  return t0 <= t1 ? t0 : std::numeric_limits<float>::infinity();
+};
+inline F8 operator+(F8 x, F8 y) { return {x.a + y.a, x.b + y.b}; }
+inline F8 operator-(F8 x, F8 y) { return {x.a - y.a, x.b - y.b}; }
+inline F8 operator*(F8 x, F8 y) { return {x.a * y.a, x.b * y.b}; }
+inline F8 operator*(F8 x, float y) { return {x.a * y, x.b * y}; }
+inline F8 operator*(float x, F8 y) { return {x * y.a, x * y.b}; }
+inline F8 operator/(float x, F8 y) { return {x / y.a, x / y.b}; }
+inline M8 operator<=(F8 x, F8 y) { return {x.a <= y.a, x.b <= y.b}; }
+inline M8 operator==(F8 x, F8 y) { return {x.a == y.a, x.b == y.b}; }
+inline M8 operator<(F8 x, float y) { return {x.a < y, x.b < y}; }
+inline M8 operator>(F8 x, float y) { return {x.a > y, x.b > y}; }
+inline M8 operator>=(F8 x, float y) { return {x.a >= y, x.b >= y}; }
+inline F8 Select(M8 m, F8 x, F8 y) { return {Select(m.a, x.a, y.a), Select(m.b, x.b, y.b)}; }
+inline F8 Abs(F8 x) { return {Abs(x.a), Abs(x.b)}; }
+inline F8 Max2(F8 x, F8 y) { return {Max2(x.a, y.a), Max2(x.b, y.b)}; }
+inline F8 Min2(F8 x, F8 y) { return {Min2(x.a, y.a), Min2(x.b, y.b)}; }
+inline bool Any(M8 m) { return Any(m.a | m.b); }
+inline float Min(F8 x) { return Min(Min2(x.a, x.b)); }
+inline bool Any(bool m) { return m; }
+inline float Min(float a) { return a; }
+inline bool AndNot(bool a, bool b) { return a && !b; }
+inline M8 AndNot(M8 a, M8 b) { return a & ~b; }
+
+/* x in every lane. */
+template <class F>
+inline F Lanes(float x) {
+  return F{F4{} + x, F4{} + x};
+}
+template <>
+inline float Lanes<float>(float x) {
+  return x;
 }
 
-/* A box whose yaw is a multiple of 90 degrees: a slab test in W, against the bounds kept
-   in a (min) and b (max). */
-float IntersectAlignedBox(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& inv, float t_max) {
-  float t0 = kTMin, t1 = t_max;
+/* How far past its best hit so far a ray still opens a box: by 2^-20 of the distance, some
+   eight units in the last place, so that the rounding of a box's entry distance never hides
+   a surface in it that is nearer than the best hit. Then which surface a ray finds does not
+   depend on the order in which the boxes are opened, and a ray finds the same alone as in
+   any packet. */
+inline float Reach(float best_t) { return best_t * (1.0f + 0x1p-20f); }
+inline F8 Reach(F8 best_t) { return best_t * (1.0f + 0x1p-20f); }
+
+/* One ray, or a packet of them, from one origin: the directions and their inverses. */
+template <class F>
+struct Rays {
+  using Mask = std::conditional_t<std::is_same_v<F, float>, bool, M8>;
+  float o[3];
+  F d[3], inv[3];
+};
+
+/* Slab test of the rays against [lo, hi] for t in [t_min, t_max]: the entry distance, or
+   +inf when missed. NaN (0 * inf: the origin exactly on a slab plane of a ray parallel to
+   it) must not reject: the comparisons are written so that NaN keeps the interval. */
+template <class F>
+inline F Slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Rays<F>& r, F t_min, F t_max) {
+  F t0 = t_min, t1 = t_max;
   for (int k = 0; k < 3; ++k) {
-    float a = (p.a[k] - o[k]) * inv[k];
-    float b = (p.b[k] - o[k]) * inv[k];
-    if (a > b) std::swap(a, b);
-    t0 = a > t0 ? a : t0;
-    t1 = b < t1 ? b : t1;
+    const F a = (lo[k] - r.o[k]) * r.inv[k];
+    const F b = (hi[k] - r.o[k]) * r.inv[k];
+    // near = a > b ? b : a and far = a > b ? a : b: a NaN a or b gives a and b.
+    const F near = Min2(b, a), far = Max2(a, b);
+    t0 = Max2(near, t0);
+    t1 = Min2(far, t1);
   }
-  return t0 <= t1 ? t0 : std::numeric_limits<float>::infinity();
+  return Select(t0 <= t1, t0, Lanes<F>(kInf));
+}
+
+/* Moeller-Trumbore, against the triangle a, a + b, a + c. What depends only on the origin
+   and the triangle (tvec = o - a, qvec = tvec x b, c . qvec) is shared by the lanes. The
+   dot products add as Eigen's do, x + (y + z), so a ray meets a mesh where it always has. */
+template <class F>
+inline F Triangle(const ScenePrimitive& p, const Rays<F>& r, F t_max) {
+  using Mask = typename Rays<F>::Mask;
+  const F* d = r.d;
+  const F px = d[1] * p.c.z() - d[2] * p.c.y();   // pvec = d x c
+  const F py = d[2] * p.c.x() - d[0] * p.c.z();
+  const F pz = d[0] * p.c.y() - d[1] * p.c.x();
+  const F det = p.b.x() * px + (p.b.y() * py + p.b.z() * pz);
+  const F inv = 1.0f / det;
+  const float tx = r.o[0] - p.a.x(), ty = r.o[1] - p.a.y(), tz = r.o[2] - p.a.z();
+  const float qx = ty * p.b.z() - tz * p.b.y();
+  const float qy = tz * p.b.x() - tx * p.b.z();
+  const float qz = tx * p.b.y() - ty * p.b.x();
+  const F u = (tx * px + (ty * py + tz * pz)) * inv;
+  const F v = (d[0] * qx + (d[1] * qy + d[2] * qz)) * inv;
+  const F t = (p.c.x() * qx + (p.c.y() * qy + p.c.z() * qz)) * inv;
+  const Mask miss = Mask(Abs(det) < 1e-12f) | Mask(u < 0.0f) | Mask(u > 1.0f) | Mask(v < 0.0f) | Mask(u + v > 1.0f);
+  const Mask in_range = Mask(t >= kTMin) & Mask(t <= t_max);
+  return Select(AndNot(in_range, miss), t, Lanes<F>(kInf));
 }
 
 float IntersectBox(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) {
+
   // Into the box frame: translate by -centre, rotate by -yaw about z.
   const Eigen::Vector3f r = o - p.a;
   const Eigen::Vector3f ob(p.cos_yaw * r.x() + p.sin_yaw * r.y(), -p.sin_yaw * r.x() + p.cos_yaw * r.y(), r.z());
@@ -150,31 +280,37 @@ float IntersectCylinder(const ScenePrimitive& p, const Eigen::Vector3f& o, const
   return best;
 }
 
-float IntersectTriangle(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) {
-  // Moeller-Trumbore.
-  const Eigen::Vector3f pvec = d.cross(p.c);
-  const float det = p.b.dot(pvec);
-  if (std::abs(det) < 1e-12f) return std::numeric_limits<float>::infinity();
-  const float inv = 1.0f / det;
-  const Eigen::Vector3f tvec = o - p.a;
-  const float u = tvec.dot(pvec) * inv;
-  if (u < 0.0f || u > 1.0f) return std::numeric_limits<float>::infinity();
-  const Eigen::Vector3f qvec = tvec.cross(p.b);
-  const float v = d.dot(qvec) * inv;
-  if (v < 0.0f || u + v > 1.0f) return std::numeric_limits<float>::infinity();
-  const float t = p.c.dot(qvec) * inv;
-  return t >= kTMin && t <= t_max ? t : std::numeric_limits<float>::infinity();
+/* The first hit of the rays on p within (kTMin, t_max], or +inf. */
+inline float Intersect(const ScenePrimitive& p, const Rays<float>& r, float t_max) {
+  switch (p.kind) {
+    case ScenePrimitive::Kind::kAlignedBox: return Slab(p.a, p.b, r, kTMin, t_max);
+    case ScenePrimitive::Kind::kBox: return IntersectBox(p, Eigen::Vector3f(r.o[0], r.o[1], r.o[2]), Eigen::Vector3f(r.d[0], r.d[1], r.d[2]), t_max);
+    case ScenePrimitive::Kind::kCylinder:
+      return IntersectCylinder(p, Eigen::Vector3f(r.o[0], r.o[1], r.o[2]), Eigen::Vector3f(r.d[0], r.d[1], r.d[2]), t_max);
+    case ScenePrimitive::Kind::kTriangle: return Triangle(p, r, t_max);
+  }
+  return kInf;
 }
 
-inline float Intersect(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                       const Eigen::Vector3f& inv, float t_max) {
+inline F8 Intersect(const ScenePrimitive& p, const Rays<F8>& r, F8 t_max) {
   switch (p.kind) {
-    case ScenePrimitive::Kind::kAlignedBox: return IntersectAlignedBox(p, o, inv, t_max);
-    case ScenePrimitive::Kind::kBox: return IntersectBox(p, o, d, t_max);
-    case ScenePrimitive::Kind::kCylinder: return IntersectCylinder(p, o, d, t_max);
-    case ScenePrimitive::Kind::kTriangle: return IntersectTriangle(p, o, d, t_max);
+    case ScenePrimitive::Kind::kAlignedBox: return Slab(p.a, p.b, r, Lanes<F8>(kTMin), t_max);
+    case ScenePrimitive::Kind::kTriangle: return Triangle(p, r, t_max);
+    case ScenePrimitive::Kind::kBox:
+    case ScenePrimitive::Kind::kCylinder: break;
   }
-  return std::numeric_limits<float>::infinity();
+  // A turned box or a cylinder: one lane at a time.
+  F8 t;
+  for (int l = 0; l < kLanes; ++l) {
+    Rays<float> one;
+    for (int k = 0; k < 3; ++k) {
+      one.o[k] = r.o[k];
+      one.d[k] = r.d[k][l];
+      one.inv[k] = r.inv[k][l];
+    }
+    t.Set(l, Intersect(p, one, t_max[l]));
+  }
+  return t;
 }
 
 }  // namespace
@@ -274,6 +410,22 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, fl
 }
 
 Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const {
+  Scene visible;
+  Visible(X_WC, pyramid, &visible);
+  return visible;
+}
+
+void Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const {
+  if (source_ != nullptr) {
+    // A pruned scene stands for its source within its own pyramid; what another pyramid
+    // sees is the source's to say.
+    source_->Visible(X_WC, pyramid, out);
+    return;
+  }
+  if (PrunesInVisible()) {
+    Prune(X_WC, pyramid, out);
+    return;
+  }
   const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
   // A box is left out when all eight corners lie beyond one face of the pyramid (with a
   // millimetre to spare): then no ray inside the pyramid can reach it. A box is convex, so
@@ -294,7 +446,6 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
     }
     return all_behind || all_far || all_left || all_right || all_up || all_down;
   };
-  if (PrunesInVisible()) return Pruned(X_WC, pyramid);
   std::vector<ScenePrimitive> kept;
   int stack[kMaxStack];
   int top = 0;
@@ -313,13 +464,12 @@ Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) cons
     stack[top++] = node.first;                             // right child
     stack[top++] = static_cast<int>(&node - nodes_.data()) + 1;   // left child, first out
   }
-  Scene visible;
-  visible.large_ = large_;
-  visible.BuildFrom(kept);
-  return visible;
+  out->large_ = large_;
+  out->source_ = nullptr;
+  out->BuildFrom(kept);
 }
 
-Scene Scene::Pruned(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const {
+void Scene::Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const {
   // The test of Visible() with its six faces as planes in W: f(p) = n . p + d, linear in
   // p, is smallest over a box at n . centre - |n| . half extents, so one dot product per
   // face decides what eight transformed corners do.
@@ -342,81 +492,133 @@ Scene Scene::Pruned(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const
     abs_W[f] = normal_W[f].cwiseAbs();
     offset_W[f] = faces_C[f].dot(t) + offsets_C[f];
   }
-  const auto outside = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  // A box is outside when it is beyond one face, and inside when within all six.
+  enum Side { kOutside, kAcross, kInside };
+  const auto side = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
     const Eigen::Vector3f centre = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+    Side result = kInside;
     for (int f = 0; f < 6; ++f) {
-      if (normal_W[f].dot(centre) - abs_W[f].dot(half) + offset_W[f] > kMargin) return true;
+      const float mid = normal_W[f].dot(centre) + offset_W[f], reach = abs_W[f].dot(half);
+      if (mid - reach > kMargin) return kOutside;
+      if (mid + reach > -kMargin) result = kAcross;
     }
-    return false;
+    return result;
   };
-  // First the hierarchy restricted to the pyramid, with explicit children: a node whose
-  // box is outside goes with its subtree, a leaf keeps the primitives whose boxes are
-  // inside, and a node left with one child is that child.
+  // First the hierarchy restricted to the pyramid, with explicit children, in post-order:
+  // a node whose box is outside goes with its subtree; a node inside becomes a link to
+  // itself in this scene, with its subtree unchanged; a leaf across a face keeps the
+  // primitives whose boxes are not outside; a node left with one child is that child. The
+  // scratch is the thread's own, kept from one tile to the next.
   struct Kept {
     Eigen::Vector3f min, max;
-    int left = -1, right = -1;   // children in `kept`; both -1 for a leaf
+    int left = -1, right = -1;   // children in `kept`; both -1 for a leaf or a link
     int first = 0, count = 0;    // a leaf's primitives in `chosen`
+    int link = -1;               // a link: the node of this scene it stands for
   };
-  std::vector<Kept> kept;
-  std::vector<int> chosen;
-  const std::function<int(int)> keep = [&](int index) -> int {
-    const Node& node = nodes_[index];
-    if (outside(node.min, node.max)) return -1;
-    if (node.count > 0) {
-      Kept leaf;
-      leaf.min = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-      leaf.max = -leaf.min;
-      leaf.first = static_cast<int>(chosen.size());
-      for (int i = node.first; i < node.first + node.count; ++i) {
-        Eigen::Vector3f a, b;
-        Bounds(primitives_[i], &a, &b);
-        if (outside(a, b)) continue;
-        chosen.push_back(i);
-        leaf.min = leaf.min.cwiseMin(a);
-        leaf.max = leaf.max.cwiseMax(b);
+  struct Pruner {
+    const Scene& scene;
+    const decltype(side)& side_of;
+    std::vector<Kept>& kept;
+    std::vector<int>& chosen;
+    int Keep(int index) {
+      const Node& node = scene.nodes_[index];
+      const Side s = side_of(node.min, node.max);
+      if (s == kOutside) return -1;
+      if (s == kInside) {
+        Kept link;
+        link.min = node.min;
+        link.max = node.max;
+        link.link = index;
+        kept.push_back(link);
+        return static_cast<int>(kept.size()) - 1;
       }
-      leaf.count = static_cast<int>(chosen.size()) - leaf.first;
-      if (leaf.count == 0) return -1;
-      kept.push_back(leaf);
+      if (node.count > 0) {
+        Kept leaf;
+        leaf.min = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+        leaf.max = -leaf.min;
+        leaf.first = static_cast<int>(chosen.size());
+        for (int i = node.first; i < node.first + node.count; ++i) {
+          Eigen::Vector3f a, b;
+          Bounds(scene.primitives_[i], &a, &b);
+          if (side_of(a, b) == kOutside) continue;
+          chosen.push_back(i);
+          leaf.min = leaf.min.cwiseMin(a);
+          leaf.max = leaf.max.cwiseMax(b);
+        }
+        leaf.count = static_cast<int>(chosen.size()) - leaf.first;
+        if (leaf.count == 0) return -1;
+        kept.push_back(leaf);
+        return static_cast<int>(kept.size()) - 1;
+      }
+      const int left = Keep(index + 1), right = Keep(node.first);
+      if (left < 0 || right < 0) return left < 0 ? right : left;
+      Kept inner;
+      inner.min = kept[left].min.cwiseMin(kept[right].min);
+      inner.max = kept[left].max.cwiseMax(kept[right].max);
+      inner.left = left;
+      inner.right = right;
+      kept.push_back(inner);
       return static_cast<int>(kept.size()) - 1;
     }
-    const int left = keep(index + 1), right = keep(node.first);
-    if (left < 0 || right < 0) return left < 0 ? right : left;
-    Kept inner;
-    inner.min = kept[left].min.cwiseMin(kept[right].min);
-    inner.max = kept[left].max.cwiseMax(kept[right].max);
-    inner.left = left;
-    inner.right = right;
-    kept.push_back(inner);
-    return static_cast<int>(kept.size()) - 1;
-  };
-  Scene visible;
-  visible.large_ = large_;
-  const int root = nodes_.empty() ? -1 : keep(0);
-  if (root < 0) return visible;
-  // Then laid out as every hierarchy is: a left child follows its parent, the primitives
-  // in leaf order.
-  visible.nodes_.reserve(kept.size());
-  visible.primitives_.reserve(chosen.size());
-  const std::function<void(int)> lay = [&](int k) {
-    const Kept& node = kept[k];
-    const int index = static_cast<int>(visible.nodes_.size());
-    visible.nodes_.push_back(Node{node.min, node.max, 0, 0});
-    if (node.left < 0) {
-      visible.nodes_[index].first = static_cast<int32_t>(visible.primitives_.size());
-      visible.nodes_[index].count = node.count;
-      for (int i = node.first; i < node.first + node.count; ++i) visible.primitives_.push_back(primitives_[chosen[i]]);
-      return;
+    // Then laid out as every hierarchy is: a left child follows its parent, the primitives
+    // in leaf order.
+    void Lay(int k, Scene* out) const {
+      const Kept& node = kept[k];
+      const int index = static_cast<int>(out->nodes_.size());
+      out->nodes_.push_back(Node{node.min, node.max, 0, 0});
+      if (node.link >= 0) {
+        out->nodes_[index].first = node.link;
+        out->nodes_[index].count = kLink;
+        return;
+      }
+      if (node.left < 0) {
+        out->nodes_[index].first = static_cast<int32_t>(out->primitives_.size());
+        out->nodes_[index].count = node.count;
+        for (int i = node.first; i < node.first + node.count; ++i) out->primitives_.push_back(scene.primitives_[chosen[i]]);
+        return;
+      }
+      Lay(node.left, out);
+      out->nodes_[index].first = static_cast<int32_t>(out->nodes_.size());
+      Lay(node.right, out);
     }
-    lay(node.left);
-    visible.nodes_[index].first = static_cast<int32_t>(visible.nodes_.size());
-    lay(node.right);
   };
-  lay(root);
-  return visible;
+  thread_local std::vector<Kept> kept;
+  thread_local std::vector<int> chosen;
+  kept.clear();
+  chosen.clear();
+  Pruner pruner{*this, side, kept, chosen};
+  out->large_ = large_;
+  out->source_ = this;
+  out->nodes_.clear();
+  out->primitives_.clear();
+  const int root = nodes_.empty() ? -1 : pruner.Keep(0);
+  if (root < 0) return;
+  out->nodes_.reserve(kept.size());
+  out->primitives_.reserve(chosen.size());
+  pruner.Lay(root, out);
 }
 
-size_t Scene::num_primitives() const { return primitives_.size() + large_.size(); }
+size_t Scene::num_primitives() const {
+  // A pruned scene's links hold their source's subtrees: count what lies under them.
+  size_t linked = 0;
+  std::vector<int> open;
+  for (const Node& node : nodes_) {
+    if (node.count != kLink) continue;
+    open.push_back(node.first);
+    while (!open.empty()) {
+      const Node& under = source_->nodes_[open.back()];
+      const int index = open.back();
+      open.pop_back();
+      if (under.count > 0) {
+        linked += static_cast<size_t>(under.count);
+      } else {
+        open.push_back(index + 1);
+        open.push_back(under.first);
+      }
+    }
+  }
+  return primitives_.size() + large_.size() + linked;
+}
 
 int Scene::depth() const {
   int deepest = 0;
@@ -540,69 +742,116 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
 }
 
 RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const {
-  return CastOne(origin, direction, t_max);
+  Rays<float> r;
+  for (int k = 0; k < 3; ++k) {
+    r.o[k] = origin[k];
+    r.d[k] = direction[k];
+    r.inv[k] = 1.0f / direction[k];
+  }
+  bool hit = false;
+  uint32_t id = 0;
+  float best_t = t_max;
+  Walk(r, &best_t, [&](float t, bool active, uint32_t instance) {
+    if (active && t <= best_t) {
+      best_t = t;
+      hit = true;
+      id = instance;
+    }
+  });
+  return hit ? RayHit{true, best_t, id} : RayHit{};
 }
 
 void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
                  size_t n) const {
-  for (size_t i = 0; i < n; ++i) out[i] = CastOne(origin, directions[i], t_max[i]);
-}
-
-inline RayHit Scene::CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const {
-  RayHit best;
-  float best_t = t_max;
-  const Eigen::Vector3f inv(1.0f / direction.x(), 1.0f / direction.y(), 1.0f / direction.z());
-  for (const ScenePrimitive& p : large_) {
-    const float t = Intersect(p, origin, direction, inv, best_t);
-    if (t <= best_t) {
-      best_t = t;
-      best = {true, t, p.instance_id};
+  // Packets of four neighbouring rays walk the hierarchy together: a node is opened when
+  // one of them enters it, and each lane keeps its own nearest hit.
+  for (size_t first = 0; first < n; first += kLanes) {
+    const size_t lanes = std::min<size_t>(kLanes, n - first);
+    Rays<F8> r;
+    F8 best_t;
+    for (int k = 0; k < 3; ++k) r.o[k] = origin[k];
+    for (int l = 0; l < kLanes; ++l) {
+      // A short packet is filled up with its first ray and no range: a lane that never hits.
+      const size_t i = first + (static_cast<size_t>(l) < lanes ? l : 0);
+      for (int k = 0; k < 3; ++k) {
+        r.d[k].Set(l, directions[i][k]);
+        r.inv[k].Set(l, 1.0f / directions[i][k]);
+      }
+      best_t.Set(l, static_cast<size_t>(l) < lanes ? t_max[i] : -1.0f);
+    }
+    M8 hit = {}, id = {};
+    Walk(r, &best_t, [&](F8 t, M8 active, uint32_t instance) {
+      const M8 take = active & (t <= best_t);
+      best_t = Select(take, t, best_t);
+      hit |= take;
+      id = (id & ~take) | (take & static_cast<int32_t>(instance));
+    });
+    for (size_t l = 0; l < lanes; ++l) {
+      out[first + l] = hit[l] ? RayHit{true, best_t[l], static_cast<uint32_t>(id[l])} : RayHit{};
     }
   }
-  if (nodes_.empty()) return best;
-  // Each entry: a node and the distance at which the ray enters its box, tested when its
-  // parent was visited; entries beyond the best hit so far are dropped without a test.
+}
+
+template <class R, class F, class Take>
+inline void Scene::Walk(const R& r, F* best_t, const Take& take) const {
+  using Mask = typename R::Mask;
+  const Mask all = F{} == F{};
+  for (const ScenePrimitive& p : large_) take(Intersect(p, r, *best_t), all, p.instance_id);
+  if (nodes_.empty()) return;
+  // Each entry: a node and the distance at which each ray enters its box, tested when its
+  // parent was visited; a ray whose best hit so far is nearer does not open it. A node of
+  // the source scene (under a link) is entered as ~index.
   int stack[kMaxStack];
-  float stack_t[kMaxStack];
+  F stack_t[kMaxStack];
   int top = 0;
-  const float t_root = SlabEntry(nodes_[0].min, nodes_[0].max, origin, inv, best_t);
-  if (t_root <= best_t) {
+  const F t_root = Slab(nodes_[0].min, nodes_[0].max, r, F{}, Reach(*best_t));
+  if (Any(t_root <= Reach(*best_t))) {
     stack[top] = 0;
     stack_t[top++] = t_root;
   }
   while (top > 0) {
     --top;
-    if (stack_t[top] > best_t) continue;
-    const int index = stack[top];
-    const Node& node = nodes_[index];
-    if (node.count > 0) {
-      for (int i = node.first; i < node.first + node.count; ++i) {
-        const float t = Intersect(primitives_[i], origin, direction, inv, best_t);
-        if (t <= best_t) {
-          best_t = t;
-          best = {true, t, primitives_[i].instance_id};
-        }
+    const F reach = Reach(*best_t);
+    const Mask active = stack_t[top] <= reach;
+    if (!Any(active)) continue;
+    int index = stack[top];
+    const Scene* in = this;
+    if (index < 0) {
+      in = source_;
+      index = ~index;
+    }
+    const Node* node = &in->nodes_[index];
+    if (node->count == kLink) {
+      in = source_;
+      index = node->first;
+      node = &in->nodes_[index];
+    }
+    if (node->count > 0) {
+      for (int i = node->first; i < node->first + node->count; ++i) {
+        const ScenePrimitive& p = in->primitives_[i];
+        take(Intersect(p, r, *best_t), active, p.instance_id);
       }
       continue;
     }
     // Visit the nearer child first so that its hits prune the farther one.
     const int left = index + 1;
-    const int right = node.first;
-    const float t_left = SlabEntry(nodes_[left].min, nodes_[left].max, origin, inv, best_t);
-    const float t_right = SlabEntry(nodes_[right].min, nodes_[right].max, origin, inv, best_t);
-    const bool left_first = t_left <= t_right;
+    const int right = node->first;
+    const F none = Lanes<F>(kInf);
+    const F t_left = Select(active, Slab(in->nodes_[left].min, in->nodes_[left].max, r, F{}, reach), none);
+    const F t_right = Select(active, Slab(in->nodes_[right].min, in->nodes_[right].max, r, F{}, reach), none);
+    const bool left_first = Min(t_left) <= Min(t_right);
     const int near = left_first ? left : right, far = left_first ? right : left;
-    const float t_near = left_first ? t_left : t_right, t_far = left_first ? t_right : t_left;
-    if (t_far <= best_t) {
-      stack[top] = far;
+    const F t_near = left_first ? t_left : t_right, t_far = left_first ? t_right : t_left;
+    const bool source = in != this;
+    if (Any(t_far <= reach)) {
+      stack[top] = source ? ~far : far;
       stack_t[top++] = t_far;
     }
-    if (t_near <= best_t) {
-      stack[top] = near;
+    if (Any(t_near <= reach)) {
+      stack[top] = source ? ~near : near;
       stack_t[top++] = t_near;
     }
   }
-  return best;
 }
 
 }  // namespace save::sim

@@ -1,10 +1,11 @@
 // RayCaster: the interface the sensors cast rays through, and Scene, the simulator's own
 // implementation: a bounding-volume hierarchy over the world's primitives in W (boxes
-// rotated about z, vertical cylinders, triangles) with exact ray-primitive tests.
+// rotated about z, vertical cylinders, triangles) with exact ray-primitive tests, for one
+// ray or a packet of eight.
 //
 // Scene is immutable after construction and Cast() is const and re-entrant, so any number
 // of threads may cast into one Scene. (Bullet's btCollisionWorld, built without thread
-// safety on Debian, may not be shared that way: engineering-notes.md section 5.)
+// safety on Debian, may not be shared that way.)
 //
 //   Scene scene(world);
 //   RayHit hit = scene.Cast(origin_W, direction_W, 5.0f);
@@ -59,6 +60,8 @@ std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world);
 class Scene final : public RayCaster {
  public:
   explicit Scene(const WorldSpec& world);
+  /* An empty scene, which no ray hits: something for Visible() to fill. */
+  Scene() = default;
   /* The primitives a pinhole camera at X_WC can hit: those whose box reaches into its
      viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max).
      Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
@@ -71,19 +74,26 @@ class Scene final : public RayCaster {
     float y_lo, y_hi, z_lo, z_hi, depth_max;
   };
   Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
+  /* The same into *out, reusing its storage (a camera's tiles, one after another). */
+  void Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;
   /* Up to this many primitives Visible() builds a new hierarchy over what it keeps (a
      room of boxes: a few per tile, the tightest tree); over it, it prunes this scene's own
      hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where
-     rebuilding cost 6x the casts it saved). */
+     rebuilding cost 6x the casts it saved). A pruned scene copies the nodes that cross the
+     pyramid's faces and links to this scene's subtrees wholly inside it, so it must not
+     outlive this scene; its own Visible() is this scene's. */
   static constexpr size_t kMaxRebuiltPrimitives = 4096;
   /* Whether Visible() prunes this scene's hierarchy rather than building one. */
   bool PrunesInVisible() const { return primitives_.size() > kMaxRebuiltPrimitives; }
   RayHit Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const override;
-  /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]), without a call
-     per ray (an image's rows are cast this way). */
+  /* n rays from one origin: out[i] = Cast(origin, directions[i], t_max[i]) bit for bit,
+     cast in packets of eight neighbours that walk the hierarchy together (an image's rows
+     are cast this way). */
   void Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
             size_t n) const;
   bool thread_safe() const override { return true; }
+  /* The primitives a ray may be tested against: a pruned scene's own and those of the
+     subtrees of its source it links to. */
   size_t num_primitives() const;
   /* Levels of the hierarchy below the root (0 for a single leaf): at most 62, so that the
      walks' stacks of 64 nodes always suffice. */
@@ -93,14 +103,18 @@ class Scene final : public RayCaster {
   struct Node {
     Eigen::Vector3f min, max;
     int32_t first = 0;   // leaf: first primitive index; inner: index of the right child
-    int32_t count = 0;   // leaf: number of primitives (> 0); inner: 0
+    int32_t count = 0;   // leaf: number of primitives (> 0); inner: 0; kLink: a link
   };
-  Scene() = default;
-  /* Cast's walk, inlined into both forms of Cast. */
-  RayHit CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const;
+  // A node of a pruned scene that stands for node `first` of its source and all below it.
+  static constexpr int32_t kLink = -1;
+  /* The walk of both forms of Cast, for one ray or a packet (`rays`; ray_caster.cc): calls
+     take(t, active lanes, instance id) for every primitive it tests, which keeps a lane's
+     hit when t <= *best_t and lowers *best_t to it. */
+  template <class R, class F, class Take>
+  void Walk(const R& rays, F* best_t, const Take& take) const;
   /* Visible() of a large scene: this hierarchy pruned to the pyramid, its primitives
      copied in leaf order, without a rebuild. */
-  Scene Pruned(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
+  void Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
@@ -112,6 +126,8 @@ class Scene final : public RayCaster {
   // their boxes would make every ray descend into their subtree, so they are tested
   // first, for every ray, and their hit prunes the traversal.
   std::vector<ScenePrimitive> large_;
+  // A pruned scene's links lead into the scene it was pruned from (nullptr for others).
+  const Scene* source_ = nullptr;
 };
 
 }  // namespace save::sim

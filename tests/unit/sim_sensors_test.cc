@@ -1,4 +1,5 @@
 #include <cmath>
+#include <random>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -240,6 +241,57 @@ TEST(SceneCullingTest, ALargeScenesPrunedTilesKeepEveryPixelOfTheWholeScene) {
                                                         240.0f / f, 5.0f});
   EXPECT_LT(tile.num_primitives(), view.num_primitives());
   EXPECT_GT(tile.num_primitives(), 0u);
+  // A pruned scene answers Visible() for its source: the tile asked for the whole image
+  // gives what the scene gives, and its rays hit what the whole scene's rays hit.
+  const Scene again = tile.Visible(X_WC, 320.0f / f, 240.0f / f, 5.0f);
+  EXPECT_EQ(again.num_primitives(), view.num_primitives());
+  const Eigen::Vector3f origin = X_WC.translation().cast<float>();
+  for (const Eigen::Vector3f& d_C : {Eigen::Vector3f(1.0f, 0.0f, 0.0f), Eigen::Vector3f(1.0f, 0.4f, -0.3f),
+                                    Eigen::Vector3f(1.0f, -0.5f, 0.2f)}) {
+    const Eigen::Vector3f d_W = (X_WC.linear().cast<float>() * d_C).normalized();
+    const RayHit a = again.Cast(origin, d_W, 5.0f), b = scene.Cast(origin, d_W, 5.0f);
+    EXPECT_EQ(a.hit, b.hit);
+    EXPECT_EQ(a.t, b.t);
+    EXPECT_EQ(a.instance_id, b.instance_id);
+  }
+}
+
+/* Packets of eight walk the hierarchy together; each ray must still get exactly what it
+   gets alone, whatever its neighbours do: rays in random directions (no two alike), from
+   inside and outside the room, in batches that leave short packets. */
+TEST(ScenePacketTest, EveryRayOfAPacketGetsWhatItGetsAlone) {
+  const WorldSpec world = LoadWorldFile(std::string(SAVE_TEST_DATA_DIR) + "/sdf/small_room.world");
+  const Scene scene(world);
+  std::mt19937_64 rng(17);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::uniform_real_distribution<float> reach(0.05f, 6.0f);
+  size_t hits = 0, objects = 0, rays = 0;
+  for (const Eigen::Vector3f& origin : {Eigen::Vector3f(0.0f, 0.0f, 0.6f), Eigen::Vector3f(0.5f, 0.5f, 1.2f),
+                                       Eigen::Vector3f(-6.0f, 1.0f, 0.4f)}) {
+    for (const size_t n : {1u, 7u, 8u, 9u, 13u, 1000u}) {
+      std::vector<Eigen::Vector3f> directions(n);
+      std::vector<float> t_max(n);
+      for (size_t i = 0; i < n; ++i) {
+        directions[i] = Eigen::Vector3f(normal(rng), normal(rng), normal(rng)).normalized();
+        t_max[i] = reach(rng);
+      }
+      std::vector<RayHit> batch(n);
+      scene.Cast(origin, directions.data(), t_max.data(), batch.data(), n);
+      for (size_t i = 0; i < n; ++i) {
+        const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
+        ASSERT_EQ(batch[i].hit, one.hit) << n << " " << i;
+        ASSERT_EQ(batch[i].t, one.t) << n << " " << i;
+        ASSERT_EQ(batch[i].instance_id, one.instance_id) << n << " " << i;
+        hits += one.hit;
+        objects += one.instance_id != 0;
+        ++rays;
+      }
+    }
+  }
+  // The sample means something: the rays up into the open sky miss, 40 % hit, some of
+  // them the objects.
+  EXPECT_GT(hits, rays / 3);
+  EXPECT_GT(objects, 20u) << objects;
 }
 
 TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
