@@ -82,6 +82,27 @@ class VoxelStore {
       }
     }
   }
+  /* Calls f(key, log_odds) for every voxel at or above `threshold` (so never an unknown
+     one), block by block: the occupied voxels, found sixteen at a time. */
+  template <typename F>
+  void ForEachAtLeast(float threshold, F&& f) const {
+    for (const auto& [id, block] : blocks_) {
+      const VoxelKey base = BlockBase(id);
+      for (int first = 0; first < kBlockVoxels; first += 16) {
+        bool any = false;
+        for (int i = first; i < first + 16; ++i) any |= block->log_odds[i] >= threshold;
+        if (!any) continue;
+        for (int i = first; i < first + 16; ++i) {
+          const float v = block->log_odds[i];
+          if (!(v >= threshold)) continue;
+          f(VoxelKey{static_cast<uint16_t>(base.x + (i & (kBlockSize - 1))),
+                     static_cast<uint16_t>(base.y + ((i >> kBlockBits) & (kBlockSize - 1))),
+                     static_cast<uint16_t>(base.z + (i >> (2 * kBlockBits)))},
+            v);
+        }
+      }
+    }
+  }
   size_t num_blocks() const { return blocks_.size(); }
   static constexpr size_t kBytesPerBlock = sizeof(Block) + 32;   // with the table's entry
   size_t memory_bytes() const { return blocks_.size() * kBytesPerBlock; }

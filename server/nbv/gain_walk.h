@@ -15,12 +15,15 @@
 // its GainMetricInfo. gains/unobserved_voxel.cc is the smallest example.
 #pragma once
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <thread>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "server/map/ray_keys.h"
 #include "server/nbv/info_gain.h"
@@ -143,7 +146,9 @@ class MetricScorer final : public RayScorer {
   const SemanticMap& map_;
   const GainRays rays_;
   const float occupied_log_odds_;
-  Metric metric_;
+  // What follows changes with every voxel scored; other threads read the rays above while
+  // this thread scores (WalkRays), so it starts on a cache line of its own.
+  alignas(64) Metric metric_;
   Memo memo_[kMemoSize];
   // The current ray.
   RayOutcome outcome_;
@@ -151,65 +156,153 @@ class MetricScorer final : public RayScorer {
   bool previous_unknown_ = false, first_in_box_ = true, seen_known_in_box_ = false;
 };
 
-/* The fast walk of a query's rays with one scorer: rays that cannot reach the target's
-   box are skipped, the start of the stretch before the box is skipped as far as the
-   occlusion grid shows it clear, and each ray stops where it leaves the box. */
-template <class Scorer>
-double WalkRays(const SemanticMap& map, const GainQuery& query) {
-  Scorer scorer(map, query);
-  const GainRays& rays = scorer.rays();
+/* One ray of the fast walk: skipped when it cannot reach the target's box (false: the
+   ray is not walked at all), its stretch before the box skipped as far as the occlusion
+   grid shows it clear, then its voxels passed to visit(key, log_odds) in order until one
+   returns false, the ray leaves the box again, or it is past the box. */
+template <class Visit>
+bool WalkRay(const SemanticMap& map, const GainQuery& query, const GainRays& rays, VoxelStore::Cursor& cursor,
+             const Eigen::Vector3d& d, Visit&& visit) {
   const Eigen::Vector3d& o = rays.origin;
-  const Eigen::Vector3f origin = o.cast<float>();
   const double res = map.resolution();
   const Eigen::Vector3d& lo = rays.box_min_W;
   const Eigen::Vector3d& hi = rays.box_max_W;
   const double range = query.camera.range_max_m;
-  VoxelStore::Cursor cursor(map.store());
-  size_t ray = 0;
-  for (const Eigen::Vector3d& d : rays.directions) {
-    if (query.stop && (++ray & 4095) == 0 && query.stop()) break;
-    // Slab test: a ray that never enters the box (grown by a voxel, since the walked voxels
-    // and not the exact ray decide) within range scores nothing.
-    double t0 = 0.0, t1 = range;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(d[k]) < 1e-12) {
-        if (o[k] < lo[k] - res || o[k] > hi[k] + res) t0 = range + 1.0;
-        continue;
-      }
-      double a = (lo[k] - res - o[k]) / d[k], b = (hi[k] + res - o[k]) / d[k];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
+  // Slab test: a ray that never enters the box (grown by a voxel, since the walked voxels
+  // and not the exact ray decide) within range scores nothing.
+  double t0 = 0.0, t1 = range;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (o[k] < lo[k] - res || o[k] > hi[k] + res) t0 = range + 1.0;
+      continue;
     }
-    if (t0 > t1) continue;
-    // Voxels entered before the (grown) box less two voxels lie outside the box: when none
-    // of them can be occupied either, the walk starts after them.
-    // Where only part of that stretch is clear, the walk starts where the clear part ends.
-    double skip = 0.0;
-    const double cut = t0 - 2.0 * res;
-    if (query.occluders != nullptr && cut > 0.0) skip = query.occluders->ClearUntil(o, d, cut);
-    // Past the box nothing can score: a DDA step crosses one voxel boundary, so
-    // sqrt(3) (t1 - skip) / res + 3 steps take the walk beyond it.
-    const size_t max_steps = static_cast<size_t>((t1 - skip) / res * 1.7321) + 3;
-    const Eigen::Vector3f end = rays.RayEnd(d);
-    size_t steps = 0;
-    bool entered = false;
-    ForEachRayKey(
-        map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
-        [&](const VoxelKey& k) {
-          if (++steps > max_steps) return false;
-          // A ray's voxels cross the box's keys in one run: once out of it again, nothing
-          // further along can score (outside the box a voxel only ends the ray).
-          const bool in_box = k.x >= rays.box_lo.x && k.x <= rays.box_hi.x && k.y >= rays.box_lo.y &&
-                              k.y <= rays.box_hi.y && k.z >= rays.box_lo.z && k.z <= rays.box_hi.z;
-          if (!in_box && entered) return false;
-          entered = entered || in_box;
-          return scorer.Visit(k, cursor.Get(k));
-        },
-        skip);
-    scorer.EndRay();
+    double a = (lo[k] - res - o[k]) / d[k], b = (hi[k] + res - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
   }
-  return scorer.Result();
+  if (t0 > t1) return false;
+  // Voxels entered before the (grown) box less two voxels lie outside the box: when none
+  // of them can be occupied either, the walk starts after them.
+  // Where only part of that stretch is clear, the walk starts where the clear part ends.
+  double skip = 0.0;
+  const double cut = t0 - 2.0 * res;
+  if (query.occluders != nullptr && cut > 0.0) skip = query.occluders->ClearUntil(o, d, cut);
+  // Past the box nothing can score: a DDA step crosses one voxel boundary, so
+  // sqrt(3) (t1 - skip) / res + 3 steps take the walk beyond it.
+  const size_t max_steps = static_cast<size_t>((t1 - skip) / res * 1.7321) + 3;
+  const Eigen::Vector3f origin = o.cast<float>();
+  const Eigen::Vector3f end = rays.RayEnd(d);
+  size_t steps = 0;
+  bool entered = false;
+  ForEachRayKey(
+      map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+      [&](const VoxelKey& k) {
+        if (++steps > max_steps) return false;
+        // A ray's voxels cross the box's keys in one run: once out of it again, nothing
+        // further along can score (outside the box a voxel only ends the ray).
+        const bool in_box = k.x >= rays.box_lo.x && k.x <= rays.box_hi.x && k.y >= rays.box_lo.y &&
+                            k.y <= rays.box_hi.y && k.z >= rays.box_lo.z && k.z <= rays.box_hi.z;
+        if (!in_box && entered) return false;
+        entered = entered || in_box;
+        return visit(k, cursor.Get(k));
+      },
+      skip);
+  return true;
+}
+
+/* The fast walk of a query's rays with one scorer (WalkRay for each). On query.threads > 1
+   the rays are walked in chunks on that many threads, each chunk keeping the in-box voxels
+   its rays reach (outside the box a voxel only ends a ray, when occupied), and this thread
+   scores the kept voxels chunk by chunk in ray order, as soon as the chunks before are
+   scored, between the chunks it walks itself. The scorer sees the same voxels in the same
+   order as on one thread, so the gain is the same to the bit. */
+template <class Scorer>
+double WalkRays(const SemanticMap& map, const GainQuery& query) {
+  Scorer scorer(map, query);
+  const GainRays& rays = scorer.rays();
+  const size_t n = rays.directions.size();
+  constexpr size_t kChunkRays = 2048;
+  if (query.threads <= 1 || n <= kChunkRays) {
+    VoxelStore::Cursor cursor(map.store());
+    for (size_t i = 0; i < n; ++i) {
+      if (query.stop && ((i + 1) & 4095) == 0 && query.stop()) break;
+      if (WalkRay(map, query, rays, cursor, rays.directions[i],
+                  [&](const VoxelKey& k, float log_odds) { return scorer.Visit(k, log_odds); })) {
+        scorer.EndRay();
+      }
+    }
+    return scorer.Result();
+  }
+  struct Chunk {
+    std::vector<std::pair<VoxelKey, float>> voxels;   // the in-box voxels of its rays, in order
+    std::vector<uint32_t> ends;                        // per ray: its voxels end here; kNotWalked
+  };
+  constexpr uint32_t kNotWalked = ~uint32_t{0};
+  const float occupied = map.occupied_log_odds();
+  const size_t count = (n + kChunkRays - 1) / kChunkRays;
+  std::vector<Chunk> chunks(count);
+  std::unique_ptr<std::atomic<bool>[]> walked(new std::atomic<bool>[count]);
+  for (size_t c = 0; c < count; ++c) walked[c] = false;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stopped{false};
+  // Walks the next chunk nobody has taken; false when none is left.
+  const auto walk_one = [&](VoxelStore::Cursor& cursor) {
+    const size_t c = next.fetch_add(1);
+    if (c >= count) return false;
+    if (query.stop && query.stop()) stopped = true;
+    if (stopped.load(std::memory_order_relaxed)) return true;
+    // Read once: this thread's stack may share cache lines with what the scoring thread writes.
+    const float occupied_here = occupied;
+    const VoxelKey lo = rays.box_lo, hi = rays.box_hi;
+    // Filled in vectors of this thread's own and moved in at the end: the chunks lie side
+    // by side, and threads writing to neighbours would share their cache lines.
+    std::vector<std::pair<VoxelKey, float>> voxels;
+    std::vector<uint32_t> ends;
+    const size_t first = c * kChunkRays, last = std::min(n, first + kChunkRays);
+    ends.reserve(last - first);
+    for (size_t i = first; i < last; ++i) {
+      const bool ray_walked = WalkRay(map, query, rays, cursor, rays.directions[i], [&](const VoxelKey& k, float log_odds) {
+        // What Visit() answers outside the box, and every voxel it may score inside.
+        const bool in_box = k.x >= lo.x && k.x <= hi.x && k.y >= lo.y && k.y <= hi.y && k.z >= lo.z && k.z <= hi.z;
+        if (in_box) voxels.emplace_back(k, log_odds);
+        return !(log_odds >= occupied_here);
+      });
+      ends.push_back(ray_walked ? static_cast<uint32_t>(voxels.size()) : kNotWalked);
+    }
+    chunks[c].voxels = std::move(voxels);
+    chunks[c].ends = std::move(ends);
+    walked[c].store(true, std::memory_order_release);
+    return true;
+  };
+  size_t scored = 0;   // the chunks scored: [0, scored)
+  const auto score_walked = [&] {
+    for (; scored < count && walked[scored].load(std::memory_order_acquire); ++scored) {
+      const Chunk& chunk = chunks[scored];
+      size_t from = 0;
+      for (const uint32_t end : chunk.ends) {
+        if (end == kNotWalked) continue;
+        for (size_t v = from; v < end; ++v) {
+          if (!scorer.Visit(chunk.voxels[v].first, chunk.voxels[v].second)) break;
+        }
+        from = end;
+        scorer.EndRay();
+      }
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (unsigned t = 1; t < std::min<size_t>(query.threads, count); ++t) {
+    helpers.emplace_back([&] {
+      VoxelStore::Cursor cursor(map.store());
+      while (walk_one(cursor)) {
+      }
+    });
+  }
+  VoxelStore::Cursor cursor(map.store());
+  while (walk_one(cursor)) score_walked();
+  for (auto& h : helpers) h.join();
+  score_walked();
+  return scorer.Result();   // when stopped, a value that means nothing
 }
 
 /* The registry entry of a metric. */

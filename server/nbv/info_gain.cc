@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
 
 #include "server/nbv/gain_walk.h"
 
@@ -30,14 +31,41 @@ GainRays::GainRays(const SemanticMap& map, const GainQuery& q) : origin(q.X_WC.t
   const double res = map.resolution();
   box_min_W = {keys.ToCoord(box_lo.x) - 0.5 * res, keys.ToCoord(box_lo.y) - 0.5 * res, keys.ToCoord(box_lo.z) - 0.5 * res};
   box_max_W = {keys.ToCoord(box_hi.x) + 0.5 * res, keys.ToCoord(box_hi.y) + 0.5 * res, keys.ToCoord(box_hi.z) + 0.5 * res};
-  // The rays of a rays_h-wide pinhole image with the camera's horizontal field of view.
-  const double f = 0.5 * q.rays_h / std::tan(0.5 * q.camera.fov_h_rad);
-  const double cx = 0.5 * q.rays_h, cy = 0.5 * q.rays_v;
   const Eigen::Matrix3d R = q.X_WC.linear();
-  directions.reserve(static_cast<size_t>(q.rays_h) * q.rays_v);
-  for (int v = 0; v < q.rays_v; ++v) {
-    for (int u = 0; u < q.rays_h; ++u) directions.push_back(R * Eigen::Vector3d(f, cx - u - 0.5, cy - v - 0.5).normalized());
+  const std::shared_ptr<const std::vector<Eigen::Vector3d>> in_C = CameraRays(q.rays_h, q.rays_v, q.camera.fov_h_rad);
+  directions.reserve(in_C->size());
+  for (const Eigen::Vector3d& d_C : *in_C) directions.push_back(R * d_C);
+}
+
+std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int rays_v, double fov_h_rad) {
+  // The last few ray sets asked for, kept: a decision scores every candidate with the
+  // same camera, and normalising 76,800 rays cost more than turning them.
+  struct Entry {
+    int h, v;
+    double fov;
+    std::shared_ptr<const std::vector<Eigen::Vector3d>> rays;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> kept;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const Entry& e : kept) {
+      if (e.h == rays_h && e.v == rays_v && e.fov == fov_h_rad) return e.rays;
+    }
   }
+  // The rays of a rays_h-wide pinhole image with the camera's horizontal field of view.
+  auto rays = std::make_shared<std::vector<Eigen::Vector3d>>();
+  const double f = 0.5 * rays_h / std::tan(0.5 * fov_h_rad);
+  const double cx = 0.5 * rays_h, cy = 0.5 * rays_v;
+  rays->reserve(static_cast<size_t>(std::max(0, rays_h)) * static_cast<size_t>(std::max(0, rays_v)));
+  for (int v = 0; v < rays_v; ++v) {
+    for (int u = 0; u < rays_h; ++u) rays->push_back(Eigen::Vector3d(f, cx - u - 0.5, cy - v - 0.5).normalized());
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  constexpr size_t kKept = 4;
+  if (kept.size() == kKept) kept.erase(kept.begin());
+  kept.push_back({rays_h, rays_v, fov_h_rad, rays});
+  return rays;
 }
 
 void RegisterBuiltinGainMetrics(NamedRegistry<GainMetricInfo>* registry);   // gains/builtin.cc

@@ -58,6 +58,9 @@ struct GainQuery {
   // Optional: where occupied voxels may be. With it, a ray's stretch before the box that
   // can pass no occupied voxel is skipped instead of walked; the scores stay the same.
   const class OcclusionGrid* occluders = nullptr;
+  // Threads the walk of the rays may use; the voxels are scored in ray order whatever
+  // the number, so the gain is the same on any.
+  unsigned threads = 1;
 };
 
 /* A query's rays and target box, what every walk needs. */
@@ -71,6 +74,11 @@ struct GainRays {
   /* Where a ray's walk ends: the camera's range along it. */
   Eigen::Vector3f RayEnd(const Eigen::Vector3d& direction) const { return (origin + range * direction).cast<float>(); }
 };
+
+/* The unit rays of a rays_h x rays_v pinhole image with that horizontal field of view, in
+   the camera frame (x forward, y left, z up), row by row; the same set is shared by every
+   query that asks for it. */
+std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int rays_v, double fov_h_rad);
 
 /* One in-box voxel of a ray, as a metric scores it. */
 struct InBoxVoxel {

@@ -292,6 +292,8 @@ class Decision {
       q.box_max = circle.box_max + inflate;
       q.stop = out_of_time;
       q.occluders = occluders_.get();
+      // One candidate alone gets the threads for its rays; several share them out.
+      q.threads = passing.size() == 1 ? ComputeThreads() : 1;
       c.gain = ComputeGain(map_, q, *request_.metric);
     });
     for (const size_t i : passing) {

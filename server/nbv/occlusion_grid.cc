@@ -8,8 +8,8 @@ namespace save::planner {
 OcclusionGrid::OcclusionGrid(const SemanticMap& map) : math_(map.keys()), cell_m_(map.resolution() * (1 << kCellBits)) {
   std::vector<VoxelKey> occupied;
   int lo[3] = {1 << 30, 1 << 30, 1 << 30}, hi[3] = {-(1 << 30), -(1 << 30), -(1 << 30)};
-  map.store().ForEachKnown([&](const VoxelKey& k, float log_odds) {
-    if (map.StateOf(log_odds) != VoxelState::kOccupied) return;
+  // Occupied: at or above the threshold, as SemanticMap::StateOf.
+  map.store().ForEachAtLeast(map.occupied_log_odds(), [&](const VoxelKey& k, float) {
     occupied.push_back(k);
     const int c[3] = {k.x >> kCellBits, k.y >> kCellBits, k.z >> kCellBits};
     for (int i = 0; i < 3; ++i) {

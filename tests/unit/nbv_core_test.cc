@@ -258,6 +258,19 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
     GainQuery skipping = q;
     skipping.occluders = &occluders;
     EXPECT_EQ(ComputeGain(map, skipping, *m), reference->Result()) << m->name;
+    // Nor walking the rays in chunks on several threads: the voxels are scored in ray
+    // order, here 3,072 rays in two chunks, and 19,200 in ten.
+    for (const unsigned threads : {2u, 3u}) {
+      GainQuery threaded = skipping;
+      threaded.threads = threads;
+      EXPECT_EQ(ComputeGain(map, threaded, *m), reference->Result()) << m->name << " on " << threads;
+      GainQuery finer = threaded;
+      finer.rays_h = 160;
+      finer.rays_v = 120;
+      GainQuery alone = finer;
+      alone.threads = 1;
+      EXPECT_EQ(ComputeGain(map, finer, *m), ComputeGain(map, alone, *m)) << m->name << " on " << threads;
+    }
   }
   EXPECT_GT(ComputeGain(map, q, *FindGainMetric("unobserved-voxel")), 100.0);
 }
