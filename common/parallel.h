@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -33,13 +35,31 @@ inline void SetComputeThreads(unsigned threads) { internal::ComputeThreadsSettin
 template <typename Fn>
 void ParallelFor(size_t n, Fn&& fn, unsigned threads = ComputeThreads()) {
   std::atomic<size_t> next{0};
+  // What fn throws on a helper is thrown here once every thread is done (a thread that
+  // ends by an exception would end the process); the others take no further items.
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
   const auto work = [&] {
-    for (size_t i = next++; i < n; i = next++) fn(i);
+    try {
+      for (size_t i = next++; i < n; i = next++) fn(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
   };
   std::vector<std::thread> helpers;
-  for (unsigned t = 1; t < std::min<size_t>(threads, n); ++t) helpers.emplace_back(work);
+  helpers.reserve(std::min<size_t>(threads, n));
+  for (unsigned t = 1; t < std::min<size_t>(threads, n); ++t) {
+    try {
+      helpers.emplace_back(work);
+    } catch (...) {
+      break;   // no thread to be had: the ones there are take the items
+    }
+  }
   work();
   for (auto& h : helpers) h.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace save

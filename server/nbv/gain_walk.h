@@ -19,7 +19,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -290,17 +292,40 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
       }
     }
   };
+  // What a helper throws (out of memory) is thrown here once every thread is done; a
+  // helper that cannot be started leaves its chunks to the others.
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto fail = [&] {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+    stopped = true;
+  };
   std::vector<std::thread> helpers;
+  helpers.reserve(std::min<size_t>(query.threads, count));
   for (unsigned t = 1; t < std::min<size_t>(query.threads, count); ++t) {
-    helpers.emplace_back([&] {
-      VoxelStore::Cursor cursor(map.store());
-      while (walk_one(cursor)) {
-      }
-    });
+    try {
+      helpers.emplace_back([&] {
+        try {
+          VoxelStore::Cursor cursor(map.store());
+          while (walk_one(cursor)) {
+          }
+        } catch (...) {
+          fail();
+        }
+      });
+    } catch (...) {
+      break;
+    }
   }
-  VoxelStore::Cursor cursor(map.store());
-  while (walk_one(cursor)) score_walked();
+  try {
+    VoxelStore::Cursor cursor(map.store());
+    while (walk_one(cursor)) score_walked();
+  } catch (...) {
+    fail();
+  }
   for (auto& h : helpers) h.join();
+  if (failure) std::rethrow_exception(failure);
   score_walked();
   return scorer.Result();   // when stopped, a value that means nothing
 }

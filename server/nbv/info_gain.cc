@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <mutex>
 
@@ -42,16 +43,22 @@ std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int r
   // same camera, and normalising 76,800 rays cost more than turning them.
   struct Entry {
     int h, v;
-    double fov;
+    uint64_t fov_bits;   // the field of view's bits: a NaN is a key like any other
     std::shared_ptr<const std::vector<Eigen::Vector3d>> rays;
   };
   static std::mutex mutex;
   static std::vector<Entry> kept;
+  uint64_t fov_bits;
+  std::memcpy(&fov_bits, &fov_h_rad, sizeof fov_bits);
+  const auto find = [&]() -> std::shared_ptr<const std::vector<Eigen::Vector3d>> {
+    for (const Entry& e : kept) {
+      if (e.h == rays_h && e.v == rays_v && e.fov_bits == fov_bits) return e.rays;
+    }
+    return nullptr;
+  };
   {
     std::lock_guard<std::mutex> lock(mutex);
-    for (const Entry& e : kept) {
-      if (e.h == rays_h && e.v == rays_v && e.fov == fov_h_rad) return e.rays;
-    }
+    if (auto rays = find()) return rays;
   }
   // The rays of a rays_h-wide pinhole image with the camera's horizontal field of view.
   auto rays = std::make_shared<std::vector<Eigen::Vector3d>>();
@@ -62,9 +69,10 @@ std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int r
     for (int u = 0; u < rays_h; ++u) rays->push_back(Eigen::Vector3d(f, cx - u - 0.5, cy - v - 0.5).normalized());
   }
   std::lock_guard<std::mutex> lock(mutex);
+  if (auto first = find()) return first;   // another thread made the same set meanwhile
   constexpr size_t kKept = 4;
   if (kept.size() == kKept) kept.erase(kept.begin());
-  kept.push_back({rays_h, rays_v, fov_h_rad, rays});
+  kept.push_back({rays_h, rays_v, fov_bits, rays});
   return rays;
 }
 

@@ -9,7 +9,6 @@
 #include <cstring>
 #include <limits>
 #include <optional>
-#include <thread>
 
 namespace save::sim {
 
@@ -161,10 +160,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     Scene tile;   // each tile's scene in turn, in the storage of the one before
     for (int band; (band = next_band.fetch_add(1)) < bands;) render_bands(band, band + 1, rays, tile);
   };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(take_bands);
-  take_bands();
-  for (auto& w : workers) w.join();
+  // One take_bands per thread (a thread that comes late finds the bands taken); what one
+  // throws is thrown here once all are done.
+  ParallelFor(static_cast<size_t>(threads), [&](size_t) { take_bands(); }, static_cast<unsigned>(threads));
 
   size_t points = 0;
   image.no_return = 0;

@@ -123,6 +123,7 @@ inline M8 operator|(M8 x, M8 y) { return {x.a | y.a, x.b | y.b}; }
 inline M8& operator|=(M8& x, M8 y) { return x = x | y; }
 inline M8 operator~(M8 x) { return {~x.a, ~x.b}; }
 inline M8 operator&(M8 x, int32_t y) { return {x.a & y, x.b & y}; }
+inline M8 operator<(M8 x, int32_t y) { return {x.a < y, x.b < y}; }
 struct F8 {
   F4 a, b;
   float operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
@@ -140,6 +141,7 @@ inline F8 operator*(F8 x, F8 y) { return {x.a * y.a, x.b * y.b}; }
 inline F8 operator*(F8 x, float y) { return {x.a * y, x.b * y}; }
 inline F8 operator*(float x, F8 y) { return {x * y.a, x * y.b}; }
 inline F8 operator/(float x, F8 y) { return {x / y.a, x / y.b}; }
+inline M8 operator<(F8 x, F8 y) { return {x.a < y.a, x.b < y.b}; }
 inline M8 operator<=(F8 x, F8 y) { return {x.a <= y.a, x.b <= y.b}; }
 inline M8 operator==(F8 x, F8 y) { return {x.a == y.a, x.b == y.b}; }
 inline M8 operator<(F8 x, float y) { return {x.a < y, x.b < y}; }
@@ -167,10 +169,14 @@ inline float Lanes<float>(float x) {
 }
 
 /* How far past its best hit so far a ray still opens a box: by 2^-20 of the distance, some
-   eight units in the last place, so that the rounding of a box's entry distance never hides
-   a surface in it that is nearer than the best hit. Then which surface a ray finds does not
-   depend on the order in which the boxes are opened, and a ray finds the same alone as in
-   any packet. */
+   eight units in the last place, so that the rounding of a box's entry distance does not
+   hide a surface in it that is nearer than the best hit; with exact ties going to the
+   larger instance id (Cast), which surface a ray finds then does not depend on the order in
+   which the boxes are opened, and a ray finds the same alone as in any packet. The limit:
+   a primitive whose computed distance falls more than that below its box's (a grazing ray
+   on a sliver of a triangle) may still be found in one order and not another, when another
+   surface lies within that gap; on 100 poses of each of the worlds (61 M rays of meshes)
+   none did. */
 inline float Reach(float best_t) { return best_t * (1.0f + 0x1p-20f); }
 inline F8 Reach(F8 best_t) { return best_t * (1.0f + 0x1p-20f); }
 
@@ -300,7 +306,7 @@ inline F8 Intersect(const ScenePrimitive& p, const Rays<F8>& r, F8 t_max) {
     case ScenePrimitive::Kind::kCylinder: break;
   }
   // A turned box or a cylinder: one lane at a time.
-  F8 t;
+  F8 t{};
   for (int l = 0; l < kLanes; ++l) {
     Rays<float> one;
     for (int k = 0; k < 3; ++k) {
@@ -405,17 +411,17 @@ void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
   for (const int i : order) primitives_.push_back(all[i]);
 }
 
-Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const {
+Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const& {
   return Visible(X_WC, Pyramid{-tan_h, tan_h, -tan_v, tan_v, depth_max});
 }
 
-Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const {
+Scene Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const& {
   Scene visible;
   Visible(X_WC, pyramid, &visible);
   return visible;
 }
 
-void Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const {
+void Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const& {
   if (source_ != nullptr) {
     // A pruned scene stands for its source within its own pyramid; what another pyramid
     // sees is the source's to say.
@@ -752,7 +758,8 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
   uint32_t id = 0;
   float best_t = t_max;
   Walk(r, &best_t, [&](float t, bool active, uint32_t instance) {
-    if (active && t <= best_t) {
+    // At exactly the best distance the larger instance id wins, whatever came first.
+    if (active && (t < best_t || (t == best_t && (!hit || instance > id)))) {
       best_t = t;
       hit = true;
       id = instance;
@@ -763,12 +770,12 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
 
 void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
                  size_t n) const {
-  // Packets of four neighbouring rays walk the hierarchy together: a node is opened when
+  // Packets of eight neighbouring rays walk the hierarchy together: a node is opened when
   // one of them enters it, and each lane keeps its own nearest hit.
   for (size_t first = 0; first < n; first += kLanes) {
     const size_t lanes = std::min<size_t>(kLanes, n - first);
     Rays<F8> r;
-    F8 best_t;
+    F8 best_t{};
     for (int k = 0; k < 3; ++k) r.o[k] = origin[k];
     for (int l = 0; l < kLanes; ++l) {
       // A short packet is filled up with its first ray and no range: a lane that never hits.
@@ -781,10 +788,11 @@ void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* direction
     }
     M8 hit = {}, id = {};
     Walk(r, &best_t, [&](F8 t, M8 active, uint32_t instance) {
-      const M8 take = active & (t <= best_t);
+      const int32_t lane_id = static_cast<int32_t>(instance);
+      const M8 take = active & ((t < best_t) | ((t == best_t) & (~hit | (id < lane_id))));
       best_t = Select(take, t, best_t);
       hit |= take;
-      id = (id & ~take) | (take & static_cast<int32_t>(instance));
+      id = (id & ~take) | (take & lane_id);
     });
     for (size_t l = 0; l < lanes; ++l) {
       out[first + l] = hit[l] ? RayHit{true, best_t[l], static_cast<uint32_t>(id[l])} : RayHit{};

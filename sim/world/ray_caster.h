@@ -3,8 +3,8 @@
 // rotated about z, vertical cylinders, triangles) with exact ray-primitive tests, for one
 // ray or a packet of eight.
 //
-// Scene is immutable after construction and Cast() is const and re-entrant, so any number
-// of threads may cast into one Scene. (Bullet's btCollisionWorld, built without thread
+// A Scene does not change after construction (or after Visible() filled it) and Cast() is
+// const and re-entrant, so any number of threads may cast into one Scene. (Bullet's btCollisionWorld, built without thread
 // safety on Debian, may not be shared that way.)
 //
 //   Scene scene(world);
@@ -66,16 +66,20 @@ class Scene final : public RayCaster {
      viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max).
      Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
      smaller hierarchy to walk. */
-  Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const;
+  Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const&;
+  Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const&& = delete;
   /* The same for any pyramid of rays from X_WC's origin: in the camera frame (x forward,
      y left, z up) every ray has y/x in [y_lo, y_hi] and z/x in [z_lo, z_hi], x > 0. A
      tile of an image is such a pyramid. */
   struct Pyramid {
     float y_lo, y_hi, z_lo, z_hi, depth_max;
   };
-  Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const;
+  Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const&;
+  Scene Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid) const&& = delete;
   /* The same into *out, reusing its storage (a camera's tiles, one after another). */
-  void Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;
+  void Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const&;
+  // Not of a temporary: what a large scene's Visible() returns links into it.
+  void Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const&& = delete;
   /* Up to this many primitives Visible() builds a new hierarchy over what it keeps (a
      room of boxes: a few per tile, the tightest tree); over it, it prunes this scene's own
      hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where

@@ -1,4 +1,4 @@
-save_test(common_test SOURCES flags_test.cc yaml_file_test.cc validate_test.cc cloud_chunks_test.cc watchdog_test.cc
+save_test(common_test SOURCES flags_test.cc yaml_file_test.cc validate_test.cc cloud_chunks_test.cc watchdog_test.cc parallel_test.cc
           LIBS save_rpc LABELS unit)
 save_test(planner_service_test SOURCES session_store_test.cc cloud_assembler_test.cc planner_requests_test.cc
           LIBS save_planner_service LABELS unit)

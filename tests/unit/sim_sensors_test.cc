@@ -288,10 +288,65 @@ TEST(ScenePacketTest, EveryRayOfAPacketGetsWhatItGetsAlone) {
       }
     }
   }
+  // Rays along the axes (zero components, inverse infinite) and from a point on a box's
+  // plane take the same way.
+  const Eigen::Vector3f on_plane(0.0f, 0.0f, 0.0f);   // on the floor's top face
+  for (const Eigen::Vector3f& origin : {Eigen::Vector3f(0.0f, 0.0f, 0.6f), on_plane}) {
+    std::vector<Eigen::Vector3f> axes = {Eigen::Vector3f::UnitX(), -Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY(),
+                                         -Eigen::Vector3f::UnitY(), Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitZ(),
+                                         Eigen::Vector3f(1.0f, 1.0f, 0.0f).normalized()};
+    std::vector<float> t_max(axes.size(), 6.0f);
+    std::vector<RayHit> batch(axes.size());
+    scene.Cast(origin, axes.data(), t_max.data(), batch.data(), axes.size());
+    for (size_t i = 0; i < axes.size(); ++i) {
+      const RayHit one = scene.Cast(origin, axes[i], t_max[i]);
+      EXPECT_EQ(batch[i].hit, one.hit) << i;
+      EXPECT_EQ(batch[i].t, one.t) << i;
+      EXPECT_EQ(batch[i].instance_id, one.instance_id) << i;
+    }
+  }
   // The sample means something: the rays up into the open sky miss, 40 % hit, some of
   // them the objects.
   EXPECT_GT(hits, rays / 3);
   EXPECT_GT(objects, 20u) << objects;
+}
+
+/* Two objects whose faces coincide (a cabinet's door flush with its frame, a crate
+   imported twice) meet a ray at exactly the same distance: the larger instance id is
+   seen, alone, in a packet, and in any order the walk takes. */
+TEST(ScenePacketTest, ASurfaceTwoObjectsShareShowsTheLargerId) {
+  WorldSpec world;
+  auto crate = std::make_shared<ModelSpec>();
+  crate->name = "crate";
+  crate->class_name = "crate";
+  Part part;
+  part.box_min_M = {-0.3, -0.3, 0.0};
+  part.box_max_M = {0.3, 0.3, 0.6};
+  crate->parts.push_back(part);
+  for (const uint32_t id : {5u, 3u, 4u}) {
+    ObjectSpec o;
+    o.id = id;
+    o.name = "crate_" + std::to_string(id);
+    o.class_name = "crate";
+    o.model = crate;
+    o.pose = {2.0, 0.0, 0.0, 0.0};
+    world.objects.push_back(o);
+  }
+  const Scene scene(world);
+  std::vector<Eigen::Vector3f> directions;
+  for (int i = 0; i < 13; ++i) directions.push_back(Eigen::Vector3f(1.0f, 0.02f * (i - 6), -0.01f * i).normalized());
+  std::vector<float> t_max(directions.size(), 5.0f);
+  std::vector<RayHit> batch(directions.size());
+  const Eigen::Vector3f origin(0.0f, 0.0f, 0.3f);
+  scene.Cast(origin, directions.data(), t_max.data(), batch.data(), batch.size());
+  for (size_t i = 0; i < directions.size(); ++i) {
+    const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
+    ASSERT_TRUE(one.hit) << i;
+    EXPECT_EQ(one.instance_id, 5u) << i;
+    EXPECT_NEAR(one.t * directions[i].x(), 1.7f, 1e-5f) << i;   // the near face at x = 1.7 m
+    EXPECT_EQ(batch[i].instance_id, 5u) << i;
+    EXPECT_EQ(batch[i].t, one.t) << i;
+  }
 }
 
 TEST_F(CubeRoomTest, LaserSeesTheCubeAheadAndTheWallsAround) {
