@@ -808,7 +808,9 @@ inline void Scene::Walk(const R& r, F* best_t, const Take& take) const {
   if (nodes_.empty()) return;
   // Each entry: a node and the distance at which each ray enters its box, tested when its
   // parent was visited; a ray whose best hit so far is nearer does not open it. A node of
-  // the source scene (under a link) is entered as ~index.
+  // the source scene (under a link) is entered as ~index. The stack holds at most one entry
+  // per level: pruning only drops nodes, so a link stands no deeper than its node does in
+  // the source, and a walk through it goes no deeper than the source's 62 levels.
   int stack[kMaxStack];
   F stack_t[kMaxStack];
   int top = 0;
