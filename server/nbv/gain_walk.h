@@ -225,7 +225,13 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
   const GainRays& rays = scorer.rays();
   const size_t n = rays.directions.size();
   constexpr size_t kChunkRays = 2048;
-  if (query.threads <= 1 || n <= kChunkRays) {
+  // The threads keep a ray's in-box voxels, 8 bytes each: at most sqrt(3) a box diagonal
+  // over the resolution, plus 3 (a DDA step crosses one voxel boundary). Where that could
+  // pass 8 M in all (a request of millions of rays, a box metres across) the walk stays on
+  // this thread rather than hold so much memory.
+  constexpr double kMaxKeptVoxels = 8e6;
+  const double kept_per_ray = 1.7321 * (rays.box_max_W - rays.box_min_W).norm() / map.resolution() + 3.0;
+  if (query.threads <= 1 || n <= kChunkRays || static_cast<double>(n) * kept_per_ray > kMaxKeptVoxels) {
     VoxelStore::Cursor cursor(map.store());
     for (size_t i = 0; i < n; ++i) {
       if (query.stop && ((i + 1) & 4095) == 0 && query.stop()) break;
