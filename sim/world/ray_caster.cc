@@ -230,7 +230,6 @@ inline F Triangle(const ScenePrimitive& p, const Rays<F>& r, F t_max) {
 }
 
 float IntersectBox(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) {
-
   // Into the box frame: translate by -centre, rotate by -yaw about z.
   const Eigen::Vector3f r = o - p.a;
   const Eigen::Vector3f ob(p.cos_yaw * r.x() + p.sin_yaw * r.y(), -p.sin_yaw * r.x() + p.cos_yaw * r.y(), r.z());
