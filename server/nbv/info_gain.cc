@@ -46,18 +46,19 @@ std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int r
     uint64_t fov_bits;   // the field of view's bits: a NaN is a key like any other
     std::shared_ptr<const std::vector<Eigen::Vector3d>> rays;
   };
-  static std::mutex mutex;
-  static std::vector<Entry> kept;
+  // Never destroyed: a gain still running on a server's thread at exit may ask for them.
+  static auto* const mutex = new std::mutex;
+  static auto* const kept = new std::vector<Entry>;
   uint64_t fov_bits;
   std::memcpy(&fov_bits, &fov_h_rad, sizeof fov_bits);
   const auto find = [&]() -> std::shared_ptr<const std::vector<Eigen::Vector3d>> {
-    for (const Entry& e : kept) {
+    for (const Entry& e : *kept) {
       if (e.h == rays_h && e.v == rays_v && e.fov_bits == fov_bits) return e.rays;
     }
     return nullptr;
   };
   {
-    std::lock_guard<std::mutex> lock(mutex);
+    std::lock_guard<std::mutex> lock(*mutex);
     if (auto rays = find()) return rays;
   }
   // The rays of a rays_h-wide pinhole image with the camera's horizontal field of view.
@@ -68,11 +69,11 @@ std::shared_ptr<const std::vector<Eigen::Vector3d>> CameraRays(int rays_h, int r
   for (int v = 0; v < rays_v; ++v) {
     for (int u = 0; u < rays_h; ++u) rays->push_back(Eigen::Vector3d(f, cx - u - 0.5, cy - v - 0.5).normalized());
   }
-  std::lock_guard<std::mutex> lock(mutex);
+  std::lock_guard<std::mutex> lock(*mutex);
   if (auto first = find()) return first;   // another thread made the same set meanwhile
   constexpr size_t kKept = 4;
-  if (kept.size() == kKept) kept.erase(kept.begin());
-  kept.push_back({rays_h, rays_v, fov_bits, rays});
+  if (kept->size() == kKept) kept->erase(kept->begin());
+  kept->push_back({rays_h, rays_v, fov_bits, rays});
   return rays;
 }
 
