@@ -410,6 +410,56 @@ void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
   for (const int i : order) primitives_.push_back(all[i]);
 }
 
+namespace {
+
+/* Where a box lies against a pyramid of rays from X_WC's origin (Scene::Pyramid). Each of
+   the six faces is a plane in W, f(p) = n . p + d, linear in p, so its least and greatest
+   over a box are n . centre -/+ |n| . half extents: one dot product per face decides what
+   the box's eight corners would. A box beyond one face (by a millimetre to spare) no ray
+   inside the pyramid can reach; a box is convex, so what holds for it holds for all in it,
+   and a node left out leaves out its whole subtree. */
+class PyramidFaces {
+ public:
+  enum Side { kOutside, kAcross, kInside };
+  PyramidFaces(const Eigen::Isometry3d& X_WC, const Scene::Pyramid& pyramid) {
+    const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
+    const Eigen::Matrix3f R = X_CW.linear();
+    const Eigen::Vector3f t = X_CW.translation();
+    // In C (x forward, y left, z up), each face's "beyond" side is g(c) > kMargin for g
+    // linear in c = R p + t.
+    const Eigen::Vector3f faces_C[6] = {{-1, 0, 0},                 // behind: -x
+                                        {1, 0, 0},                  // far: x - depth_max
+                                        {-pyramid.y_hi, 1, 0},      // left: y - y_hi x
+                                        {pyramid.y_lo, -1, 0},      // right: y_lo x - y
+                                        {-pyramid.z_hi, 0, 1},      // up: z - z_hi x
+                                        {pyramid.z_lo, 0, -1}};     // down: z_lo x - z
+    const float offsets_C[6] = {0, -pyramid.depth_max, 0, 0, 0, 0};
+    for (int f = 0; f < 6; ++f) {
+      normal_W_[f] = R.transpose() * faces_C[f];
+      abs_W_[f] = normal_W_[f].cwiseAbs();
+      offset_W_[f] = faces_C[f].dot(t) + offsets_C[f];
+    }
+  }
+  /* Beyond one face, within all six, or across. */
+  Side Of(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const {
+    const Eigen::Vector3f centre = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+    Side result = kInside;
+    for (int f = 0; f < 6; ++f) {
+      const float mid = normal_W_[f].dot(centre) + offset_W_[f], reach = abs_W_[f].dot(half);
+      if (mid - reach > kMargin) return kOutside;
+      if (mid + reach > -kMargin) result = kAcross;
+    }
+    return result;
+  }
+
+ private:
+  static constexpr float kMargin = 1e-3f;
+  Eigen::Vector3f normal_W_[6], abs_W_[6];
+  float offset_W_[6];
+};
+
+}  // namespace
+
 Scene Scene::Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const& {
   return Visible(X_WC, Pyramid{-tan_h, tan_h, -tan_v, tan_v, depth_max});
 }
@@ -431,25 +481,9 @@ void Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene
     Prune(X_WC, pyramid, out);
     return;
   }
-  const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
-  // A box is left out when all eight corners lie beyond one face of the pyramid (with a
-  // millimetre to spare): then no ray inside the pyramid can reach it. A box is convex, so
-  // what holds for its corners holds for everything in it: a node left out leaves out its
-  // whole subtree.
-  constexpr float kMargin = 1e-3f;
+  const PyramidFaces faces(X_WC, pyramid);
   const auto outside = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-    bool all_behind = true, all_far = true, all_left = true, all_right = true, all_up = true, all_down = true;
-    for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3f corner_W((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
-      const Eigen::Vector3f c = X_CW * corner_W;   // x forward, y left, z up
-      all_behind = all_behind && c.x() < -kMargin;
-      all_far = all_far && c.x() > pyramid.depth_max + kMargin;
-      all_left = all_left && c.y() > c.x() * pyramid.y_hi + kMargin;
-      all_right = all_right && c.y() < c.x() * pyramid.y_lo - kMargin;
-      all_up = all_up && c.z() > c.x() * pyramid.z_hi + kMargin;
-      all_down = all_down && c.z() < c.x() * pyramid.z_lo - kMargin;
-    }
-    return all_behind || all_far || all_left || all_right || all_up || all_down;
+    return faces.Of(lo, hi) == PyramidFaces::kOutside;
   };
   std::vector<ScenePrimitive> kept;
   int stack[kMaxStack];
@@ -475,40 +509,10 @@ void Scene::Visible(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene
 }
 
 void Scene::Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const {
-  // The test of Visible() with its six faces as planes in W: f(p) = n . p + d, linear in
-  // p, is smallest over a box at n . centre - |n| . half extents, so one dot product per
-  // face decides what eight transformed corners do.
-  const Eigen::Isometry3f X_CW = X_WC.inverse().cast<float>();
-  const Eigen::Matrix3f R = X_CW.linear();
-  const Eigen::Vector3f t = X_CW.translation();
-  constexpr float kMargin = 1e-3f;
-  // In C, each face's "beyond" side is g(c) > kMargin for g linear in c = R p + t.
-  const Eigen::Vector3f faces_C[6] = {{-1, 0, 0},                 // behind: -x
-                                      {1, 0, 0},                  // far: x - depth_max
-                                      {-pyramid.y_hi, 1, 0},      // left: y - y_hi x
-                                      {pyramid.y_lo, -1, 0},      // right: y_lo x - y
-                                      {-pyramid.z_hi, 0, 1},      // up: z - z_hi x
-                                      {pyramid.z_lo, 0, -1}};     // down: z_lo x - z
-  const float offsets_C[6] = {0, -pyramid.depth_max, 0, 0, 0, 0};
-  Eigen::Vector3f normal_W[6], abs_W[6];
-  float offset_W[6];
-  for (int f = 0; f < 6; ++f) {
-    normal_W[f] = R.transpose() * faces_C[f];
-    abs_W[f] = normal_W[f].cwiseAbs();
-    offset_W[f] = faces_C[f].dot(t) + offsets_C[f];
-  }
-  // A box is outside when it is beyond one face, and inside when within all six.
-  enum Side { kOutside, kAcross, kInside };
-  const auto side = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-    const Eigen::Vector3f centre = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
-    Side result = kInside;
-    for (int f = 0; f < 6; ++f) {
-      const float mid = normal_W[f].dot(centre) + offset_W[f], reach = abs_W[f].dot(half);
-      if (mid - reach > kMargin) return kOutside;
-      if (mid + reach > -kMargin) result = kAcross;
-    }
-    return result;
-  };
+  using Side = PyramidFaces::Side;
+  constexpr Side kOutside = PyramidFaces::kOutside, kInside = PyramidFaces::kInside;
+  const PyramidFaces faces(X_WC, pyramid);
+  const auto side = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) { return faces.Of(lo, hi); };
   // First the hierarchy restricted to the pyramid, with explicit children, in post-order:
   // a node whose box is outside goes with its subtree; a node inside becomes a link to
   // itself in this scene, with its subtree unchanged; a leaf across a face keeps the
