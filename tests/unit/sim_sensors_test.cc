@@ -118,18 +118,24 @@ class WholeScene final : public RayCaster {
   const Scene& scene_;
 };
 
+/* A model of class crate that is one box, [lo, hi] in its frame. */
+std::shared_ptr<ModelSpec> CrateModel(const std::string& name, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  auto model = std::make_shared<ModelSpec>();
+  model->name = name;
+  model->class_name = "crate";
+  Part part;
+  part.box_min_M = lo;
+  part.box_max_M = hi;
+  model->parts.push_back(part);
+  return model;
+}
+
 /* 120 boxes along +x whose positions and sizes grow by 30 % each, over 13 orders of
    magnitude: the surface-area heuristic splits a few of the largest off per level. The
    hierarchy stays within the walks' 64-node stacks and every box is found. */
 TEST(SceneHierarchyTest, BoxesOverThirteenOrdersOfMagnitudeAreAllFoundWithinTheStack) {
   WorldSpec world;
-  auto cube = std::make_shared<ModelSpec>();
-  cube->name = "cube";
-  cube->class_name = "crate";
-  Part part;
-  part.box_min_M = {-0.5, -0.5, -0.5};
-  part.box_max_M = {0.5, 0.5, 0.5};
-  cube->parts.push_back(part);
+  const auto cube = CrateModel("cube", {-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
   std::vector<std::pair<double, double>> placed;   // centre x, edge
   for (int i = 0; i < 120; ++i) {
     const double x = std::pow(1.3, i), edge = 0.1 * x;
@@ -316,13 +322,7 @@ TEST(ScenePacketTest, EveryRayOfAPacketGetsWhatItGetsAlone) {
    seen, alone, in a packet, and in any order the walk takes. */
 TEST(ScenePacketTest, ASurfaceTwoObjectsShareShowsTheLargerId) {
   WorldSpec world;
-  auto crate = std::make_shared<ModelSpec>();
-  crate->name = "crate";
-  crate->class_name = "crate";
-  Part part;
-  part.box_min_M = {-0.3, -0.3, 0.0};
-  part.box_max_M = {0.3, 0.3, 0.6};
-  crate->parts.push_back(part);
+  const auto crate = CrateModel("crate", {-0.3, -0.3, 0.0}, {0.3, 0.3, 0.6});
   for (const uint32_t id : {5u, 3u, 4u}) {
     ObjectSpec o;
     o.id = id;
