@@ -66,6 +66,11 @@ struct EndsRaysEarly : std::false_type {};
 template <class M>
 struct EndsRaysEarly<M, std::void_t<decltype(std::declval<const M&>().RayDone())>> : std::true_type {};
 
+/* Whether k lies in the box of keys [lo, hi] (inclusive). */
+inline bool InKeyBox(const VoxelKey& k, const VoxelKey& lo, const VoxelKey& hi) {
+  return k.x >= lo.x && k.x <= hi.x && k.y >= lo.y && k.y <= hi.y && k.z >= lo.z && k.z <= hi.z;
+}
+
 /* Whether one of the voxel's 6 neighbours is occupied. */
 bool NextToOccupied(const SemanticMap& map, const VoxelKey& k);
 
@@ -78,12 +83,8 @@ class MetricScorer final : public RayScorer {
   // Inlined into the walk (WalkRays calls it through the concrete type): a call per voxel
   // costs more than the visit.
   [[gnu::always_inline]] bool Visit(const VoxelKey& key, float log_odds) override {
-    const VoxelKey& lo = rays_.box_lo;
-    const VoxelKey& hi = rays_.box_hi;
-    const bool in_box = key.x >= lo.x && key.x <= hi.x && key.y >= lo.y && key.y <= hi.y && key.z >= lo.z &&
-                        key.z <= hi.z;
     // Outside the target's box only an occupied voxel hides it (NaN, unknown, compares false).
-    if (!in_box) return !(log_odds >= occupied_log_odds_);
+    if (!InKeyBox(key, rays_.box_lo, rays_.box_hi)) return !(log_odds >= occupied_log_odds_);
     return VisitInBox(key, log_odds);
   }
 
@@ -203,8 +204,7 @@ bool WalkRay(const SemanticMap& map, const GainQuery& query, const GainRays& ray
         if (++steps > max_steps) return false;
         // A ray's voxels cross the box's keys in one run: once out of it again, nothing
         // further along can score (outside the box a voxel only ends the ray).
-        const bool in_box = k.x >= rays.box_lo.x && k.x <= rays.box_hi.x && k.y >= rays.box_lo.y &&
-                            k.y <= rays.box_hi.y && k.z >= rays.box_lo.z && k.z <= rays.box_hi.z;
+        const bool in_box = InKeyBox(k, rays.box_lo, rays.box_hi);
         if (!in_box && entered) return false;
         entered = entered || in_box;
         return visit(k, cursor.Get(k));
@@ -272,8 +272,7 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
     for (size_t i = first; i < last; ++i) {
       const bool ray_walked = WalkRay(map, query, rays, cursor, rays.directions[i], [&](const VoxelKey& k, float log_odds) {
         // What Visit() answers outside the box, and every voxel it may score inside.
-        const bool in_box = k.x >= lo.x && k.x <= hi.x && k.y >= lo.y && k.y <= hi.y && k.z >= lo.z && k.z <= hi.z;
-        if (in_box) voxels.emplace_back(k, log_odds);
+        if (InKeyBox(k, lo, hi)) voxels.emplace_back(k, log_odds);
         return !(log_odds >= occupied_here);
       });
       ends.push_back(ray_walked ? static_cast<uint32_t>(voxels.size()) : kNotWalked);
