@@ -4,7 +4,9 @@
 // btCollisionWorld::rayTest and a ClosestRayResultCallback, in the same process. Both on
 // one thread (Bullet's collision world is not thread-safe); ours on the servers' threads
 // beside.
-// They agree when >= 99.99 % of pixels have the same instance id and depths within 1 mm.
+// They agree when >= 99.99 % of pixels have the same instance id and depths within 1 mm,
+// and ours gives the same image on 1 and on the servers' threads, and on either packet
+// lanes (AVX2 where the CPU has it, timed beside the portable ones).
 // The sim.capture_gazebo_* cases do the same in the original S-AvE's Gazebo worlds, with
 // their meshes, when SAVE_GAZEBO_DIR holds them (skipped otherwise), and time the YAML
 // replica's capture beside.
@@ -50,9 +52,20 @@ BenchResult Capture(const WorldSpec& world, const BenchOptions& options) {
   } else {
     ours_threaded = ours;
   }
+  // On the portable lanes too, where the wide ones are in use: the same image, bit for bit.
+  const bool wide = CurrentPacketLanes() == PacketLanes::kWide;
+  double portable_ms = 0.0;
+  bool lanes_agree = true;
+  if (wide) {
+    DepthImage portable;
+    SetPacketLanes(PacketLanes::kPortable);
+    portable_ms = bench::MedianMs(options, [&] { camera.Render(scene, pose, nullptr, &portable); });
+    SetPacketLanes(PacketLanes::kWide);
+    lanes_agree = portable.xyz_W == ours.xyz_W && portable.instance_ids == ours.instance_ids;
+  }
   result.baseline_ms = bench::MedianMs(options, [&] { camera.Render(bullet, pose, nullptr, &theirs); }, 3);
   const double agreement = Agreement(ours, theirs);
-  result.agree = agreement >= 0.9999 && Agreement(ours, ours_threaded) == 1.0;
+  result.agree = agreement >= 0.9999 && Agreement(ours, ours_threaded) == 1.0 && lanes_agree;
   size_t labelled = 0;
   for (const uint32_t id : ours.instance_ids) labelled += id != 0;
   std::ostringstream detail;
@@ -60,7 +73,13 @@ BenchResult Capture(const WorldSpec& world, const BenchOptions& options) {
   detail << std::fixed << 100.0 * agreement << " % of pixels agree (ours on 1 and " << threaded.threads()
          << " threads give the same image); " << scene.num_primitives() << " primitives; "
          << labelled << " object pixels; " << ours.no_return << " no-return; "
-         << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s on one thread";
+         << 640 * 480 / result.ours_ms / 1000.0 << " M rays/s on one thread; ";
+  if (wide) {
+    detail << "AVX2 lanes (on the portable ones " << portable_ms << " ms, " << portable_ms / result.ours_ms
+           << "x, " << (lanes_agree ? "the same image" : "A DIFFERENT IMAGE") << ")";
+  } else {
+    detail << "portable lanes (no AVX2 here)";
+  }
   result.detail = detail.str();
   return result;
 }

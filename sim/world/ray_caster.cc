@@ -6,9 +6,15 @@
 #include <limits>
 #include <type_traits>
 
-#if defined(__SSE__)
+// The AVX2 copy of the packet kernels needs GCC's target pragma (clang builds keep the
+// portable lanes only).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SAVE_RAY_HAVE_AVX2 1
+#include <immintrin.h>
+#elif defined(__SSE__)
 #include <xmmintrin.h>
 #endif
+#include <atomic>
 
 #include <Eigen/Geometry>
 
@@ -69,166 +75,6 @@ void Bounds(const ScenePrimitive& p, Eigen::Vector3f* lo, Eigen::Vector3f* hi) {
   }
 }
 
-// The ray-primitive tests are written once, for a lane type F: float for one ray, F8 for a
-// packet of eight rays from one origin, held as two F4s (the vector extension GCC and clang
-// share: SSE on x86-64, NEON on arm64). An operation on a packet is the same IEEE operation
-// in each lane (this file is built without floating-point contraction), so a ray gets the
-// same numbers in a packet as alone.
-using F4 = float __attribute__((vector_size(16)));
-using M4 = int32_t __attribute__((vector_size(16)));   // a lane mask: all ones or all zeros
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-inline float Select(bool m, float a, float b) { return m ? a : b; }
-inline F4 Select(M4 m, F4 a, F4 b) {
-  return reinterpret_cast<F4>((reinterpret_cast<M4>(a) & m) | (reinterpret_cast<M4>(b) & ~m));
-}
-inline float Abs(float a) { return std::abs(a); }
-inline F4 Abs(F4 a) { return reinterpret_cast<F4>(reinterpret_cast<M4>(a) & (M4{} + 0x7fffffff)); }
-/* a > b ? a : b, and a < b ? a : b, lane by lane (so b when either is NaN): what SSE's
-   maxps and minps compute. */
-inline float Max2(float a, float b) { return a > b ? a : b; }
-inline float Min2(float a, float b) { return a < b ? a : b; }
-inline F4 Max2(F4 a, F4 b) {
-#if defined(__SSE__)
-  return _mm_max_ps(a, b);
-#else
-  return Select(a > b, a, b);
-#endif
-}
-inline F4 Min2(F4 a, F4 b) {
-#if defined(__SSE__)
-  return _mm_min_ps(a, b);
-#else
-  return Select(a < b, a, b);
-#endif
-}
-inline bool Any(M4 m) {
-#if defined(__SSE__)
-  return __builtin_ia32_movmskps(reinterpret_cast<F4>(m)) != 0;
-#else
-  return (m[0] | m[1] | m[2] | m[3]) != 0;
-#endif
-}
-inline float Min(F4 a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
-
-/* Eight lanes as two F4s: eight rays share one walk of the hierarchy, with the arithmetic
-   of two. */
-constexpr int kLanes = 8;
-struct M8 {
-  M4 a, b;
-  int32_t operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
-};
-inline M8 operator&(M8 x, M8 y) { return {x.a & y.a, x.b & y.b}; }
-inline M8 operator|(M8 x, M8 y) { return {x.a | y.a, x.b | y.b}; }
-inline M8& operator|=(M8& x, M8 y) { return x = x | y; }
-inline M8 operator~(M8 x) { return {~x.a, ~x.b}; }
-inline M8 operator&(M8 x, int32_t y) { return {x.a & y, x.b & y}; }
-inline M8 operator<(M8 x, int32_t y) { return {x.a < y, x.b < y}; }
-struct F8 {
-  F4 a, b;
-  float operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
-  void Set(int l, float x) {
-    if (l < 4) {
-      a[l] = x;
-    } else {
-      b[l - 4] = x;
-    }
-  }
-};
-inline F8 operator+(F8 x, F8 y) { return {x.a + y.a, x.b + y.b}; }
-inline F8 operator-(F8 x, F8 y) { return {x.a - y.a, x.b - y.b}; }
-inline F8 operator*(F8 x, F8 y) { return {x.a * y.a, x.b * y.b}; }
-inline F8 operator*(F8 x, float y) { return {x.a * y, x.b * y}; }
-inline F8 operator*(float x, F8 y) { return {x * y.a, x * y.b}; }
-inline F8 operator/(float x, F8 y) { return {x / y.a, x / y.b}; }
-inline M8 operator<(F8 x, F8 y) { return {x.a < y.a, x.b < y.b}; }
-inline M8 operator<=(F8 x, F8 y) { return {x.a <= y.a, x.b <= y.b}; }
-inline M8 operator==(F8 x, F8 y) { return {x.a == y.a, x.b == y.b}; }
-inline M8 operator<(F8 x, float y) { return {x.a < y, x.b < y}; }
-inline M8 operator>(F8 x, float y) { return {x.a > y, x.b > y}; }
-inline M8 operator>=(F8 x, float y) { return {x.a >= y, x.b >= y}; }
-inline F8 Select(M8 m, F8 x, F8 y) { return {Select(m.a, x.a, y.a), Select(m.b, x.b, y.b)}; }
-inline F8 Abs(F8 x) { return {Abs(x.a), Abs(x.b)}; }
-inline F8 Max2(F8 x, F8 y) { return {Max2(x.a, y.a), Max2(x.b, y.b)}; }
-inline F8 Min2(F8 x, F8 y) { return {Min2(x.a, y.a), Min2(x.b, y.b)}; }
-inline bool Any(M8 m) { return Any(m.a | m.b); }
-inline float Min(F8 x) { return Min(Min2(x.a, x.b)); }
-inline bool Any(bool m) { return m; }
-inline float Min(float a) { return a; }
-inline bool AndNot(bool a, bool b) { return a && !b; }
-inline M8 AndNot(M8 a, M8 b) { return a & ~b; }
-
-/* x in every lane. */
-template <class F>
-inline F Lanes(float x) {
-  return F{F4{} + x, F4{} + x};
-}
-template <>
-inline float Lanes<float>(float x) {
-  return x;
-}
-
-/* How far past its best hit so far a ray still opens a box: by 2^-20 of the distance, some
-   eight units in the last place, so that the rounding of a box's entry distance does not
-   hide a surface in it that is nearer than the best hit; with exact ties going to the
-   larger instance id (Cast), which surface a ray finds then does not depend on the order in
-   which the boxes are opened, and a ray finds the same alone as in any packet. The limit:
-   a primitive whose computed distance falls more than that below its box's (a grazing ray
-   on a sliver of a triangle) may still be found in one order and not another, when another
-   surface lies within that gap; on 100 poses of each of the worlds (61 M rays of meshes)
-   none did. */
-inline float Reach(float best_t) { return best_t * (1.0f + 0x1p-20f); }
-inline F8 Reach(F8 best_t) { return best_t * (1.0f + 0x1p-20f); }
-
-/* One ray, or a packet of them, from one origin: the directions and their inverses. */
-template <class F>
-struct Rays {
-  using Mask = std::conditional_t<std::is_same_v<F, float>, bool, M8>;
-  float o[3];
-  F d[3], inv[3];
-};
-
-/* Slab test of the rays against [lo, hi] for t in [t_min, t_max]: the entry distance, or
-   +inf when missed. NaN (0 * inf: the origin exactly on a slab plane of a ray parallel to
-   it) must not reject: the comparisons are written so that NaN keeps the interval. */
-template <class F>
-inline F Slab(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Rays<F>& r, F t_min, F t_max) {
-  F t0 = t_min, t1 = t_max;
-  for (int k = 0; k < 3; ++k) {
-    const F a = (lo[k] - r.o[k]) * r.inv[k];
-    const F b = (hi[k] - r.o[k]) * r.inv[k];
-    // near = a > b ? b : a and far = a > b ? a : b: a NaN a or b gives a and b.
-    const F near = Min2(b, a), far = Max2(a, b);
-    t0 = Max2(near, t0);
-    t1 = Min2(far, t1);
-  }
-  return Select(t0 <= t1, t0, Lanes<F>(kInf));
-}
-
-/* Moeller-Trumbore, against the triangle a, a + b, a + c. What depends only on the origin
-   and the triangle (tvec = o - a, qvec = tvec x b, c . qvec) is shared by the lanes. The
-   dot products add as Eigen's do, x + (y + z), so a ray meets a mesh where it always has. */
-template <class F>
-inline F Triangle(const ScenePrimitive& p, const Rays<F>& r, F t_max) {
-  using Mask = typename Rays<F>::Mask;
-  const F* d = r.d;
-  const F px = d[1] * p.c.z() - d[2] * p.c.y();   // pvec = d x c
-  const F py = d[2] * p.c.x() - d[0] * p.c.z();
-  const F pz = d[0] * p.c.y() - d[1] * p.c.x();
-  const F det = p.b.x() * px + (p.b.y() * py + p.b.z() * pz);
-  const F inv = 1.0f / det;
-  const float tx = r.o[0] - p.a.x(), ty = r.o[1] - p.a.y(), tz = r.o[2] - p.a.z();
-  const float qx = ty * p.b.z() - tz * p.b.y();
-  const float qy = tz * p.b.x() - tx * p.b.z();
-  const float qz = tx * p.b.y() - ty * p.b.x();
-  const F u = (tx * px + (ty * py + tz * pz)) * inv;
-  const F v = (d[0] * qx + (d[1] * qy + d[2] * qz)) * inv;
-  const F t = (p.c.x() * qx + (p.c.y() * qy + p.c.z() * qz)) * inv;
-  const Mask miss = Mask(Abs(det) < 1e-12f) | Mask(u < 0.0f) | Mask(u > 1.0f) | Mask(v < 0.0f) | Mask(u + v > 1.0f);
-  const Mask in_range = Mask(t >= kTMin) & Mask(t <= t_max);
-  return Select(AndNot(in_range, miss), t, Lanes<F>(kInf));
-}
-
 float IntersectBox(const ScenePrimitive& p, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max) {
   // Into the box frame: translate by -centre, rotate by -yaw about z.
   const Eigen::Vector3f r = o - p.a;
@@ -285,40 +131,63 @@ float IntersectCylinder(const ScenePrimitive& p, const Eigen::Vector3f& o, const
   return best;
 }
 
-/* The first hit of the rays on p within (kTMin, t_max], or +inf. */
-inline float Intersect(const ScenePrimitive& p, const Rays<float>& r, float t_max) {
-  switch (p.kind) {
-    case ScenePrimitive::Kind::kAlignedBox: return Slab(p.a, p.b, r, kTMin, t_max);
-    case ScenePrimitive::Kind::kBox: return IntersectBox(p, Eigen::Vector3f(r.o[0], r.o[1], r.o[2]), Eigen::Vector3f(r.d[0], r.d[1], r.d[2]), t_max);
-    case ScenePrimitive::Kind::kCylinder:
-      return IntersectCylinder(p, Eigen::Vector3f(r.o[0], r.o[1], r.o[2]), Eigen::Vector3f(r.d[0], r.d[1], r.d[2]), t_max);
-    case ScenePrimitive::Kind::kTriangle: return Triangle(p, r, t_max);
-  }
-  return kInf;
-}
-
-inline F8 Intersect(const ScenePrimitive& p, const Rays<F8>& r, F8 t_max) {
-  switch (p.kind) {
-    case ScenePrimitive::Kind::kAlignedBox: return Slab(p.a, p.b, r, Lanes<F8>(kTMin), t_max);
-    case ScenePrimitive::Kind::kTriangle: return Triangle(p, r, t_max);
-    case ScenePrimitive::Kind::kBox:
-    case ScenePrimitive::Kind::kCylinder: break;
-  }
-  // A turned box or a cylinder: one lane at a time.
-  F8 t{};
-  for (int l = 0; l < kLanes; ++l) {
-    Rays<float> one;
-    for (int k = 0; k < 3; ++k) {
-      one.o[k] = r.o[k];
-      one.d[k] = r.d[k][l];
-      one.inv[k] = r.inv[k][l];
-    }
-    t.Set(l, Intersect(p, one, t_max[l]));
-  }
-  return t;
-}
-
 }  // namespace
+
+/* What the walks in ray_lanes.inc read of a Scene (a friend of it). */
+struct SceneParts {
+  using Node = Scene::Node;
+  static constexpr int32_t kLink = Scene::kLink;
+  static const std::vector<Node>& Nodes(const Scene& s) { return s.nodes_; }
+  static const std::vector<ScenePrimitive>& Primitives(const Scene& s) { return s.primitives_; }
+  static const std::vector<ScenePrimitive>& Large(const Scene& s) { return s.large_; }
+  static const Scene* Source(const Scene& s) { return s.source_; }
+};
+
+namespace lanes_portable {
+#define SAVE_RAY_LANES_256 0
+#include "sim/world/ray_lanes.inc"
+#undef SAVE_RAY_LANES_256
+}  // namespace lanes_portable
+
+#if SAVE_RAY_HAVE_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace lanes_avx2 {
+#define SAVE_RAY_LANES_256 1
+#include "sim/world/ray_lanes.inc"
+#undef SAVE_RAY_LANES_256
+}  // namespace lanes_avx2
+#pragma GCC pop_options
+#endif
+
+bool WideLanesAvailable() {
+#if SAVE_RAY_HAVE_AVX2
+  static const bool available = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return available;
+#else
+  return false;
+#endif
+}
+
+namespace {
+// -1 until chosen: the widest lanes available.
+std::atomic<int> chosen_lanes{-1};
+}  // namespace
+
+PacketLanes CurrentPacketLanes() {
+  const int chosen = chosen_lanes.load(std::memory_order_relaxed);
+  if (chosen >= 0) return static_cast<PacketLanes>(chosen);
+  return WideLanesAvailable() ? PacketLanes::kWide : PacketLanes::kPortable;
+}
+
+PacketLanes SetPacketLanes(PacketLanes lanes) {
+  if (lanes == PacketLanes::kWide && !WideLanesAvailable()) lanes = PacketLanes::kPortable;
+  chosen_lanes.store(static_cast<int>(lanes), std::memory_order_relaxed);
+  return lanes;
+}
 
 namespace {
 ScenePrimitive TrianglePrimitive(uint32_t id, const Eigen::Vector3d& v0, const Eigen::Vector3d& v1, const Eigen::Vector3d& v2) {
@@ -751,7 +620,7 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
 }
 
 RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_max) const {
-  Rays<float> r;
+  lanes_portable::Rays<float> r;
   for (int k = 0; k < 3; ++k) {
     r.o[k] = origin[k];
     r.d[k] = direction[k];
@@ -760,7 +629,7 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
   bool hit = false;
   uint32_t id = 0;
   float best_t = t_max;
-  Walk(r, &best_t, [&](float t, bool active, uint32_t instance) {
+  lanes_portable::Walk(*this, r, &best_t, [&](float t, bool active, uint32_t instance) {
     // At exactly the best distance the larger instance id wins, whatever came first.
     if (active && (t < best_t || (t == best_t && (!hit || instance > id)))) {
       best_t = t;
@@ -775,96 +644,10 @@ void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* direction
                  size_t n) const {
   // Packets of eight neighbouring rays walk the hierarchy together: a node is opened when
   // one of them enters it, and each lane keeps its own nearest hit.
-  for (size_t first = 0; first < n; first += kLanes) {
-    const size_t lanes = std::min<size_t>(kLanes, n - first);
-    Rays<F8> r;
-    F8 best_t{};
-    for (int k = 0; k < 3; ++k) r.o[k] = origin[k];
-    for (int l = 0; l < kLanes; ++l) {
-      // A short packet is filled up with its first ray and no range: a lane that never hits.
-      const size_t i = first + (static_cast<size_t>(l) < lanes ? l : 0);
-      for (int k = 0; k < 3; ++k) {
-        r.d[k].Set(l, directions[i][k]);
-        r.inv[k].Set(l, 1.0f / directions[i][k]);
-      }
-      best_t.Set(l, static_cast<size_t>(l) < lanes ? t_max[i] : -1.0f);
-    }
-    M8 hit = {}, id = {};
-    Walk(r, &best_t, [&](F8 t, M8 active, uint32_t instance) {
-      const int32_t lane_id = static_cast<int32_t>(instance);
-      const M8 take = active & ((t < best_t) | ((t == best_t) & (~hit | (id < lane_id))));
-      best_t = Select(take, t, best_t);
-      hit |= take;
-      id = (id & ~take) | (take & lane_id);
-    });
-    for (size_t l = 0; l < lanes; ++l) {
-      out[first + l] = hit[l] ? RayHit{true, best_t[l], static_cast<uint32_t>(id[l])} : RayHit{};
-    }
-  }
-}
-
-template <class R, class F, class Take>
-inline void Scene::Walk(const R& r, F* best_t, const Take& take) const {
-  using Mask = typename R::Mask;
-  const Mask all = F{} == F{};
-  for (const ScenePrimitive& p : large_) take(Intersect(p, r, *best_t), all, p.instance_id);
-  if (nodes_.empty()) return;
-  // Each entry: a node and the distance at which each ray enters its box, tested when its
-  // parent was visited; a ray whose best hit so far is nearer does not open it. A node of
-  // the source scene (under a link) is entered as ~index. The stack holds at most one entry
-  // per level: pruning only drops nodes, so a link stands no deeper than its node does in
-  // the source, and a walk through it goes no deeper than the source's 62 levels.
-  int stack[kMaxStack];
-  F stack_t[kMaxStack];
-  int top = 0;
-  const F t_root = Slab(nodes_[0].min, nodes_[0].max, r, F{}, Reach(*best_t));
-  if (Any(t_root <= Reach(*best_t))) {
-    stack[top] = 0;
-    stack_t[top++] = t_root;
-  }
-  while (top > 0) {
-    --top;
-    const F reach = Reach(*best_t);
-    const Mask active = stack_t[top] <= reach;
-    if (!Any(active)) continue;
-    int index = stack[top];
-    const Scene* in = this;
-    if (index < 0) {
-      in = source_;
-      index = ~index;
-    }
-    const Node* node = &in->nodes_[index];
-    if (node->count == kLink) {
-      in = source_;
-      index = node->first;
-      node = &in->nodes_[index];
-    }
-    if (node->count > 0) {
-      for (int i = node->first; i < node->first + node->count; ++i) {
-        const ScenePrimitive& p = in->primitives_[i];
-        take(Intersect(p, r, *best_t), active, p.instance_id);
-      }
-      continue;
-    }
-    // Visit the nearer child first so that its hits prune the farther one.
-    const int left = index + 1;
-    const int right = node->first;
-    const F none = Lanes<F>(kInf);
-    const F t_left = Select(active, Slab(in->nodes_[left].min, in->nodes_[left].max, r, F{}, reach), none);
-    const F t_right = Select(active, Slab(in->nodes_[right].min, in->nodes_[right].max, r, F{}, reach), none);
-    const bool left_first = Min(t_left) <= Min(t_right);
-    const int near = left_first ? left : right, far = left_first ? right : left;
-    const F t_near = left_first ? t_left : t_right, t_far = left_first ? t_right : t_left;
-    const bool source = in != this;
-    if (Any(t_far <= reach)) {
-      stack[top] = source ? ~far : far;
-      stack_t[top++] = t_far;
-    }
-    if (Any(t_near <= reach)) {
-      stack[top] = source ? ~near : near;
-      stack_t[top++] = t_near;
-    }
-  }
+#if SAVE_RAY_HAVE_AVX2
+  if (CurrentPacketLanes() == PacketLanes::kWide) return lanes_avx2::CastPackets(*this, origin, directions, t_max, out, n);
+#endif
+  lanes_portable::CastPackets(*this, origin, directions, t_max, out, n);
 }
 
 }  // namespace save::sim

@@ -57,6 +57,21 @@ struct ScenePrimitive {
    each object, in that order. The single place that places model parts into the world. */
 std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world);
 
+/* The lanes Scene's packet casts (Cast of n rays, the camera's) run on. kWide: one AVX2
+   vector of eight, where the library was built by GCC for x86-64 and the CPU has AVX2;
+   kPortable: two halves of four (SSE, NEON). They give the same hits bit for bit (each
+   lane runs the same IEEE operations, without contraction); kWide is 1.2-1.4x faster on
+   meshes. The default is the widest available. */
+enum class PacketLanes { kPortable = 0, kWide = 1 };
+/* Whether this build and this CPU can cast on kWide lanes. */
+bool WideLanesAvailable();
+/* The lanes packet casts use now. */
+PacketLanes CurrentPacketLanes();
+/* Chooses the lanes of every packet cast from now on, process-wide (tests and benchmarks
+   compare the two); kWide where it is unavailable stays kPortable. Returns the lanes
+   chosen. */
+PacketLanes SetPacketLanes(PacketLanes lanes);
+
 class Scene final : public RayCaster {
  public:
   explicit Scene(const WorldSpec& world);
@@ -111,11 +126,8 @@ class Scene final : public RayCaster {
   };
   // A node of a pruned scene that stands for node `first` of its source and all below it.
   static constexpr int32_t kLink = -1;
-  /* The walk of both forms of Cast, for one ray or a packet (`rays`; ray_caster.cc): calls
-     take(t, active lanes, instance id) for every primitive it tests, which keeps a lane's
-     hit when t <= *best_t and lowers *best_t to it. */
-  template <class R, class F, class Take>
-  void Walk(const R& rays, F* best_t, const Take& take) const;
+  // The walks of both forms of Cast (ray_lanes.inc) read the hierarchy through it.
+  friend struct SceneParts;
   /* Visible() of a large scene: this hierarchy pruned to the pyramid, its primitives
      copied in leaf order, without a rebuild. */
   void Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -262,10 +263,61 @@ TEST(SceneCullingTest, ALargeScenesPrunedTilesKeepEveryPixelOfTheWholeScene) {
   }
 }
 
+void CheckPacketsAgainstSingleRays();
+
+/* The packet lanes this build and CPU can run, each chosen in turn for the test's body;
+   the widest is chosen again at the end. */
+class EachPacketLanes {
+ public:
+  EachPacketLanes() {
+    lanes_.push_back(PacketLanes::kPortable);
+    if (WideLanesAvailable()) lanes_.push_back(PacketLanes::kWide);
+  }
+  ~EachPacketLanes() { SetPacketLanes(PacketLanes::kWide); }
+  const std::vector<PacketLanes>& lanes() const { return lanes_; }
+
+ private:
+  std::vector<PacketLanes> lanes_;
+};
+
 /* Packets of eight walk the hierarchy together; each ray must still get exactly what it
    gets alone, whatever its neighbours do: rays in random directions (no two alike), from
-   inside and outside the room, in batches that leave short packets. */
+   inside and outside the room, in batches that leave short packets; on each kind of
+   lanes. */
 TEST(ScenePacketTest, EveryRayOfAPacketGetsWhatItGetsAlone) {
+  const EachPacketLanes each;
+  for (const PacketLanes lanes : each.lanes()) {
+    ASSERT_EQ(SetPacketLanes(lanes), lanes);
+    SCOPED_TRACE(lanes == PacketLanes::kWide ? "wide lanes" : "portable lanes");
+    CheckPacketsAgainstSingleRays();
+  }
+}
+
+/* The camera's images on either kind of lanes are the same, bit for bit: a room of boxes
+   (apartment_4) and one of meshes (small_room's sphere is 4,096 triangles). */
+TEST(ScenePacketTest, TheCameraSeesTheSameOnEitherLanes) {
+  const EachPacketLanes each;
+  if (each.lanes().size() < 2) GTEST_SKIP() << "this build or CPU has no AVX2 lanes";
+  const std::pair<std::string, std::vector<Pose2D>> worlds[] = {
+      {std::string(SAVE_WORLDS_DIR) + "/apartment_4.yaml", {{0.0, 0.0, 0.0}, {1.0, 2.5, 1.2}, {3.5, 1.0, -2.6}}},
+      {std::string(SAVE_TEST_DATA_DIR) + "/sdf/small_room.world", {{0.0, 0.0, 0.0}, {0.5, -0.3, -1.4}, {-1.0, 0.2, 2.0}}}};
+  for (const auto& [file, poses] : worlds) {
+    const WorldSpec world = LoadWorldFile(file);
+    const Scene scene(world);
+    const DepthCamera camera(CameraModel{}, 2);
+    for (const Pose2D pose : poses) {
+      SetPacketLanes(PacketLanes::kPortable);
+      const DepthImage portable = camera.Render(scene, pose, nullptr);
+      SetPacketLanes(PacketLanes::kWide);
+      const DepthImage wide = camera.Render(scene, pose, nullptr);
+      EXPECT_EQ(portable.instance_ids, wide.instance_ids) << file;
+      EXPECT_EQ(portable.xyz_W, wide.xyz_W) << file;   // bit for bit
+      EXPECT_GT(std::count(wide.point_hit.begin(), wide.point_hit.end(), 1), 1000) << file;
+    }
+  }
+}
+
+void CheckPacketsAgainstSingleRays() {
   const WorldSpec world = LoadWorldFile(std::string(SAVE_TEST_DATA_DIR) + "/sdf/small_room.world");
   const Scene scene(world);
   std::mt19937_64 rng(17);
@@ -336,16 +388,20 @@ TEST(ScenePacketTest, ASurfaceTwoObjectsShareShowsTheLargerId) {
   std::vector<Eigen::Vector3f> directions;
   for (int i = 0; i < 13; ++i) directions.push_back(Eigen::Vector3f(1.0f, 0.02f * (i - 6), -0.01f * i).normalized());
   std::vector<float> t_max(directions.size(), 5.0f);
-  std::vector<RayHit> batch(directions.size());
   const Eigen::Vector3f origin(0.0f, 0.0f, 0.3f);
-  scene.Cast(origin, directions.data(), t_max.data(), batch.data(), batch.size());
-  for (size_t i = 0; i < directions.size(); ++i) {
-    const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
-    ASSERT_TRUE(one.hit) << i;
-    EXPECT_EQ(one.instance_id, 5u) << i;
-    EXPECT_NEAR(one.t * directions[i].x(), 1.7f, 1e-5f) << i;   // the near face at x = 1.7 m
-    EXPECT_EQ(batch[i].instance_id, 5u) << i;
-    EXPECT_EQ(batch[i].t, one.t) << i;
+  const EachPacketLanes each;
+  for (const PacketLanes lanes : each.lanes()) {
+    SetPacketLanes(lanes);
+    std::vector<RayHit> batch(directions.size());
+    scene.Cast(origin, directions.data(), t_max.data(), batch.data(), batch.size());
+    for (size_t i = 0; i < directions.size(); ++i) {
+      const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
+      ASSERT_TRUE(one.hit) << i;
+      EXPECT_EQ(one.instance_id, 5u) << i;
+      EXPECT_NEAR(one.t * directions[i].x(), 1.7f, 1e-5f) << i;   // the near face at x = 1.7 m
+      EXPECT_EQ(batch[i].instance_id, 5u) << i;
+      EXPECT_EQ(batch[i].t, one.t) << i;
+    }
   }
 }
 
