@@ -98,8 +98,8 @@ class GoalReacher {
      footprint free (FCL), the goal's cell seen free, not blocked, connected to the robot on
      the grid. kUnchecked when it passes them all; otherwise why not, with `detail`. */
   Reach Check(const Pose2D& goal, const std::vector<Pose2D>& failed_goals, std::string* detail);
-  /* A path to a goal that passed Check: OMPL for up to 100 ms (capped by `deadline`), else
-     the grid's own. */
+  /* A path to a goal that passed Check: OMPL within kPathPlannerIterations (and
+     `deadline`), else the grid's own. */
   PlannedPath Plan(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
                    const std::function<bool()>& cancelled);
   /* The grid over seen-free cells (built on first use). */
