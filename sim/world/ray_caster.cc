@@ -12,7 +12,10 @@
 #define SAVE_RAY_HAVE_AVX2 1
 #include <immintrin.h>
 #elif defined(__SSE__)
+#define SAVE_RAY_HAVE_AVX2 0
 #include <xmmintrin.h>
+#else
+#define SAVE_RAY_HAVE_AVX2 0
 #endif
 #include <atomic>
 
@@ -642,10 +645,12 @@ RayHit Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& directi
 
 void Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, const float* t_max, RayHit* out,
                  size_t n) const {
-  // Packets of eight neighbouring rays walk the hierarchy together: a node is opened when
-  // one of them enters it, and each lane keeps its own nearest hit.
+  // On the lanes chosen for the process (PacketLanes).
 #if SAVE_RAY_HAVE_AVX2
-  if (CurrentPacketLanes() == PacketLanes::kWide) return lanes_avx2::CastPackets(*this, origin, directions, t_max, out, n);
+  if (CurrentPacketLanes() == PacketLanes::kWide) {
+    lanes_avx2::CastPackets(*this, origin, directions, t_max, out, n);
+    return;
+  }
 #endif
   lanes_portable::CastPackets(*this, origin, directions, t_max, out, n);
 }

@@ -2,7 +2,13 @@
 // the packet cast. ray_caster.cc includes this file twice, into namespaces of their own:
 // once with eight lanes as two halves of four (SSE, NEON), once compiled for AVX2 with one
 // vector of eight (SAVE_RAY_LANES_256), and picks one at run time (PacketLanes). It has no
-// include guard for that reason, and is part of no other file.
+// include guard for that reason, and is part of no other file. Everything in it stays in
+// the anonymous namespace below and it includes nothing: a function with external linkage,
+// or a header first included here, would be compiled for AVX2 and could be linked into
+// the portable code.
+#if !defined(SAVE_RAY_LANES_256)
+#error "ray_lanes.inc is included by ray_caster.cc only, with SAVE_RAY_LANES_256 defined"
+#endif
 namespace {
 
 // The ray-primitive tests are written once, for a lane type F: float for one ray, F8 for a
@@ -47,9 +53,9 @@ inline bool Any(M4 m) {
 }
 inline float Min(F4 a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
 
+constexpr int kLanes = 8;   // rays per packet
 #if SAVE_RAY_LANES_256
 /* Eight lanes in one 256-bit vector (the AVX2 copy of this file). */
-constexpr int kLanes = 8;
 using F8 = float __attribute__((vector_size(32)));
 using M8 = int32_t __attribute__((vector_size(32)));
 inline F8 Select(M8 m, F8 a, F8 b) {
@@ -66,7 +72,6 @@ inline void SetLane(F8& x, int l, float v) { x[l] = v; }
 #else
 /* Eight lanes as two F4s: eight rays share one walk of the hierarchy, with the arithmetic
    of two. */
-constexpr int kLanes = 8;
 struct M8 {
   M4 a, b;
   int32_t operator[](int l) const { return l < 4 ? a[l] : b[l - 4]; }
@@ -308,16 +313,18 @@ void CastPackets(const Scene& scene, const Eigen::Vector3f& origin, const Eigen:
       }
       SetLane(best_t, l, static_cast<size_t>(l) < lanes ? t_max[i] : -1.0f);
     }
+    // Each lane's instance id with its top bit flipped, so that the signed lane compare
+    // orders ids as the unsigned ids they are (a lone ray compares uint32).
     M8 hit = {}, id = {};
     Walk(scene, r, &best_t, [&](F8 t, M8 active, uint32_t instance) {
-      const int32_t lane_id = static_cast<int32_t>(instance);
+      const int32_t lane_id = static_cast<int32_t>(instance ^ 0x80000000u);
       const M8 take = active & ((t < best_t) | ((t == best_t) & (~hit | (id < lane_id))));
       best_t = Select(take, t, best_t);
       hit |= take;
       id = (id & ~take) | (take & lane_id);
     });
     for (size_t l = 0; l < lanes; ++l) {
-      out[first + l] = hit[l] ? RayHit{true, best_t[l], static_cast<uint32_t>(id[l])} : RayHit{};
+      out[first + l] = hit[l] ? RayHit{true, best_t[l], static_cast<uint32_t>(id[l]) ^ 0x80000000u} : RayHit{};
     }
   }
 }

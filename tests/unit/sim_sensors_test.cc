@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -266,19 +267,41 @@ TEST(SceneCullingTest, ALargeScenesPrunedTilesKeepEveryPixelOfTheWholeScene) {
 void CheckPacketsAgainstSingleRays();
 
 /* The packet lanes this build and CPU can run, each chosen in turn for the test's body;
-   the widest is chosen again at the end. */
+   the lanes in use before are chosen again at the end. */
 class EachPacketLanes {
  public:
-  EachPacketLanes() {
+  EachPacketLanes() : before_(CurrentPacketLanes()) {
     lanes_.push_back(PacketLanes::kPortable);
     if (WideLanesAvailable()) lanes_.push_back(PacketLanes::kWide);
   }
-  ~EachPacketLanes() { SetPacketLanes(PacketLanes::kWide); }
+  ~EachPacketLanes() { SetPacketLanes(before_); }
   const std::vector<PacketLanes>& lanes() const { return lanes_; }
 
  private:
+  PacketLanes before_;
   std::vector<PacketLanes> lanes_;
 };
+
+/* Whether two float arrays hold the same bits (== would take -0 for +0). */
+bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+/* The wide lanes exist exactly where the build and the CPU can run them, are the default
+   there, and can be set and set back. */
+TEST(ScenePacketTest, TheWideLanesAreUsedWhereTheCpuHasAvx2) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  EXPECT_EQ(WideLanesAvailable(), __builtin_cpu_supports("avx2") != 0);
+#else
+  EXPECT_FALSE(WideLanesAvailable());
+#endif
+  const PacketLanes best = WideLanesAvailable() ? PacketLanes::kWide : PacketLanes::kPortable;
+  EXPECT_EQ(CurrentPacketLanes(), best);
+  EXPECT_EQ(SetPacketLanes(PacketLanes::kPortable), PacketLanes::kPortable);
+  EXPECT_EQ(CurrentPacketLanes(), PacketLanes::kPortable);
+  EXPECT_EQ(SetPacketLanes(PacketLanes::kWide), best);
+  EXPECT_EQ(CurrentPacketLanes(), best);
+}
 
 /* Packets of eight walk the hierarchy together; each ray must still get exactly what it
    gets alone, whatever its neighbours do: rays in random directions (no two alike), from
@@ -311,7 +334,7 @@ TEST(ScenePacketTest, TheCameraSeesTheSameOnEitherLanes) {
       SetPacketLanes(PacketLanes::kWide);
       const DepthImage wide = camera.Render(scene, pose, nullptr);
       EXPECT_EQ(portable.instance_ids, wide.instance_ids) << file;
-      EXPECT_EQ(portable.xyz_W, wide.xyz_W) << file;   // bit for bit
+      EXPECT_TRUE(SameBits(portable.xyz_W, wide.xyz_W)) << file;
       EXPECT_GT(std::count(wide.point_hit.begin(), wide.point_hit.end(), 1), 1000) << file;
     }
   }
@@ -371,36 +394,41 @@ void CheckPacketsAgainstSingleRays() {
 
 /* Two objects whose faces coincide (a cabinet's door flush with its frame, a crate
    imported twice) meet a ray at exactly the same distance: the larger instance id is
-   seen, alone, in a packet, and in any order the walk takes. */
+   seen, alone, in a packet, and in any order the walk takes; ids are unsigned, so past
+   2^31 too. */
 TEST(ScenePacketTest, ASurfaceTwoObjectsShareShowsTheLargerId) {
-  WorldSpec world;
   const auto crate = CrateModel("crate", {-0.3, -0.3, 0.0}, {0.3, 0.3, 0.6});
-  for (const uint32_t id : {5u, 3u, 4u}) {
-    ObjectSpec o;
-    o.id = id;
-    o.name = "crate_" + std::to_string(id);
-    o.class_name = "crate";
-    o.model = crate;
-    o.pose = {2.0, 0.0, 0.0, 0.0};
-    world.objects.push_back(o);
-  }
-  const Scene scene(world);
-  std::vector<Eigen::Vector3f> directions;
-  for (int i = 0; i < 13; ++i) directions.push_back(Eigen::Vector3f(1.0f, 0.02f * (i - 6), -0.01f * i).normalized());
-  std::vector<float> t_max(directions.size(), 5.0f);
-  const Eigen::Vector3f origin(0.0f, 0.0f, 0.3f);
-  const EachPacketLanes each;
-  for (const PacketLanes lanes : each.lanes()) {
-    SetPacketLanes(lanes);
-    std::vector<RayHit> batch(directions.size());
-    scene.Cast(origin, directions.data(), t_max.data(), batch.data(), batch.size());
-    for (size_t i = 0; i < directions.size(); ++i) {
-      const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
-      ASSERT_TRUE(one.hit) << i;
-      EXPECT_EQ(one.instance_id, 5u) << i;
-      EXPECT_NEAR(one.t * directions[i].x(), 1.7f, 1e-5f) << i;   // the near face at x = 1.7 m
-      EXPECT_EQ(batch[i].instance_id, 5u) << i;
-      EXPECT_EQ(batch[i].t, one.t) << i;
+  const std::vector<std::pair<std::vector<uint32_t>, uint32_t>> cases = {
+      {{5u, 3u, 4u}, 5u}, {{0x80000001u, 7u, 0x7FFFFFFFu}, 0x80000001u}};
+  for (const auto& [ids, largest] : cases) {
+    WorldSpec world;
+    for (const uint32_t id : ids) {
+      ObjectSpec o;
+      o.id = id;
+      o.name = "crate_" + std::to_string(id);
+      o.class_name = "crate";
+      o.model = crate;
+      o.pose = {2.0, 0.0, 0.0, 0.0};
+      world.objects.push_back(o);
+    }
+    const Scene scene(world);
+    std::vector<Eigen::Vector3f> directions;
+    for (int i = 0; i < 13; ++i) directions.push_back(Eigen::Vector3f(1.0f, 0.02f * (i - 6), -0.01f * i).normalized());
+    std::vector<float> t_max(directions.size(), 5.0f);
+    const Eigen::Vector3f origin(0.0f, 0.0f, 0.3f);
+    const EachPacketLanes each;
+    for (const PacketLanes lanes : each.lanes()) {
+      SetPacketLanes(lanes);
+      std::vector<RayHit> batch(directions.size());
+      scene.Cast(origin, directions.data(), t_max.data(), batch.data(), batch.size());
+      for (size_t i = 0; i < directions.size(); ++i) {
+        const RayHit one = scene.Cast(origin, directions[i], t_max[i]);
+        ASSERT_TRUE(one.hit) << i;
+        EXPECT_EQ(one.instance_id, largest) << i;
+        EXPECT_NEAR(one.t * directions[i].x(), 1.7f, 1e-5f) << i;   // the near face at x = 1.7 m
+        EXPECT_EQ(batch[i].instance_id, largest) << i;
+        EXPECT_EQ(batch[i].t, one.t) << i;
+      }
     }
   }
 }
