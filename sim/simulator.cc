@@ -72,8 +72,12 @@ std::string Simulator::Describe(int64_t contact) const {
 
 uint64_t Simulator::Begin(const Motion& motion, const PathOptions& options, const Pose2D& goal, bool check_goal) {
   if (active_) Abort(active_->id, "interrupted by a new motion");
-  active_ = std::make_unique<ActiveMotion>(ActiveMotion{next_motion_id_++, motion, goal, check_goal});
+  active_ = std::make_unique<ActiveMotion>();
   ActiveMotion& m = *active_;
+  m.id = next_motion_id_++;
+  m.motion = motion;
+  m.goal = goal;
+  m.check_goal = check_goal;
   m.t_start = sim_time_s_;
   m.capture_period = options.capture_rate_hz > 0 ? 1.0 / options.capture_rate_hz : 0.0;
   m.pose_period = options.pose_rate_hz > 0 ? 1.0 / options.pose_rate_hz : 0.0;
