@@ -1,6 +1,7 @@
 #include "sim/world/ray_caster.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -17,7 +18,6 @@
 #else
 #define SAVE_RAY_HAVE_AVX2 0
 #endif
-#include <atomic>
 
 #include <Eigen/Geometry>
 

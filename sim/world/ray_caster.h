@@ -60,8 +60,8 @@ std::vector<ScenePrimitive> WorldPrimitives(const WorldSpec& world);
 /* The lanes Scene's packet casts (Cast of n rays, the camera's) run on. kWide: one AVX2
    vector of eight, where the library was built by GCC for x86-64 and the CPU has AVX2;
    kPortable: two halves of four (SSE, NEON). They give the same hits bit for bit (each
-   lane runs the same IEEE operations, without contraction); kWide is 1.2-1.4x faster on
-   meshes. The default is the widest available. */
+   lane runs the same IEEE operations, without contraction); kWide is 1.2x faster on boxes
+   and 1.3-1.4x on meshes. The default is the widest available. */
 enum class PacketLanes { kPortable = 0, kWide = 1 };
 /* Whether this build and this CPU can cast on kWide lanes. */
 bool WideLanesAvailable();
