@@ -12,6 +12,7 @@
 // replica's capture beside.
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -61,7 +62,9 @@ BenchResult Capture(const WorldSpec& world, const BenchOptions& options) {
     SetPacketLanes(PacketLanes::kPortable);
     portable_ms = bench::MedianMs(options, [&] { camera.Render(scene, pose, nullptr, &portable); });
     SetPacketLanes(PacketLanes::kWide);
-    lanes_agree = portable.xyz_W == ours.xyz_W && portable.instance_ids == ours.instance_ids;
+    // Bit for bit (== would take -0 for +0).
+    lanes_agree = portable.xyz_W.size() == ours.xyz_W.size() && portable.instance_ids == ours.instance_ids &&
+                  std::memcmp(portable.xyz_W.data(), ours.xyz_W.data(), ours.xyz_W.size() * sizeof(float)) == 0;
   }
   result.baseline_ms = bench::MedianMs(options, [&] { camera.Render(bullet, pose, nullptr, &theirs); }, 3);
   const double agreement = Agreement(ours, theirs);

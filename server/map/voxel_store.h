@@ -75,10 +75,7 @@ class VoxelStore {
       for (int i = 0; i < kBlockVoxels; ++i) {
         const float v = block->log_odds[i];
         if (std::isnan(v)) continue;
-        f(VoxelKey{static_cast<uint16_t>(base.x + (i & (kBlockSize - 1))),
-                   static_cast<uint16_t>(base.y + ((i >> kBlockBits) & (kBlockSize - 1))),
-                   static_cast<uint16_t>(base.z + (i >> (2 * kBlockBits)))},
-          v);
+        f(KeyAt(base, i), v);
       }
     }
   }
@@ -95,10 +92,7 @@ class VoxelStore {
         for (int i = first; i < first + 16; ++i) {
           const float v = block->log_odds[i];
           if (!(v >= threshold)) continue;
-          f(VoxelKey{static_cast<uint16_t>(base.x + (i & (kBlockSize - 1))),
-                     static_cast<uint16_t>(base.y + ((i >> kBlockBits) & (kBlockSize - 1))),
-                     static_cast<uint16_t>(base.z + (i >> (2 * kBlockBits)))},
-            v);
+          f(KeyAt(base, i), v);
         }
       }
     }
@@ -123,6 +117,12 @@ class VoxelStore {
   static int Offset(const VoxelKey& k) {
     constexpr int m = kBlockSize - 1;
     return (k.x & m) | ((k.y & m) << kBlockBits) | ((k.z & m) << (2 * kBlockBits));
+  }
+  /* The key of voxel `offset` of the block at `base`: Offset's inverse. */
+  static VoxelKey KeyAt(const VoxelKey& base, int offset) {
+    constexpr int m = kBlockSize - 1;
+    return {static_cast<uint16_t>(base.x + (offset & m)), static_cast<uint16_t>(base.y + ((offset >> kBlockBits) & m)),
+            static_cast<uint16_t>(base.z + (offset >> (2 * kBlockBits)))};
   }
 
   struct IdHash {

@@ -64,8 +64,9 @@ class DepthCamera {
   // Against a Scene the image is cast in tiles of this many pixels a side, each against
   // the part of the scene inside the tile's own pyramid: smaller tiles for a scene of
   // primitives, whose tiles are built anew, larger ones for a scene of meshes, whose tiles
-  // are pruned from its hierarchy (Scene::PrunesInVisible). Each is the fastest of 24, 32,
-  // 48 and 64 px on the worlds of their kind.
+  // are pruned from its hierarchy (Scene::PrunesInVisible). Each was the fastest of 24,
+  // 32, 48 and 64 px on the worlds of their kind on the portable lanes; on AVX2 lanes the
+  // mesh worlds take the same from 48 to 128 px, within 3 %.
   static constexpr int kTilePx = 32;
   static constexpr int kPrunedTilePx = 48;
   CameraModel model_;
