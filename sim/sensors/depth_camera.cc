@@ -81,8 +81,9 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     std::vector<float> t_max;
     std::vector<RayHit> hits;
   };
-  const auto render_pixels = [&](const Scene* tile, int v, int u_begin, int u_end, std::mt19937_64& row_rng,
-                                 std::normal_distribution<float>& noise, RowScratch& rays) {
+  // row_rng and noise: the row's noise stream, null when the capture has no noise.
+  const auto render_pixels = [&](const Scene* tile, int v, int u_begin, int u_end, std::mt19937_64* row_rng,
+                                 std::normal_distribution<float>* noise, RowScratch& rays) {
     const size_t first = static_cast<size_t>(v) * model_.width_px + u_begin;
     const size_t count = static_cast<size_t>(u_end - u_begin);
     rays.d_W.resize(count);
@@ -112,7 +113,7 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
         if (depth < range_min) continue;
         image.depth_m[i] = depth;
         image.instance_ids[i] = hit.instance_id;
-        if (noisy) depth = std::max(range_min, depth + noise(row_rng));
+        if (noisy) depth = std::max(range_min, depth + (*noise)(*row_rng));
         p = origin + (depth / cos_axis) * d_W;
         kind[i] = 1;
       }
@@ -123,15 +124,20 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     }
   };
   // A band of tile rows; each image row keeps its own noise stream across the tiles, so the
-  // noise does not depend on the tiling or on how the bands are split between threads.
+  // noise does not depend on the tiling or on how the bands are split between threads. A
+  // capture without noise seeds none (seeding a generator writes 312 words).
   const auto render_bands = [&](int band_begin, int band_end, RowScratch& rays, Scene& tile) {
     for (int band = band_begin; band < band_end; ++band) {
       const int v_begin = band * tile_h, v_end = std::min(model_.height_px, v_begin + tile_h);
       std::vector<std::mt19937_64> rngs;
       std::vector<std::normal_distribution<float>> noises;
-      for (int v = v_begin; v < v_end; ++v) {
-        rngs.emplace_back(noise_seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(v + 1));
-        noises.emplace_back(0.0f, static_cast<float>(model_.depth_noise_stddev_m));
+      if (noisy) {
+        rngs.reserve(static_cast<size_t>(v_end - v_begin));
+        noises.reserve(static_cast<size_t>(v_end - v_begin));
+        for (int v = v_begin; v < v_end; ++v) {
+          rngs.emplace_back(noise_seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(v + 1));
+          noises.emplace_back(0.0f, static_cast<float>(model_.depth_noise_stddev_m));
+        }
       }
       for (int u_begin = 0; u_begin < model_.width_px; u_begin += tile_w) {
         const int u_end = std::min(model_.width_px, u_begin + tile_w);
@@ -146,7 +152,10 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
           tiles_of->Visible(X_WC, pyramid, &tile);
         }
         const Scene* target = tiles_of ? &tile : nullptr;
-        for (int v = v_begin; v < v_end; ++v) render_pixels(target, v, u_begin, u_end, rngs[v - v_begin], noises[v - v_begin], rays);
+        for (int v = v_begin; v < v_end; ++v) {
+          const size_t row = static_cast<size_t>(v - v_begin);
+          render_pixels(target, v, u_begin, u_end, noisy ? &rngs[row] : nullptr, noisy ? &noises[row] : nullptr, rays);
+        }
       }
     }
   };
