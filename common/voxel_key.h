@@ -48,10 +48,16 @@ class KeyMath {
 
   /* false when the coordinate lies outside the key range (or is NaN). */
   bool ToKey(double c, uint16_t* key) const {
-    // Range-checked before the cast: a huge coordinate must not overflow the int.
-    const double v = std::floor(inverse_ * c);
-    if (!(v >= -kTreeMax && v < kTreeMax)) return false;
-    *key = static_cast<uint16_t>(static_cast<int>(v) + kTreeMax);
+    // floor(s) is in [-kTreeMax, kTreeMax) exactly when s is (the bounds are integers, and
+    // NaN is in neither): range-checked before the cast, so a huge coordinate cannot
+    // overflow the int. Then floor by hand, as truncation moved down for a negative
+    // fraction: the same value as std::floor, without its call into libm on a target
+    // without SSE4.1 (three per point of every scan).
+    const double s = inverse_ * c;
+    if (!(s >= -kTreeMax && s < kTreeMax)) return false;
+    int v = static_cast<int>(s);
+    v -= s < static_cast<double>(v);
+    *key = static_cast<uint16_t>(v + kTreeMax);
     return true;
   }
   /* The planner's points are floats, as OctoMap's point3d. */

@@ -302,7 +302,7 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
   // reconstruction from objects.csv, an arrow per view reached, a path from the spawn.
   EXPECT_EQ(ReadAll(dir / "map.png").substr(1, 3), "PNG");
   const auto data_lines = [&](const char* file) {
-    std::vector<std::vector<double>> rows;
+    std::vector<std::vector<double>> data;
     std::istringstream in(ReadAll(dir / "map" / file));
     std::string row;
     while (std::getline(in, row)) {
@@ -310,9 +310,9 @@ TEST_F(ExploreCliTest, AnSaveEpisodeInUnitRoomDetectsEveryObjectAndEndsDone) {
       std::istringstream fields(row);
       std::vector<double> v;
       for (double x; fields >> x;) v.push_back(x);
-      rows.push_back(v);
+      data.push_back(v);
     }
-    return rows;
+    return data;
   };
   const auto objects_dat = data_lines("objects.dat");
   EXPECT_GT(objects_dat.size(), 100u);
