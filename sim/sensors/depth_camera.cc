@@ -17,9 +17,12 @@ DepthCamera::DepthCamera(const CameraModel& model, int threads) : model_(model) 
   const double f = model.FocalPx();
   const double cx = 0.5 * model.width_px, cy = 0.5 * model.height_px;
   directions_C_.reserve(static_cast<size_t>(model.width_px) * model.height_px);
+  t_max_C_.reserve(directions_C_.capacity());
   for (int v = 0; v < model.height_px; ++v) {
     for (int u = 0; u < model.width_px; ++u) {
       directions_C_.push_back(Eigen::Vector3d(f, cx - u - 0.5, cy - v - 0.5).normalized().cast<float>());
+      // x: the ray's component along the optical axis.
+      t_max_C_.push_back(static_cast<float>(model.range_max_m) / directions_C_.back().x());
     }
   }
 }
@@ -89,38 +92,45 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     rays.d_W.resize(count);
     rays.t_max.resize(count);
     rays.hits.resize(count);
-    for (size_t k = 0; k < count; ++k) {
-      const Eigen::Vector3f& d_C = directions_C_[first + k];
-      rays.d_W[k] = R_WC * d_C;
-      rays.t_max[k] = range_max / d_C.x();   // d_C.x(): the ray's component along the optical axis
-    }
+    for (size_t k = 0; k < count; ++k) rays.d_W[k] = R_WC * directions_C_[first + k];
+    std::copy_n(t_max_C_.begin() + static_cast<std::ptrdiff_t>(first), count, rays.t_max.begin());
     if (tile != nullptr) {
       tile->Cast(origin, rays.d_W.data(), rays.t_max.data(), rays.hits.data(), count);
     } else {
       for (size_t k = 0; k < count; ++k) rays.hits[k] = caster.Cast(origin, rays.d_W[k], rays.t_max[k]);
     }
+    // The image's arrays through pointers of this loop's own: a store to `kind` (bytes,
+    // which may alias anything) would otherwise make the compiler reload every vector's
+    // data pointer for the next pixel.
+    float* const depth_m = image.depth_m.data();
+    uint32_t* const instance_ids = image.instance_ids.data();
+    float* const xyz_W = image.xyz_W.data();
+    uint32_t* const point_ids = image.point_ids.data();
+    uint8_t* const kinds = kind.data();
+    const Eigen::Vector3f* const d_Ws = rays.d_W.data();
+    const RayHit* const hits = rays.hits.data();
     for (size_t k = 0; k < count; ++k) {
       const size_t i = first + k;
-      const Eigen::Vector3f& d_W = rays.d_W[k];
+      const Eigen::Vector3f& d_W = d_Ws[k];
       const float cos_axis = directions_C_[i].x();
-      const RayHit& hit = rays.hits[k];
+      const RayHit& hit = hits[k];
       Eigen::Vector3f p;
       if (!hit.hit) {
         p = origin + (2.0f * range_max) * d_W;
-        kind[i] = 2;
+        kinds[i] = 2;
       } else {
         float depth = hit.t * cos_axis;
         if (depth < range_min) continue;
-        image.depth_m[i] = depth;
-        image.instance_ids[i] = hit.instance_id;
+        depth_m[i] = depth;
+        instance_ids[i] = hit.instance_id;
         if (noisy) depth = std::max(range_min, depth + (*noise)(*row_rng));
         p = origin + (depth / cos_axis) * d_W;
-        kind[i] = 1;
+        kinds[i] = 1;
       }
-      image.xyz_W[3 * i] = p.x();
-      image.xyz_W[3 * i + 1] = p.y();
-      image.xyz_W[3 * i + 2] = p.z();
-      image.point_ids[i] = hit.instance_id;
+      xyz_W[3 * i] = p.x();
+      xyz_W[3 * i + 1] = p.y();
+      xyz_W[3 * i + 2] = p.z();
+      point_ids[i] = hit.instance_id;
     }
   };
   // A band of tile rows; each image row keeps its own noise stream across the tiles, so the

@@ -72,6 +72,7 @@ class DepthCamera {
   CameraModel model_;
   int threads_ = 1;
   std::vector<Eigen::Vector3f> directions_C_;   // unit pixel rays in C, row-major
+  std::vector<float> t_max_C_;                  // per pixel: how far along its ray the range reaches
   mutable std::vector<uint8_t> pixel_kind_scratch_;   // per pixel: 0 no point, 1 hit, 2 no return
 };
 
