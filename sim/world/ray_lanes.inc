@@ -69,6 +69,8 @@ inline bool Any(M8 m) { return _mm256_movemask_ps(reinterpret_cast<F8>(m)) != 0;
 inline float Min(F8 x) { return Min(Min2(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1))); }
 inline F8 Broadcast8(float x) { return F8{} + x; }
 inline void SetLane(F8& x, int l, float v) { x[l] = v; }
+/* The eight lanes from v[0..7], built in registers. */
+inline F8 FromLanes(const float* v) { return F8{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]}; }
 #else
 /* Eight lanes as two F4s: eight rays share one walk of the hierarchy, with the arithmetic
    of two. */
@@ -113,6 +115,7 @@ inline bool Any(M8 m) { return Any(m.a | m.b); }
 inline float Min(F8 x) { return Min(Min2(x.a, x.b)); }
 inline F8 Broadcast8(float x) { return F8{F4{} + x, F4{} + x}; }
 inline void SetLane(F8& x, int l, float v) { x.Set(l, v); }
+inline F8 FromLanes(const float* v) { return F8{F4{v[0], v[1], v[2], v[3]}, F4{v[4], v[5], v[6], v[7]}}; }
 #endif
 inline bool Any(bool m) { return m; }
 inline float Min(float a) { return a; }
@@ -302,17 +305,22 @@ void CastPackets(const Scene& scene, const Eigen::Vector3f& origin, const Eigen:
   for (size_t first = 0; first < n; first += kLanes) {
     const size_t lanes = std::min<size_t>(kLanes, n - first);
     Rays<F8> r;
-    F8 best_t{};
     for (int k = 0; k < 3; ++k) r.o[k] = origin[k];
+    // The lanes are gathered into registers whole: set one by one in memory, each vector
+    // would be read back before its eight stores could be forwarded to the read. The
+    // inverses divide lane by lane, the same IEEE division as one ray's.
+    float d[3][kLanes], range[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       // A short packet is filled up with its first ray and no range: a lane that never hits.
       const size_t i = first + (static_cast<size_t>(l) < lanes ? l : 0);
-      for (int k = 0; k < 3; ++k) {
-        SetLane(r.d[k], l, directions[i][k]);
-        SetLane(r.inv[k], l, 1.0f / directions[i][k]);
-      }
-      SetLane(best_t, l, static_cast<size_t>(l) < lanes ? t_max[i] : -1.0f);
+      for (int k = 0; k < 3; ++k) d[k][l] = directions[i][k];
+      range[l] = static_cast<size_t>(l) < lanes ? t_max[i] : -1.0f;
     }
+    for (int k = 0; k < 3; ++k) {
+      r.d[k] = FromLanes(d[k]);
+      r.inv[k] = 1.0f / r.d[k];
+    }
+    F8 best_t = FromLanes(range);
     // Each lane's instance id with its top bit flipped, so that the signed lane compare
     // orders ids as the unsigned ids they are (a lone ray compares uint32).
     M8 hit = {}, id = {};
