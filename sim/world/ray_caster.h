@@ -99,8 +99,9 @@ class Scene final : public RayCaster {
      room of boxes: a few per tile, the tightest tree); over it, it prunes this scene's own
      hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where
      rebuilding cost 6x the casts it saved). A pruned scene copies the nodes that cross the
-     pyramid's faces and links to this scene's subtrees wholly inside it, so it must not
-     outlive this scene; its own Visible() is this scene's. */
+     pyramid's faces and links to this scene's subtrees wholly inside it and to the
+     smallest ones across (Prune), so it must not outlive this scene; its own Visible() is
+     this scene's. */
   static constexpr size_t kMaxRebuiltPrimitives = 4096;
   /* Whether Visible() prunes this scene's hierarchy rather than building one. */
   bool PrunesInVisible() const { return primitives_.size() > kMaxRebuiltPrimitives; }
@@ -128,8 +129,8 @@ class Scene final : public RayCaster {
   static constexpr int32_t kLink = -1;
   // The walks of both forms of Cast (ray_lanes.inc) read the hierarchy through it.
   friend struct SceneParts;
-  /* Visible() of a large scene: this hierarchy pruned to the pyramid, its primitives
-     copied in leaf order, without a rebuild. */
+  /* Visible() of a large scene: this hierarchy pruned to the pyramid, without a rebuild:
+     links to this scene's nodes and the inner nodes above them, no primitives of its own. */
   void Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
