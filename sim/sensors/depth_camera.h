@@ -66,7 +66,8 @@ class DepthCamera {
   // primitives, whose tiles are built anew, larger ones for a scene of meshes, whose tiles
   // are pruned from its hierarchy (Scene::PrunesInVisible). Each was the fastest of 24,
   // 32, 48 and 64 px on the worlds of their kind on the portable lanes; on AVX2 lanes the
-  // mesh worlds take the same from 48 to 128 px, within 3 %.
+  // mesh worlds take the same from 48 to 128 px, within 3 %, and from 32 to 64 px once the
+  // tiles linked the small subtrees across their faces.
   static constexpr int kTilePx = 32;
   static constexpr int kPrunedTilePx = 48;
   CameraModel model_;
