@@ -272,11 +272,19 @@ Scene::Scene(const WorldSpec& world) {
 void Scene::BuildFrom(const std::vector<ScenePrimitive>& all) {
   std::vector<Eigen::Vector3f> lo(all.size()), hi(all.size());
   for (size_t i = 0; i < all.size(); ++i) Bounds(all[i], &lo[i], &hi[i]);
+  // What a packet's test of one primitive costs, in visits of an inner node (its two
+  // children's box tests, the nearer first, the stack): in a hierarchy the tiles are pruned
+  // from (a mesh world's 100 k triangles and more, walked through links into a tree out of
+  // the cache) a test is half a visit, in a tile's own small tree one. Measured: a half made
+  // rococolab.world's capture 5 % faster and left prof_office.world's as it was, and made
+  // the box replicas' tiles 5 % slower; a half for triangles only, in a tree of triangles
+  // and boxes, made prof_office.world's 30 % slower.
+  const float test_cost = all.size() > kMaxRebuiltPrimitives ? 0.5f : 1.0f;
   std::vector<int> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   nodes_.clear();
   nodes_.reserve(2 * all.size() + 1);
-  if (!all.empty()) Build(order, 0, static_cast<int>(order.size()), lo, hi, 0);
+  if (!all.empty()) Build(order, 0, static_cast<int>(order.size()), lo, hi, test_cost, 0);
   primitives_.clear();
   primitives_.reserve(all.size());
   for (const int i : order) primitives_.push_back(all[i]);
@@ -493,7 +501,7 @@ int Scene::depth() const {
 }
 
 int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
-                 const std::vector<Eigen::Vector3f>& hi, int depth) {
+                 const std::vector<Eigen::Vector3f>& hi, float test_cost, int depth) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
   Eigen::Vector3f box_lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
@@ -517,14 +525,15 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
     return index;
   }
   // Binned surface-area heuristic: of 16 candidate planes per axis, split where
-  // (area of left box x primitives left) + (area of right box x primitives right) is
-  // smallest; stay a leaf when no split beats testing every primitive here.
+  // (area of the box: its visit) + test_cost x ((area of left box x primitives left) +
+  // (the same on the right)) is smallest; stay a leaf when no split beats testing every
+  // primitive here.
   constexpr int kBins = 16;
   const auto area = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
     const Eigen::Vector3f e = (b - a).cwiseMax(0.0f);
     return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
   };
-  float best_cost = area(box_lo, box_hi) * static_cast<float>(end - begin);
+  float best_cost = test_cost * area(box_lo, box_hi) * static_cast<float>(end - begin);
   int best_axis = -1, best_bin = 0;
   for (int axis = 0; axis < 3 && depth < kMedianDepth; ++axis) {
     const float span = c_hi[axis] - c_lo[axis];
@@ -559,10 +568,10 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
         r_hi = r_hi.cwiseMax(bin_hi[b]);
       }
       if (nl == 0 || nr == 0) continue;
-      // One extra box test per child is the price of descending.
-      const float cost = area(box_lo, box_hi) + area(l_lo, l_hi) * nl + area(r_lo, r_hi) * nr;
-      if (cost < best_cost) {
-        best_cost = cost;
+      // Descending costs the visit of this node (its two children's box tests).
+      const float split_cost = area(box_lo, box_hi) + test_cost * (area(l_lo, l_hi) * nl + area(r_lo, r_hi) * nr);
+      if (split_cost < best_cost) {
+        best_cost = split_cost;
         best_axis = axis;
         best_bin = split;
       }
@@ -590,8 +599,8 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
     std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                      [&](int a, int b) { return lo[a][axis] + hi[a][axis] < lo[b][axis] + hi[b][axis]; });
   }
-  Build(order, begin, mid, lo, hi, depth + 1);
-  const int right = Build(order, mid, end, lo, hi, depth + 1);
+  Build(order, begin, mid, lo, hi, test_cost, depth + 1);
+  const int right = Build(order, mid, end, lo, hi, test_cost, depth + 1);
   nodes_[index].first = right;
   nodes_[index].count = 0;
   return index;

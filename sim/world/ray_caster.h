@@ -134,8 +134,10 @@ class Scene final : public RayCaster {
   void Prune(const Eigen::Isometry3d& X_WC, const Pyramid& pyramid, Scene* out) const;
   /* The hierarchy over `all` (large_ set by the caller). */
   void BuildFrom(const std::vector<ScenePrimitive>& all);
+  /* The subtree over order[begin, end) (lo, hi: each primitive's box), a primitive's test
+     costing test_cost visits of an inner node (BuildFrom says which). */
   int Build(std::vector<int>& order, int begin, int end, const std::vector<Eigen::Vector3f>& lo,
-            const std::vector<Eigen::Vector3f>& hi, int depth);
+            const std::vector<Eigen::Vector3f>& hi, float test_cost, int depth);
 
   std::vector<ScenePrimitive> primitives_;   // in leaf order
   std::vector<Node> nodes_;                  // nodes_[0] is the root; left child follows its parent
