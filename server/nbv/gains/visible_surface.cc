@@ -3,8 +3,7 @@
 // reveals at most one surface point, so this counts the surface a view can add, in voxels,
 // rather than the depth of unknown air behind it; an object's hidden interior, shut in
 // by its seen surface, adds nothing. s-ave-plus judges saturation on it.
-#include <unordered_set>
-
+#include "server/map/key_set.h"
 #include "server/nbv/gain_walk.h"
 
 namespace save::planner {
@@ -13,15 +12,18 @@ namespace {
 struct VisibleSurface {
   static constexpr bool kNeedsEntropy = false;
   bool ray_done = false;
-  std::unordered_set<uint64_t> voxels;
+  // The distinct voxels met, in a flat table: most rays meet a voxel another ray met
+  // before, and a node-based set's lookups and allocations were a tenth of a gain.
+  KeySet voxels;
+  uint32_t count = 0;
   void InBox(const InBoxVoxel& v, const SemanticMap&) {
     if (ray_done || v.state == VoxelState::kFree) return;
     ray_done = true;   // the first voxel that is not free ends what this ray can reveal
-    if (v.state == VoxelState::kUnknown) voxels.insert(v.key.Pack());
+    if (v.state == VoxelState::kUnknown) count += voxels.Insert(v.key.Pack(), count) == count;
   }
   bool RayDone() const { return ray_done; }   // the walk stops there: what follows scores nothing
   void EndRay(const RayOutcome&) { ray_done = false; }
-  double Result() const { return static_cast<double>(voxels.size()); }
+  double Result() const { return static_cast<double>(count); }
 };
 
 }  // namespace
