@@ -568,8 +568,9 @@ int Scene::Build(std::vector<int>& order, int begin, int end, const std::vector<
         r_hi = r_hi.cwiseMax(bin_hi[b]);
       }
       if (nl == 0 || nr == 0) continue;
-      // Descending costs the visit of this node (its two children's box tests).
-      const float split_cost = area(box_lo, box_hi) + test_cost * (area(l_lo, l_hi) * nl + area(r_lo, r_hi) * nr);
+      // Descending costs the visit of this node (its two children's box tests). Summed in
+      // the order the cost always was, so that at a test_cost of 1 the trees are the same.
+      const float split_cost = area(box_lo, box_hi) + test_cost * area(l_lo, l_hi) * nl + test_cost * area(r_lo, r_hi) * nr;
       if (split_cost < best_cost) {
         best_cost = split_cost;
         best_axis = axis;
