@@ -78,7 +78,8 @@ class Scene final : public RayCaster {
   /* An empty scene, which no ray hits: something for Visible() to fill. */
   Scene() = default;
   /* The primitives a pinhole camera at X_WC can hit: those whose box reaches into its
-     viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max).
+     viewing pyramid (half angles tan_h, tan_v of the optical axis, depth up to depth_max),
+     and for a pruned scene (below) a few beside them that no ray in the pyramid can hit.
      Any ray inside the pyramid finds the same surface in it as in the whole scene, with a
      smaller hierarchy to walk. */
   Scene Visible(const Eigen::Isometry3d& X_WC, float tan_h, float tan_v, float depth_max) const&;
@@ -98,10 +99,10 @@ class Scene final : public RayCaster {
   /* Up to this many primitives Visible() builds a new hierarchy over what it keeps (a
      room of boxes: a few per tile, the tightest tree); over it, it prunes this scene's own
      hierarchy to the pyramid instead (a room of meshes, 100 k triangles and more, where
-     rebuilding cost 6x the casts it saved). A pruned scene copies the nodes that cross the
-     pyramid's faces and links to this scene's subtrees wholly inside it and to the
-     smallest ones across (Prune), so it must not outlive this scene; its own Visible() is
-     this scene's. */
+     rebuilding cost 6x the casts it saved). A pruned scene links to this scene's subtrees
+     wholly inside the pyramid and to its leaves, and nodes whose two children are leaves,
+     across the pyramid's faces, under inner nodes of its own (boxed around what they
+     keep), so it must not outlive this scene; its own Visible() is this scene's. */
   static constexpr size_t kMaxRebuiltPrimitives = 4096;
   /* Whether Visible() prunes this scene's hierarchy rather than building one. */
   bool PrunesInVisible() const { return primitives_.size() > kMaxRebuiltPrimitives; }

@@ -13,7 +13,8 @@ struct VisibleSurface {
   static constexpr bool kNeedsEntropy = false;
   bool ray_done = false;
   // The distinct voxels met, in a flat table: most rays meet a voxel another ray met
-  // before, and a node-based set's lookups and allocations were a tenth of a gain.
+  // before, and a node-based set's lookups and allocations were a sixth of S-AvE+'s gain
+  // time.
   KeySet voxels;
   uint32_t count = 0;
   void InBox(const InBoxVoxel& v, const SemanticMap&) {
