@@ -81,7 +81,6 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
   // call), then turned into depths and points.
   struct RowScratch {
     std::vector<Eigen::Vector3f> d_W;
-    std::vector<float> t_max;
     std::vector<RayHit> hits;
   };
   // row_rng and noise: the row's noise stream, null when the capture has no noise.
@@ -90,14 +89,13 @@ void DepthCamera::Render(const RayCaster& caster, const Pose2D& base, std::mt199
     const size_t first = static_cast<size_t>(v) * model_.width_px + u_begin;
     const size_t count = static_cast<size_t>(u_end - u_begin);
     rays.d_W.resize(count);
-    rays.t_max.resize(count);
     rays.hits.resize(count);
     for (size_t k = 0; k < count; ++k) rays.d_W[k] = R_WC * directions_C_[first + k];
-    std::copy_n(t_max_C_.begin() + static_cast<std::ptrdiff_t>(first), count, rays.t_max.begin());
+    const float* const t_max = t_max_C_.data() + first;   // the camera's own, per pixel
     if (tile != nullptr) {
-      tile->Cast(origin, rays.d_W.data(), rays.t_max.data(), rays.hits.data(), count);
+      tile->Cast(origin, rays.d_W.data(), t_max, rays.hits.data(), count);
     } else {
-      for (size_t k = 0; k < count; ++k) rays.hits[k] = caster.Cast(origin, rays.d_W[k], rays.t_max[k]);
+      for (size_t k = 0; k < count; ++k) rays.hits[k] = caster.Cast(origin, rays.d_W[k], t_max[k]);
     }
     // The image's arrays through pointers of this loop's own: a store to `kind` (bytes,
     // which may alias anything) would otherwise make the compiler reload every vector's
