@@ -1,10 +1,15 @@
-// OcclusionGrid: where an occupied voxel might be, coarsely — one byte per cell of 4 x 4 x 4
-// voxels (20 cm at 5 cm), set for every cell that holds an occupied voxel and for its 26
-// neighbours. A segment whose sample points (a cell apart) all fall in clear cells cannot
-// pass through an occupied voxel: every point of the segment lies within half a cell of a
-// sample, so in its cell or a neighbour of it. The gain walk skips the clear start of the
-// stretch before the target's box (ForEachRayKey's skip_until), which leaves the scores
-// unchanged.
+// OcclusionGrid: where an occupied voxel might be, coarsely — one byte per cell of 2 x 2 x 2
+// voxels (10 cm at 5 cm), set for every cell that holds a voxel within two keys of an
+// occupied one on every axis (the occupied voxels grown by two voxels). A sample point in a
+// clear cell has no occupied voxel within two voxels of it, so a segment whose sample
+// points, 0.95 of four voxels apart (every point of it within 1.9 voxels of one), all fall
+// in clear cells cannot pass through an occupied voxel, with a tenth of a voxel to spare
+// for the DDA's rounding. The gain walk skips the clear start of the stretch before the
+// target's box (ForEachRayKey's skip_until), which leaves the scores unchanged.
+//
+// The flags follow the surfaces closely: a ray that descends toward the floor is known
+// clear to 15–25 cm above it, where cells of four voxels grown by a cell gave 20–40 cm,
+// and most rays to an object's lower half pass that close to the floor.
 //
 // Built from one state of a map; immutable after, so any number of threads may query it.
 #pragma once
@@ -22,16 +27,21 @@ class OcclusionGrid {
  public:
   explicit OcclusionGrid(const SemanticMap& map);
   /* How far along the segment from `origin` along unit `direction` for `length` metres
-     no occupied voxel can be: `length` when it is all clear, else up to half a cell past
-     the last clear sample before the first that may hold one (0 when that is the first). */
+     no occupied voxel can be: `length` when it is all clear, else up to half a spacing
+     past the last clear sample before the first that may hold one (0 when that is the
+     first). */
   double ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
 
  private:
-  static constexpr int kCellBits = 2;   // 4 voxels per cell edge
+  static constexpr int kCellBits = 1;     // 2 voxels per cell edge
+  static constexpr int kGrowVoxels = 2;   // the occupied voxels grown by this many on each side
+  // The samples' spacing, as a share of twice the growth: half a spacing is less than the
+  // growth by a tenth of a voxel.
+  static constexpr double kSpacingOfGrowth = 0.95;
   bool MayOcclude(const Eigen::Vector3d& p) const;
 
   KeyMath math_;
-  double cell_m_;
+  double spacing_m_;
   int x0_ = 0, y0_ = 0, z0_ = 0, nx_ = 0, ny_ = 0, nz_ = 0;   // the cells held, in cell units
   std::vector<uint8_t> flags_;
 };

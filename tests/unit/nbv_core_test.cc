@@ -300,9 +300,9 @@ TEST(RayKeysTest, AWalkThatSkipsVisitsTheFullWalksVoxelsFromWhereItStarts) {
   }
 }
 
-TEST(OcclusionGridTest, ASegmentIsClearUpToHalfACellPastTheLastClearSample) {
-  // One occupied voxel at x 1.00-1.05 m: its 20 cm cell [1.0, 1.2) and the neighbours
-  // [0.8, 1.0) and [1.2, 1.4) may occlude.
+TEST(OcclusionGridTest, ASegmentIsClearUpToHalfASpacingPastTheLastClearSample) {
+  // One occupied voxel at x 1.00-1.05, y and z 0-0.05 m. Grown by two voxels it spans x
+  // 0.90-1.15 and y, z -0.10-0.15, so the 10 cm cells x 0.9-1.2, y and z -0.1-0.2 are set.
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
   VoxelKey k;
   ASSERT_TRUE(map.keys().ToKey(1.025f, 0.025f, 0.025f, &k));
@@ -310,15 +310,24 @@ TEST(OcclusionGridTest, ASegmentIsClearUpToHalfACellPastTheLastClearSample) {
   map.FinishRestore(0);
   const OcclusionGrid grid(map);
   const Eigen::Vector3d x(1, 0, 0);
-  // From x = 0.01 the samples fall at 0.01, 0.21, 0.41, 0.61 and 0.81 m; the last is in a
-  // flagged cell, so the segment is clear up to half a spacing past 0.61: 3.5 x 0.2 m.
-  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 2.0), 0.7);
-  // Ending at 0.51 m (samples 0.01, 0.21, 0.41, 0.51): all clear.
+  // From x = 0.01 the samples fall 0.19 m apart, at 0.01, 0.20, 0.39, 0.58, 0.77 and 0.96;
+  // the last is in a set cell, so the segment is clear up to half a spacing past 0.77:
+  // 4.5 x 0.19 = 0.855 m along it.
+  EXPECT_NEAR(grid.ClearUntil({0.01, 0.01, 0.01}, x, 2.0), 0.855, 1e-12);
+  // Ending at 0.51 m (samples 0.01, 0.20, 0.39, 0.51): all clear.
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.01}, x, 0.5), 0.5);
-  // Starting in a flagged cell: nothing is known clear.
-  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.9, 0.01, 0.01}, x, 2.0), 0.0);
-  // Passing 0.45 m above it (cells two up): clear all the way.
-  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.46}, x, 2.0), 2.0);
+  // Starting in a set cell: nothing is known clear.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.91, 0.01, 0.01}, x, 2.0), 0.0);
+  // Passing 16 cm above the voxel's top (in the cells above the set ones): clear all the way.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.01, 0.01, 0.21}, x, 2.0), 2.0);
+  // 14 cm above it, within two voxels and a cell: in the set cells.
+  EXPECT_NEAR(grid.ClearUntil({0.01, 0.01, 0.19}, x, 2.0), 0.855, 1e-12);
+  // Diagonally down toward it from (0.5, 0.5, 0.5): the sample 0.76 m along, at x 0.939,
+  // y and z 0.061, is the first in a set cell (0.57 m along: x 0.829), so clear to 0.665.
+  const Eigen::Vector3d down = Eigen::Vector3d(1, -1, -1).normalized();
+  EXPECT_NEAR(grid.ClearUntil({0.5, 0.5, 0.5}, down, 2.0), 0.665, 1e-12);
+  // Away from it: clear to the end.
+  EXPECT_DOUBLE_EQ(grid.ClearUntil({0.5, 0.5, 0.5}, -down, 4.0), 4.0);
 }
 
 /* A crate seen from 2 m, and no floor at all: every AVE candidate around it stands on
