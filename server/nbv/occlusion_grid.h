@@ -7,9 +7,9 @@
 // for the DDA's rounding. The gain walk skips the clear start of the stretch before the
 // target's box (ForEachRayKey's skip_until), which leaves the scores unchanged.
 //
-// The flags follow the surfaces closely: a ray that descends toward the floor is known
-// clear to 15–25 cm above it, where cells of four voxels grown by a cell gave 20–40 cm,
-// and most rays to an object's lower half pass that close to the floor.
+// The flags follow the surfaces closely: the first clear cell above an occupied voxel
+// begins 10–15 cm over its top face, where cells of four voxels grown by a cell began
+// 20–35 cm over it, and most rays to an object's lower half pass that close to the floor.
 //
 // Built from one state of a map; immutable after, so any number of threads may query it.
 #pragma once

@@ -330,6 +330,58 @@ TEST(OcclusionGridTest, ASegmentIsClearUpToHalfASpacingPastTheLastClearSample) {
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.5, 0.5, 0.5}, -down, 4.0), 4.0);
 }
 
+/* The property the gain walk relies on: no voxel the full walk of a ray enters before the
+   clear distance is occupied. Random occupied clusters and a floor, rays from random
+   origins (some on voxel and cell boundaries, some along the axes and the diagonals). */
+TEST(OcclusionGridTest, NoVoxelAWalkEntersBeforeTheClearDistanceIsOccupied) {
+  const double res = 0.05;
+  SemanticMap map(res, SensorModel{}, NavGridConfig{});
+  std::mt19937_64 random(41);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto occupy = [&](double x, double y, double z) {
+    VoxelKey k;
+    ASSERT_TRUE(map.keys().ToKey(float(x), float(y), float(z), &k));
+    map.RestoreVoxel(k, 2.0f);
+  };
+  for (double x = -3.0; x < 3.0; x += res) {
+    for (double y = -3.0; y < 3.0; y += res) occupy(x + 0.025, y + 0.025, 0.025);   // the floor
+  }
+  for (int cluster = 0; cluster < 40; ++cluster) {
+    const double cx = -2.5 + 5.0 * unit(random), cy = -2.5 + 5.0 * unit(random), cz = 0.1 + 1.8 * unit(random);
+    for (int v = 0; v < 12; ++v) occupy(cx + 0.3 * unit(random), cy + 0.3 * unit(random), cz + 0.3 * unit(random));
+  }
+  map.FinishRestore(0);
+  const OcclusionGrid grid(map);
+  size_t skipped_voxels = 0;
+  for (int i = 0; i < 60000; ++i) {
+    Eigen::Vector3d o(-2.8 + 5.6 * unit(random), -2.8 + 5.6 * unit(random), 0.1 + 2.0 * unit(random));
+    if (i % 4 == 0) o = (o / 0.1).array().round().matrix() * 0.1;   // on cell (and voxel) boundaries
+    Eigen::Vector3d d(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+    if (i % 7 == 0) d = Eigen::Vector3d(i % 3 == 0, i % 3 == 1, i % 3 == 2) * (i % 2 ? 1.0 : -1.0);
+    if (i % 11 == 0) d = Eigen::Vector3d(1.0, i % 2 ? 1.0 : -1.0, -1.0);
+    d.normalize();
+    const double length = 4.0;
+    const double clear = grid.ClearUntil(o, d, length);
+    const Eigen::Vector3f origin = o.cast<float>(), end = (o + length * d).cast<float>();
+    // The walk from the start, each voxel with the distance at which it is entered: the
+    // skipped walk leaves out exactly those entered before `clear` (ForEachRayKey).
+    std::vector<VoxelKey> full, rest;
+    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+                  [&](const VoxelKey& k) { full.push_back(k); });
+    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+                  [&](const VoxelKey& k) { rest.push_back(k); }, clear);
+    ASSERT_LE(rest.size(), full.size());
+    const size_t left_out = full.size() - rest.size();
+    for (size_t v = 0; v < left_out; ++v) {
+      ASSERT_NE(map.State(full[v]), VoxelState::kOccupied)
+          << "ray " << i << " from " << o.transpose() << " along " << d.transpose() << ": voxel " << v << " of " << left_out
+          << " left out before " << clear << " m is occupied";
+    }
+    skipped_voxels += left_out;
+  }
+  EXPECT_GT(skipped_voxels, 500000u);   // the skips are not all empty
+}
+
 /* A crate seen from 2 m, and no floor at all: every AVE candidate around it stands on
    floor nobody has seen, and the object is processed as unreachable, saying so. */
 TEST(NextBestViewTest, AnObjectWithoutReachableViewsSaysHowItsCandidatesFailed) {
