@@ -218,6 +218,21 @@ TEST(VisibleSurfaceGainTest, CountsTheUnknownVoxelsTheRaysMeetFirst) {
   EXPECT_EQ(ComputeGain(map, q, surface), 15.0);
 }
 
+/* The gain of a query by the metric's scorer on a walk of every ray to the camera's range:
+   no box culling, no skip, no early end. */
+static double ReferenceGain(const SemanticMap& map, const GainQuery& q, const GainMetricInfo& m) {
+  const std::unique_ptr<RayScorer> reference = m.make(map, q);
+  const GainRays& rays = reference->rays();
+  const Eigen::Vector3f origin = rays.origin.cast<float>();
+  for (const Eigen::Vector3d& d : rays.directions) {
+    const Eigen::Vector3f end = rays.RayEnd(d);
+    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
+                  [&](const VoxelKey& k) { return reference->Visit(k, map.LogOdds(k)); });
+    reference->EndRay();
+  }
+  return reference->Result();
+}
+
 TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   // A hand-built scene: a 1 m block of unknown voxels behind a wall of free and occupied ones.
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
@@ -242,28 +257,28 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
   // Every registered metric, through the interface a walk made elsewhere uses.
   ASSERT_EQ(GainMetrics().Names(), "unobserved-voxel, average-entropy, occlusion-aware, rear-side-voxel, "
                                    "rear-side-entropy, proximity-count, area-factor, visible-surface");
+  const OcclusionGrid occluders(map);
   for (const GainMetricInfo* m : GainMetrics().All()) {
-    const std::unique_ptr<RayScorer> reference = m->make(map, q);
-    const GainRays& rays = reference->rays();
-    const Eigen::Vector3f origin = rays.origin.cast<float>();
-    for (const Eigen::Vector3d& d : rays.directions) {
-      const Eigen::Vector3f end = rays.RayEnd(d);
-      ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
-                    [&](const VoxelKey& k) { return reference->Visit(k, map.LogOdds(k)); });
-      reference->EndRay();
-    }
-    EXPECT_EQ(ComputeGain(map, q, *m), reference->Result()) << m->name;
+    const double reference = ReferenceGain(map, q, *m);
+    EXPECT_EQ(ComputeGain(map, q, *m), reference) << m->name;
     // Skipping the clear stretches before the box changes nothing either.
-    const OcclusionGrid occluders(map);
     GainQuery skipping = q;
     skipping.occluders = &occluders;
-    EXPECT_EQ(ComputeGain(map, skipping, *m), reference->Result()) << m->name;
+    EXPECT_EQ(ComputeGain(map, skipping, *m), reference) << m->name;
+    // Nor from a camera in the free space just before the box, within a voxel of its
+    // face (the box's keys start at 1.75 m), on it, or inside it: there the stretch before
+    // the box is short or none.
+    for (const double x : {1.60, 1.70, 1.72, 1.74, 1.75, 1.76, 1.80, 1.95}) {
+      GainQuery near = skipping;
+      near.X_WC.translation().x() = x;
+      EXPECT_EQ(ComputeGain(map, near, *m), ReferenceGain(map, near, *m)) << m->name << " from x = " << x;
+    }
     // Nor walking the rays in chunks on several threads: the voxels are scored in ray
     // order, here 3,072 rays in two chunks, and 19,200 in ten.
     for (const unsigned threads : {2u, 3u}) {
       GainQuery threaded = skipping;
       threaded.threads = threads;
-      EXPECT_EQ(ComputeGain(map, threaded, *m), reference->Result()) << m->name << " on " << threads;
+      EXPECT_EQ(ComputeGain(map, threaded, *m), reference) << m->name << " on " << threads;
       GainQuery finer = threaded;
       finer.rays_h = 160;
       finer.rays_v = 120;
