@@ -25,6 +25,10 @@ OcclusionGrid::OcclusionGrid(const SemanticMap& map)
   nx_ = hi[0] - lo[0] + 1;
   ny_ = hi[1] - lo[1] + 1;
   nz_ = hi[2] - lo[2] + 1;
+  if (static_cast<size_t>(nx_) * ny_ * nz_ > kMaxCells) {
+    usable_ = false;   // a map spread too far for its box of cells: nothing is skipped
+    return;
+  }
   flags_.assign(static_cast<size_t>(nx_) * ny_ * nz_, 0);
   // Each occupied voxel grown by kGrowVoxels: the cells that block touches.
   for (const VoxelKey& k : occupied) {
@@ -49,6 +53,7 @@ bool OcclusionGrid::MayOcclude(const Eigen::Vector3d& p) const {
 }
 
 double OcclusionGrid::ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
+  if (!usable_) return 0.0;
   // Every point within half a sample spacing of a clear sample lies less than kGrowVoxels
   // voxels from it on every axis, so in a voxel at most kGrowVoxels keys from the sample's,
   // none of which is occupied when the sample's cell is clear. The samples a spacing apart

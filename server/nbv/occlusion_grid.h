@@ -11,9 +11,14 @@
 // begins 10–15 cm over its top face, where cells of four voxels grown by a cell began
 // 20–35 cm over it, and most rays to an object's lower half pass that close to the floor.
 //
+// The bytes span the occupied voxels' bounding box, at most kMaxCells of them (32 MiB: a
+// box of 160 x 100 x 2 m). A map spread wider (two far ends of a long path) gets no grid,
+// and its gain walks skip nothing: the same gains, walked in full.
+//
 // Built from one state of a map; immutable after, so any number of threads may query it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -29,7 +34,7 @@ class OcclusionGrid {
   /* How far along the segment from `origin` along unit `direction` for `length` metres
      no occupied voxel can be: `length` when it is all clear, else up to half a spacing
      past the last clear sample before the first that may hold one (0 when that is the
-     first). */
+     first, or when the map is too wide for a grid). */
   double ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
 
  private:
@@ -38,12 +43,14 @@ class OcclusionGrid {
   // The samples' spacing, as a share of twice the growth: half a spacing is less than the
   // growth by a tenth of a voxel.
   static constexpr double kSpacingOfGrowth = 0.95;
+  static constexpr size_t kMaxCells = size_t{1} << 25;
   bool MayOcclude(const Eigen::Vector3d& p) const;
 
   KeyMath math_;
   double spacing_m_;
   int x0_ = 0, y0_ = 0, z0_ = 0, nx_ = 0, ny_ = 0, nz_ = 0;   // the cells held, in cell units
   std::vector<uint8_t> flags_;
+  bool usable_ = true;   // false: the cells would pass kMaxCells, and none were made
 };
 
 }  // namespace save::planner

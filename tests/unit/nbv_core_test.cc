@@ -343,6 +343,15 @@ TEST(OcclusionGridTest, ASegmentIsClearUpToHalfASpacingPastTheLastClearSample) {
   EXPECT_NEAR(grid.ClearUntil({0.5, 0.5, 0.5}, down, 2.0), 0.665, 1e-12);
   // Away from it: clear to the end.
   EXPECT_DOUBLE_EQ(grid.ClearUntil({0.5, 0.5, 0.5}, -down, 4.0), 4.0);
+
+  // A second occupied voxel 1.4 km off: the cells' box, 10,000 x 10,000 x 3 of them, would
+  // pass the grid's 32 Mi, so there is no grid and nothing is known clear.
+  ASSERT_TRUE(map.keys().ToKey(-1000.0f, -1000.0f, 0.025f, &k));
+  map.RestoreVoxel(k, 2.0f);
+  map.FinishRestore(0);
+  const OcclusionGrid wide(map);
+  EXPECT_DOUBLE_EQ(wide.ClearUntil({0.01, 0.01, 0.21}, x, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(wide.ClearUntil({0.5, 0.5, 0.5}, -down, 4.0), 0.0);
 }
 
 /* The property the gain walk relies on: no voxel the full walk of a ray enters before the
