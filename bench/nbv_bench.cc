@@ -14,6 +14,10 @@
 // equals the walk of every ray to the range bit for bit is the unit tests' to check
 // (GainReferenceTest); the detail says how far apart the two are here.
 //
+// nbv.visible_surface_8x160x120: the same eight views scored by visible-surface at
+// s-ave-plus's 160 x 120 rays (the gain of its candidates, most of its episodes' time),
+// against the same OctoMap walk with that metric's scorer; the same agreement.
+//
 // nbv.next_best_view_s_ave: a whole S-AvE NextBestView decision on that map (target,
 // candidates, gains, reachability, path); ours only, on one thread and on the servers'.
 // It agrees when the decision matches one worked out beside it with the OctoMap walk's
@@ -33,6 +37,7 @@
 #include "server/map/octree_io.h"
 #include "server/map/ray_keys.h"
 #include "server/nbv/gains/unobserved_voxel.h"
+#include "server/nbv/gains/visible_surface.h"
 #include "server/nbv/next_best_view.h"
 #include "server/nbv/occlusion_grid.h"
 #include "sim/simulator.h"
@@ -136,8 +141,9 @@ std::vector<GainQuery> Queries(const Scene& scene) {
 bool GainsAgree(double ours, double theirs) { return std::abs(ours - theirs) <= 1.0 + 1e-4 * std::abs(theirs); }
 
 /* The baseline's gain of one query: OctoMap's ray keys and search() per key. */
+template <class Metric = UnobservedVoxel>
 double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const GainQuery& query) {
-  MetricScorer<UnobservedVoxel> scorer(map, query);   // the metric's own scorer, as ComputeGain calls it
+  MetricScorer<Metric> scorer(map, query);   // the metric's own scorer, as ComputeGain calls it
   const GainRays& rays = scorer.rays();
   const Eigen::Vector3d& o = rays.origin;
   const octomap::point3d origin(float(o.x()), float(o.y()), float(o.z()));
@@ -171,12 +177,13 @@ double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const Ga
   return scorer.Result();
 }
 
-BenchResult RunInfoGain(const BenchOptions& options) {
+/* The gains of the queries by `name` (Metric, its scorer), ours against the baseline. */
+template <class Metric>
+BenchResult RunGains(const BenchOptions& options, const char* name, const std::vector<GainQuery>& queries) {
   const Scene& scene = BenchScene();
   const SemanticMap& map = scene.session->map();
-  const std::vector<GainQuery> queries = Queries(scene);
   std::vector<double> ours(queries.size()), theirs(queries.size());
-  const GainMetricInfo& metric = *FindGainMetric("unobserved-voxel");
+  const GainMetricInfo& metric = *FindGainMetric(name);
   BenchResult result;
   bench::TimeOurs(options, [&] {
     // As the planner: one occlusion grid per decision, then the candidates on the threads.
@@ -189,7 +196,7 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   }, &result);
   const std::unique_ptr<octomap::OcTree> tree = BuildOcTree(map);
   result.baseline_ms = bench::MedianMs(options, [&] {
-    for (size_t i = 0; i < queries.size(); ++i) theirs[i] = OctoMapGain(map, *tree, queries[i]);
+    for (size_t i = 0; i < queries.size(); ++i) theirs[i] = OctoMapGain<Metric>(map, *tree, queries[i]);
   }, 3);
   double largest = 0.0;
   result.agree = true;
@@ -204,6 +211,21 @@ BenchResult RunInfoGain(const BenchOptions& options) {
   detail << "; largest difference from the baseline's " << largest;
   result.detail = detail.str();
   return result;
+}
+
+BenchResult RunInfoGain(const BenchOptions& options) {
+  return RunGains<UnobservedVoxel>(options, "unobserved-voxel", Queries(BenchScene()));
+}
+
+/* The same eight views scored as s-ave-plus scores its candidates: visible-surface at its
+   160 x 120 rays. */
+BenchResult RunVisibleSurface(const BenchOptions& options) {
+  std::vector<GainQuery> queries = Queries(BenchScene());
+  for (GainQuery& q : queries) {
+    q.rays_h = 160;
+    q.rays_v = 120;
+  }
+  return RunGains<VisibleSurface>(options, "visible-surface", queries);
 }
 
 /* Whether `decision`, from the spawn with the default parameters, is the one worked out
@@ -265,6 +287,9 @@ BenchResult RunNextBestView(const BenchOptions& options) {
 }  // namespace
 
 SAVE_BENCHMARK("nbv.info_gain_8x320x240", "8 candidates' unobserved-voxel gains at 320x240 rays: ours vs computeRayKeys + search", RunInfoGain);
+SAVE_BENCHMARK("nbv.visible_surface_8x160x120",
+               "the same 8 views' visible-surface gains at s-ave-plus's 160x120 rays: ours vs computeRayKeys + search",
+               RunVisibleSurface);
 SAVE_BENCHMARK("nbv.next_best_view_s_ave", "a whole S-AvE NextBestView on a prof_office map (ours only)", RunNextBestView);
 
 }  // namespace save::planner
