@@ -6,7 +6,9 @@
 namespace save::planner {
 
 OcclusionGrid::OcclusionGrid(const SemanticMap& map)
-    : math_(map.keys()), spacing_m_(kSpacingOfGrowth * 2.0 * kGrowVoxels * map.resolution()) {
+    : math_(map.keys()),
+      cell_m_(map.resolution() * (1 << kCellBits)),
+      spacing_m_(kSpacingOfGrowth * 2.0 * kGrowVoxels * map.resolution()) {
   std::vector<VoxelKey> occupied;
   int lo[3] = {1 << 30, 1 << 30, 1 << 30}, hi[3] = {-(1 << 30), -(1 << 30), -(1 << 30)};
   // Occupied: at or above the threshold, as SemanticMap::StateOf.
@@ -43,27 +45,45 @@ OcclusionGrid::OcclusionGrid(const SemanticMap& map)
   }
 }
 
-bool OcclusionGrid::MayOcclude(const Eigen::Vector3d& p) const {
-  if (flags_.empty()) return false;
-  VoxelKey k;
-  if (!math_.ToKey(float(p.x()), float(p.y()), float(p.z()), &k)) return true;   // off the map: say yes, to be safe
-  const int cx = (k.x >> kCellBits) - x0_, cy = (k.y >> kCellBits) - y0_, cz = (k.z >> kCellBits) - z0_;
-  if (cx < 0 || cy < 0 || cz < 0 || cx >= nx_ || cy >= ny_ || cz >= nz_) return false;
-  return flags_[(static_cast<size_t>(cz) * ny_ + cy) * nx_ + cx] != 0;
-}
-
 double OcclusionGrid::ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const {
   if (!usable_) return 0.0;
+  if (flags_.empty()) return length;
   // Every point within half a sample spacing of a clear sample lies less than kGrowVoxels
   // voxels from it on every axis, so in a voxel at most kGrowVoxels keys from the sample's,
   // none of which is occupied when the sample's cell is clear. The samples a spacing apart
   // leave no point of the segment farther than that from one.
+  //
+  // A segment that leaves the map's key range is known clear nowhere (the range is a box:
+  // its two ends tell). The samples' cells are computed in doubles, the cell coordinate
+  // x / cell + kTreeMax / 2 floored as KeyMath does it: where rounding puts a sample on a
+  // boundary in the neighbouring cell, that cell certifies it as well, the point being
+  // nearer to it than the tenth of a voxel the spacing leaves to spare.
+  VoxelKey first, last;
+  const Eigen::Vector3d end = origin + length * direction;
+  if (!math_.ToKey(origin.x(), origin.y(), origin.z(), &first) || !math_.ToKey(end.x(), end.y(), end.z(), &last)) {
+    return 0.0;
+  }
   const double spacing = spacing_m_;
-  const int samples = static_cast<int>(std::ceil(length / spacing));
+  const double per_cell = 1.0 / cell_m_;
+  constexpr double kCellOffset = KeyMath::kTreeMax >> kCellBits;
+  // The sample's cell, relative to the grid, on each axis: o + t d in cell units.
+  const Eigen::Vector3d u0 = origin * per_cell + Eigen::Vector3d::Constant(kCellOffset) -
+                             Eigen::Vector3d(x0_, y0_, z0_);
+  const Eigen::Vector3d du = direction * per_cell;
+  const int samples = static_cast<int>(length / spacing) + 1;   // the last at `length`
   for (int i = 0; i <= samples; ++i) {
-    if (MayOcclude(origin + std::min(length, i * spacing) * direction)) {
+    const double t = std::min(length, i * spacing);
+    // u >= -kCellOffset - x0 > -2^16: offset by 2^16 before the cast, which then floors.
+    const int cx = static_cast<int>(u0.x() + t * du.x() + 65536.0) - 65536;
+    const int cy = static_cast<int>(u0.y() + t * du.y() + 65536.0) - 65536;
+    const int cz = static_cast<int>(u0.z() + t * du.z() + 65536.0) - 65536;
+    const bool inside = static_cast<unsigned>(cx) < static_cast<unsigned>(nx_) &&
+                        static_cast<unsigned>(cy) < static_cast<unsigned>(ny_) &&
+                        static_cast<unsigned>(cz) < static_cast<unsigned>(nz_);
+    if (inside && flags_[(static_cast<size_t>(cz) * ny_ + cy) * nx_ + cx] != 0) {
       return i == 0 ? 0.0 : std::min(length, (i - 0.5) * spacing);
     }
+    if (t >= length) break;
   }
   return length;
 }

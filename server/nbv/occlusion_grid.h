@@ -34,7 +34,8 @@ class OcclusionGrid {
   /* How far along the segment from `origin` along unit `direction` for `length` metres
      no occupied voxel can be: `length` when it is all clear, else up to half a spacing
      past the last clear sample before the first that may hold one (0 when that is the
-     first, or when the map is too wide for a grid). */
+     first, when the segment leaves the map's key range, or when the map is too wide for a
+     grid). */
   double ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
 
  private:
@@ -44,9 +45,9 @@ class OcclusionGrid {
   // growth by a tenth of a voxel.
   static constexpr double kSpacingOfGrowth = 0.95;
   static constexpr size_t kMaxCells = size_t{1} << 25;
-  bool MayOcclude(const Eigen::Vector3d& p) const;
 
   KeyMath math_;
+  double cell_m_;
   double spacing_m_;
   int x0_ = 0, y0_ = 0, z0_ = 0, nx_ = 0, ny_ = 0, nz_ = 0;   // the cells held, in cell units
   std::vector<uint8_t> flags_;
