@@ -73,7 +73,7 @@ double OcclusionGrid::ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vec
   const int samples = static_cast<int>(length / spacing) + 1;   // the last at `length`
   for (int i = 0; i <= samples; ++i) {
     const double t = std::min(length, i * spacing);
-    // u >= -kCellOffset - x0 > -2^16: offset by 2^16 before the cast, which then floors.
+    // Both ends on the map: u >= -x0 > -2^15. Offset by 2^16 before the cast, which then floors.
     const int cx = static_cast<int>(u0.x() + t * du.x() + 65536.0) - 65536;
     const int cy = static_cast<int>(u0.y() + t * du.y() + 65536.0) - 65536;
     const int cz = static_cast<int>(u0.z() + t * du.z() + 65536.0) - 65536;
