@@ -34,8 +34,8 @@ class OcclusionGrid {
   /* How far along the segment from `origin` along unit `direction` for `length` metres
      no occupied voxel can be: `length` when it is all clear, else up to half a spacing
      past the last clear sample before the first that may hold one (0 when that is the
-     first, when the segment leaves the map's key range, or when the map is too wide for a
-     grid). */
+     first, when the map holds occupied voxels and the segment leaves its key range, or when
+     the map is too wide for a grid). */
   double ClearUntil(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double length) const;
 
  private:

@@ -387,8 +387,8 @@ TEST(OcclusionGridTest, NoVoxelAWalkEntersBeforeTheClearDistanceIsOccupied) {
     const double length = 4.0;
     const double clear = grid.ClearUntil(o, d, length);
     const Eigen::Vector3f origin = o.cast<float>(), end = (o + length * d).cast<float>();
-    // The walk from the start, each voxel with the distance at which it is entered: the
-    // skipped walk leaves out exactly those entered before `clear` (ForEachRayKey).
+    // The full walk, and the walk that skips what it enters before `clear`: a tail of the
+    // full one (RayKeysTest), so the voxels left out are the full walk's first ones.
     std::vector<VoxelKey> full, rest;
     ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
                   [&](const VoxelKey& k) { full.push_back(k); });
