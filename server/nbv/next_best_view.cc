@@ -342,7 +342,7 @@ class Decision {
         if (c.reach == Reach::kUnchecked) best_gain = std::max(best_gain, c.gain);
       }
       std::string why;
-      if (request_.strategy->Saturated(best_gain, circle, p_, context_, &why)) e.verdict = why;
+      if (request_.strategy->Saturated(best_gain, progress.views_reached, circle, p_, context_, &why)) e.verdict = why;
     }
     return &evaluated_.emplace(target.instance_id, std::move(e)).first->second;
   }

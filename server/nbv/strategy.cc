@@ -11,7 +11,7 @@ ViewCircle Strategy::ViewsOf(const ObservedObject& object, const StrategyContext
 
 double Strategy::Utility(double gain, const Pose2D&, const ViewCircle&, const StrategyContext&) const { return gain; }
 
-bool Strategy::Saturated(double best_gain, const ViewCircle&, const NbvParameters& p, const StrategyContext&,
+bool Strategy::Saturated(double best_gain, uint32_t, const ViewCircle&, const NbvParameters& p, const StrategyContext&,
                          std::string* why) const {
   if (best_gain >= p.gain_threshold) return false;
   *why = "reconstructed: best reachable gain " + ShortNumberText(best_gain) + " below the threshold " +

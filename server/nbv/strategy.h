@@ -97,8 +97,9 @@ class Strategy {
      objects a decision weighs compete on it. Default: the gain itself. */
   virtual double Utility(double gain, const Pose2D& view, const ViewCircle& target, const StrategyContext& context) const;
   /* Whether the best gain of the object's reachable candidates leaves nothing worth a view
-     (the object is processed, `why` says why). Default: below parameters.gain_threshold. */
-  virtual bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p,
+     (the object is processed, `why` says why); views_reached: the views reached so far
+     with the object as the decision's target. Default: below parameters.gain_threshold. */
+  virtual bool Saturated(double best_gain, uint32_t views_reached, const ViewCircle& circle, const NbvParameters& p,
                          const StrategyContext& context, std::string* why) const;
   /* Its defaults for the request's tunables, applied before the request's own values. */
   virtual void SetDefaults(NbvParameters*) const {}

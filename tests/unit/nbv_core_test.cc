@@ -510,5 +510,45 @@ TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNe
   EXPECT_EQ(DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &paper, request).target_id, 1u);
 }
 
+/* s-ave-plus judges an object saturated only once it has had a view of its own: crate 1
+   seen on all four sides from 1.2 m, with so high a coverage_share that what is left of it
+   is below its threshold, is viewed first; with one reached view the same map leaves it
+   processed as saturated. */
+TEST(NextBestViewTest, SavePlusGivesAnObjectAViewOfItsOwnBeforeItSaturates) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const uint16_t k0 = 32768;
+  for (int x = -80; x <= 40; ++x) {
+    for (int y = -60; y <= 60; ++y) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);   // seen floor
+  }
+  map.FinishRestore(0);
+  IntegrationResult result;
+  std::string error;
+  size_t bad = 0;
+  const Eigen::Vector3d lo(-1.4, -0.2, 0.05), hi(-1.0, 0.2, 0.4);
+  for (const auto& [normal, camera] : std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>>{
+           {{1, 0}, {0.0, 0.0, 0.6}}, {{-1, 0}, {-2.4, 0.0, 0.6}}, {{0, 1}, {-1.2, 1.2, 0.6}}, {{0, -1}, {-1.2, -1.2, 0.6}}}) {
+    ASSERT_TRUE(map.Integrate(FaceCloud(lo, hi, normal, camera, 1), &result, &error, &bad)) << error;
+  }
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  NbvRequest request;
+  request.strategy = FindStrategy("s-ave-plus");
+  request.metric = FindGainMetric("visible-surface");
+  request.strategy->SetDefaults(&request.parameters);
+  request.parameters.coverage_share = 1.0;   // the whole predicted surface: nothing left reaches it
+  request.robot = {0.0, 0.0, 0.0};
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  ExplorationState state;
+  const NbvDecision first = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &state, request);
+  ASSERT_EQ(first.target_id, 1u) << first.done_detail;
+  EXPECT_GT(first.candidates.front().gain, 0.0);
+  EXPECT_FALSE(state.objects[1].processed);
+  ExplorationState viewed;
+  viewed.objects[1].views_reached = 1;
+  const NbvDecision second = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &viewed, request);
+  EXPECT_EQ(second.target_id, 0u);
+  EXPECT_TRUE(viewed.objects[1].processed);
+  EXPECT_EQ(viewed.objects[1].reason.rfind("saturated: the best reachable view adds ", 0), 0u) << viewed.objects[1].reason;
+}
+
 }  // namespace
 }  // namespace save::planner

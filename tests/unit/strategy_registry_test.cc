@@ -250,17 +250,24 @@ TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {
   cube.box_max = {1, 1, 1};
   // Top 1 m^2 and four sides 4 m^2: 2000 voxels; 0.005 of them is 10 (over the 5-voxel floor).
   std::string why;
-  EXPECT_TRUE(plus->Saturated(9.9, cube, p, c, &why));
+  EXPECT_TRUE(plus->Saturated(9.9, 1, cube, p, c, &why));
   EXPECT_NE(why.find("below 10 (0.005 of the predicted 2000)"), std::string::npos) << why;
-  EXPECT_FALSE(plus->Saturated(10.0, cube, p, c, &why));
+  EXPECT_FALSE(plus->Saturated(10.0, 1, cube, p, c, &why));
   // A 20 cm cube: 0.2 m^2, 80 voxels, 0.4 of a voxel: the floor of 0.0125 m^2 (5 voxels) holds.
   ViewCircle small;
   small.box_max = {0.2, 0.2, 0.2};
-  EXPECT_TRUE(plus->Saturated(4.9, small, p, c, &why));
-  EXPECT_FALSE(plus->Saturated(5.0, small, p, c, &why));
+  EXPECT_TRUE(plus->Saturated(4.9, 1, small, p, c, &why));
+  EXPECT_FALSE(plus->Saturated(5.0, 1, small, p, c, &why));
   // The paper's strategies: the absolute threshold.
-  EXPECT_TRUE(FindStrategy("s-ave")->Saturated(999.0, cube, p, c, &why));
+  EXPECT_TRUE(FindStrategy("s-ave")->Saturated(999.0, 1, cube, p, c, &why));
   EXPECT_EQ(why, "reconstructed: best reachable gain 999 below the threshold 1000");
+  // Before a view of its own an object saturates only when no view adds anything: the
+  // paper's strategies judge the gain alone.
+  EXPECT_FALSE(plus->Saturated(0.1, 0, cube, p, c, &why));
+  EXPECT_FALSE(plus->Saturated(4.9, 0, small, p, c, &why));
+  EXPECT_TRUE(plus->Saturated(0.0, 0, cube, p, c, &why));
+  EXPECT_NE(why.find("adds 0 surface voxels, below 10"), std::string::npos) << why;
+  EXPECT_TRUE(FindStrategy("s-ave")->Saturated(999.0, 0, cube, p, c, &why));
 }
 
 TEST(SavePlusTest, FrontierViewpointsStandWhereTheCameraSeesTheFloor) {

@@ -9,7 +9,8 @@
 //     behind it;
 //   - views of an object until its coverage saturates: it is processed once the best
 //     reachable view would add less than parameters.coverage_share of its predicted
-//     visible surface, so a monitor and a wardrobe are judged on their own scale;
+//     visible surface, so a monitor and a wardrobe are judged on their own scale, and
+//     not before a view of its own while any view would add to it;
 //   - re-visits (up to 6 reached views per object);
 //   - views ranked by utility = (gain / the object's predicted surface) / (travel time +
 //     the time of a 1 m drive), over the three nearest unsaturated objects;
@@ -132,8 +133,13 @@ class SavePlus final : public Strategy {
     return gain / PredictedSurfaceVoxels(target, c.resolution_m) / (drive + kViewOverheadM / r.max_linear_speed_mps);
   }
 
-  bool Saturated(double best_gain, const ViewCircle& circle, const NbvParameters& p, const StrategyContext& c,
-                 std::string* why) const override {
+  /* Below its share of the predicted surface, once the object has had a view of its own:
+     before that, what the map holds of it was seen in passing, from afar and at grazing
+     angles, and a surface seen so (a desk top's underside) may be held free rather than
+     unknown, so that no view seems to add to it. */
+  bool Saturated(double best_gain, uint32_t views_reached, const ViewCircle& circle, const NbvParameters& p,
+                 const StrategyContext& c, std::string* why) const override {
+    if (views_reached == 0 && best_gain > 0.0) return false;
     const double voxels = PredictedSurfaceVoxels(circle, c.resolution_m);
     const double threshold = std::max(p.coverage_share * voxels, kMinNewSurfaceM2 / (c.resolution_m * c.resolution_m));
     if (best_gain >= threshold) return false;
