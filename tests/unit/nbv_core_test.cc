@@ -2,6 +2,7 @@
 // map, and the fast gain against a walk of every ray to the camera's range.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -313,6 +314,58 @@ TEST(RayKeysTest, AWalkThatSkipsVisitsTheFullWalksVoxelsFromWhereItStarts) {
       EXPECT_LT(skipped.size(), full.size()) << i;
     }
   }
+}
+
+/* The gain walk skips the clear starts of four rays at once: each ray's state after
+   SkipRayStarts is SkipRayStart's to the bit, whatever else is in the group (rays with
+   nothing to skip, rays that do not walk, empty slots, rays along an axis, origins on
+   voxel boundaries, skips that a sum meets exactly). */
+TEST(RayKeysTest, SkippingFourRaysAtOnceGivesEachTheStateSkippingItAloneDoes) {
+  const KeyMath keys(0.05);
+  std::mt19937_64 random(29);
+  std::uniform_real_distribution<float> coord(-4.0f, 4.0f);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto same = [](const RayDda& a, const RayDda& b) {
+    for (int i = 0; i < 3; ++i) {
+      if (a.current[i] != b.current[i] || std::memcmp(&a.t_max[i], &b.t_max[i], sizeof(double)) != 0) return false;
+    }
+    return true;
+  };
+  size_t crossings = 0;
+  for (int group = 0; group < 20000; ++group) {
+    RayDda alone[4], together[4];
+    RayDda* slots[4];
+    for (int j = 0; j < 4; ++j) {
+      float o[3] = {coord(random), coord(random), 0.5f + 0.25f * coord(random)};
+      float e[3] = {coord(random), coord(random), 0.5f + 0.25f * coord(random)};
+      const int kind = static_cast<int>(random() % 8);
+      if (kind == 0) {
+        for (float& c : o) c = std::round(c / 0.05f) * 0.05f;   // on voxel boundaries
+      }
+      if (kind == 1) e[1] = o[1], e[2] = o[2];                  // along x
+      if (kind == 2) e[0] = o[0] + 0.01f, e[1] = o[1], e[2] = o[2];   // origin and end in one voxel, or next to it
+      const double length = std::sqrt(double((e[0] - o[0]) * (e[0] - o[0]) + (e[1] - o[1]) * (e[1] - o[1]) +
+                                             (e[2] - o[2]) * (e[2] - o[2])));
+      const double skip = kind == 3 ? 0.0 : kind == 4 ? -1.0 : unit(random) * length;
+      ASSERT_TRUE(StartRayDda(keys, o[0], o[1], o[2], e[0], e[1], e[2], skip, &alone[j]));
+      if (kind == 6 && alone[j].walks && alone[j].step[0] != 0) {
+        // A skip that one of the sums meets exactly: the crossing there is not skipped.
+        double t = alone[j].t_max[0];
+        for (int k = 0; k < 3; ++k) t += alone[j].t_delta[0];
+        alone[j].skip = t;
+      }
+      together[j] = alone[j];
+      slots[j] = kind == 5 ? nullptr : &together[j];
+      if (kind != 5) SkipRayStart(&alone[j]);
+    }
+    SkipRayStarts(slots);
+    for (int j = 0; j < 4; ++j) {
+      ASSERT_TRUE(same(alone[j], together[j])) << "group " << group << " ray " << j;
+      const int start[3] = {alone[j].origin_key.x, alone[j].origin_key.y, alone[j].origin_key.z};
+      for (int i = 0; i < 3; ++i) crossings += static_cast<size_t>(std::abs(alone[j].current[i] - start[i]));
+    }
+  }
+  EXPECT_GT(crossings, 100000u);   // the skips are not all empty
 }
 
 TEST(OcclusionGridTest, ASegmentIsClearUpToHalfASpacingPastTheLastClearSample) {
