@@ -102,8 +102,8 @@ class MetricScorer final : public RayScorer {
   [[gnu::always_inline]] bool VisitInBox(const VoxelKey& key, float log_odds) {
     const VoxelState state = map_.StateOf(log_odds);
     static const double kUnknownEntropy = gain_detail::Entropy(0.5);
-    double p = 0.5, h = Metric::kNeedsEntropy ? kUnknownEntropy : 0.0;
-    if (!std::isnan(log_odds)) Known(log_odds, &p, &h);
+    double p = 0.5, q = 0.5, h = Metric::kNeedsEntropy ? kUnknownEntropy : 0.0;
+    if (!std::isnan(log_odds)) Known(log_odds, &p, &q, &h);
     outcome_.hit_box = true;
     metric_.InBox(InBoxVoxel{key, state, visibility_, p, h, first_in_box_, previous_unknown_, seen_known_in_box_}, map_);
     first_in_box_ = false;
@@ -117,7 +117,7 @@ class MetricScorer final : public RayScorer {
     if constexpr (EndsRaysEarly<Metric>::value) {
       if (metric_.RayDone()) return false;
     }
-    visibility_ *= 1.0 - p;
+    visibility_ *= q;   // 1 - p
     // Below this the voxels further along cannot show in any score: the ray ends.
     return visibility_ >= gain_detail::kMinVisibility;
   }
@@ -126,9 +126,9 @@ class MetricScorer final : public RayScorer {
   static constexpr size_t kMemoSize = size_t{1} << kMemoBits;
   struct Memo {
     uint32_t bits = 0x7FC00000u;   // a NaN's: no known voxel's log-odds, so an empty slot
-    double p = 0.5, h = 0.0;
+    double p = 0.5, q = 0.5, h = 0.0;   // q = 1 - p, kept to shorten the visibility's chain
   };
-  /* p and H(p) of a log-odds, remembered in a small table by the value's bits: a map's
+  /* p, 1 - p and H(p) of a log-odds, remembered in a small table by the value's bits: a map's
      known voxels take few distinct values (sums of the hit and miss steps, clamped), so
      runs of them cost no exp() or log(), and a ray crossing voxels of a few values in turn
      (the keep-thin map's many small miss steps) keeps them all. The slot is a Fibonacci
@@ -136,18 +136,20 @@ class MetricScorer final : public RayScorer {
      carries into the top ones. Counted over an S-AvE+ rococolab episode (936 M lookups),
      64 slots indexed by bits ^ bits >> 13 missed 8.7 % of the time, 256 by the hash
      0.06 %, and the episode's gain time fell by a tenth. */
-  void Known(float log_odds, double* p, double* h) {
+  void Known(float log_odds, double* p, double* q, double* h) {
     uint32_t bits;
     std::memcpy(&bits, &log_odds, sizeof bits);
     Memo& m = memo_[(bits * 2654435761u) >> (32 - kMemoBits)];
     if (m.bits != bits) Fill(&m, bits, log_odds);   // NaN (unknown) never gets here
     *p = m.p;
+    *q = m.q;
     *h = m.h;
   }
   /* Out of line, so that the per-voxel path stays small enough to be inlined into the walk. */
   [[gnu::noinline]] static void Fill(Memo* m, uint32_t bits, float log_odds) {
     m->bits = bits;
     m->p = gain_detail::Probability(log_odds);
+    m->q = 1.0 - m->p;
     m->h = Metric::kNeedsEntropy ? gain_detail::Entropy(m->p) : 0.0;
   }
 
