@@ -258,7 +258,7 @@ template <class Visit, class Walked, class Stop>
   }
 }
 
-/* The fast walk of a query's rays with one scorer (WalkRay for each). On query.threads > 1
+/* The fast walk of a query's rays with one scorer (WalkRayRange). On query.threads > 1
    the rays are walked in chunks on that many threads, each chunk keeping the in-box voxels
    its rays reach (outside the box a voxel only ends a ray, when occupied), and this thread
    scores the kept voxels chunk by chunk in ray order, as soon as the chunks before are

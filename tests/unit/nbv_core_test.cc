@@ -287,6 +287,17 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       alone.threads = 1;
       EXPECT_EQ(ComputeGain(map, finer, *m), ComputeGain(map, alone, *m)) << m->name << " on " << threads;
     }
+    // Nor a ray count the walk's groups of four do not divide: 63 x 49 = 3,087 rays, the
+    // last group of three, in chunks of 2,048 and 1,039 on two threads, from inside the
+    // box, so that the image's last rays score too.
+    GainQuery odd = skipping;
+    odd.X_WC.translation().x() = 1.95;
+    odd.rays_h = 63;
+    odd.rays_v = 49;
+    const double odd_reference = ReferenceGain(map, odd, *m);
+    EXPECT_EQ(ComputeGain(map, odd, *m), odd_reference) << m->name;
+    odd.threads = 2;
+    EXPECT_EQ(ComputeGain(map, odd, *m), odd_reference) << m->name << " on 2";
   }
   EXPECT_GT(ComputeGain(map, q, *FindGainMetric("unobserved-voxel")), 100.0);
 }
