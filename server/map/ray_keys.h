@@ -133,21 +133,24 @@ void SkipRayStarts(RayDda* const (&rays)[N]) {
   }
 }
 
-/* The walk of a set-up (and, where it skips, advanced) ray: visit(key) for every voxel
-   from the skip on, strictly before the end voxel, until a visit returns false (when it
-   returns bool). */
-template <typename Visit>
-void WalkRayDda(const RayDda& r, Visit&& visit) {
+/* The walk of a set-up (and, where it skips, advanced) ray with a linear index kept along:
+   visit(key, index) for every voxel from the skip on, strictly before the end voxel, until
+   a visit returns false (when it returns bool). `index` is the caller's index of the voxel
+   the walk starts in (r.current), `stride` what a step along each axis adds to it (a dense
+   grid's 1, nx, nx * ny), so a grid cell costs an addition per step instead of its index
+   computed per voxel. */
+template <bool kIndexed = true, typename Visit>
+void WalkRayDdaIndexed(const RayDda& r, const int64_t (&stride)[3], int64_t index, Visit&& visit) {
   if (!r.walks) return;
-  const auto go_on = [&](const VoxelKey& k) {
-    if constexpr (std::is_same_v<decltype(visit(k)), bool>) {
-      return visit(k);
+  const auto go_on = [&](const VoxelKey& k, int64_t i) {
+    if constexpr (std::is_same_v<decltype(visit(k, i)), bool>) {
+      return visit(k, i);
     } else {
-      visit(k);
+      visit(k, i);
       return true;
     }
   };
-  if (r.skip <= 0.0 && !go_on(r.origin_key)) return;
+  if (r.skip <= 0.0 && !go_on(r.origin_key, index)) return;
   // The loop with the three axes unrolled, and its constants copied out of the state (which
   // a visit's stores might alias), so the bookkeeping stays in registers.
   double tx = r.t_max[0], ty = r.t_max[1], tz = r.t_max[2];
@@ -155,28 +158,40 @@ void WalkRayDda(const RayDda& r, Visit&& visit) {
   const int sx = r.step[0], sy = r.step[1], sz = r.step[2];
   const int ex = r.end[0], ey = r.end[1], ez = r.end[2];
   const double dx = r.t_delta[0], dy = r.t_delta[1], dz = r.t_delta[2];
+  const int64_t ix = sx * stride[0], iy = sy * stride[1], iz = sz * stride[2];
   const double length = r.length;
   while (true) {
     if (tx < ty) {
       if (tx < tz) {
         cx += sx;
         tx += dx;
+        if constexpr (kIndexed) index += ix;
       } else {
         cz += sz;
         tz += dz;
+        if constexpr (kIndexed) index += iz;
       }
     } else if (ty < tz) {
       cy += sy;
       ty += dy;
+      if constexpr (kIndexed) index += iy;
     } else {
       cz += sz;
       tz += dz;
+      if constexpr (kIndexed) index += iz;
     }
     if (cx == ex && cy == ey && cz == ez) break;
     // Past the ray's length without meeting the end voxel (rounding): stop as OctoMap does.
     if (std::min(std::min(tx, ty), tz) > length) break;
-    if (!go_on(VoxelKey{static_cast<uint16_t>(cx), static_cast<uint16_t>(cy), static_cast<uint16_t>(cz)})) break;
+    if (!go_on(VoxelKey{static_cast<uint16_t>(cx), static_cast<uint16_t>(cy), static_cast<uint16_t>(cz)}, index)) break;
   }
+}
+
+/* The walk without an index (none is kept): visit(key). */
+template <typename Visit>
+void WalkRayDda(const RayDda& r, Visit&& visit) {
+  constexpr int64_t kNoStride[3] = {0, 0, 0};
+  WalkRayDdaIndexed<false>(r, kNoStride, 0, [&](const VoxelKey& k, int64_t) { return visit(k); });
 }
 
 /* Calls visit(key) for every voxel strictly before the end voxel; a visit that returns

@@ -48,9 +48,18 @@ class MarkGrid {
     nz_ = hi.z - lo.z + 1;
     marks_.assign(static_cast<size_t>(nx_) * ny_ * nz_, 0);
   }
-  uint8_t& At(const VoxelKey& k) {
-    return marks_[(static_cast<size_t>(k.z - lo_.z) * ny_ + (k.y - lo_.y)) * nx_ + (k.x - lo_.x)];
+  uint8_t& At(const VoxelKey& k) { return marks_[Index(k)]; }
+  /* The cell of (x, y, z) in the key box, and what a step along each axis adds to it. */
+  int64_t Index(int x, int y, int z) const {
+    return (static_cast<int64_t>(z - lo_.z) * ny_ + (y - lo_.y)) * nx_ + (x - lo_.x);
   }
+  int64_t Index(const VoxelKey& k) const { return Index(k.x, k.y, k.z); }
+  void Strides(int64_t (&stride)[3]) const {
+    stride[0] = 1;
+    stride[1] = nx_;
+    stride[2] = static_cast<int64_t>(nx_) * ny_;
+  }
+  uint8_t* data() { return marks_.data(); }
 
  private:
   VoxelKey lo_;
@@ -337,17 +346,27 @@ void MarkRaysInGrid(const KeyMath& math, const RayFrame& f, const VoxelKey& lo, 
       s.occupied_keys.push_back(s.unique_endpoints[j]);
     }
   }
+  int64_t stride[3];
+  s.marks.Strides(stride);
+  uint8_t* const marks = s.marks.data();
   const auto cast_rays = [&](size_t begin, size_t end, std::vector<VoxelKey>* free_keys) {
     for (size_t j = begin; j < end; ++j) {
       const bool guarded = f.guard > 0 && s.has_endpoint[j];
       const VoxelKey& endpoint = s.unique_endpoints[j];
-      ForEachRayKey(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), [&](const VoxelKey& k) {
-        if (guarded && Guarded(k, endpoint, f.guard)) return;
-        uint8_t& mark = s.marks.At(k);
-        // Most voxels near the sensor are claimed already: read before writing, so the
-        // cache lines they share stay shared between the cores.
-        if (mark == 0 && __atomic_exchange_n(&mark, uint8_t{1}, __ATOMIC_RELAXED) == 0) free_keys->push_back(k);
-      });
+      // ForEachRayKey's walk, the voxel's mark found by an index kept along it. Every voxel
+      // it visits lies in the box of its origin and end, inside the grid's key box.
+      RayDda r;
+      if (!StartRayDda(math, f.ox, f.oy, f.oz, s.ends[j].x(), s.ends[j].y(), s.ends[j].z(), 0.0, &r)) continue;
+      WalkRayDdaIndexed(r, stride, s.marks.Index(r.current[0], r.current[1], r.current[2]),
+                        [&](const VoxelKey& k, int64_t i) {
+                          if (guarded && Guarded(k, endpoint, f.guard)) return;
+                          uint8_t& mark = marks[i];
+                          // Most voxels near the sensor are claimed already: read before
+                          // writing, so the cache lines they share stay shared between the cores.
+                          if (mark == 0 && __atomic_exchange_n(&mark, uint8_t{1}, __ATOMIC_RELAXED) == 0) {
+                            free_keys->push_back(k);
+                          }
+                        });
     }
   };
   if (m >= 4096 && ComputeThreads() >= 2) {
