@@ -234,10 +234,13 @@ void WalkPreparedRay(const GainRays& rays, VoxelStore::Cursor& cursor, const Gai
 /* Rays [first, last) of the query, in order: each one that can reach the box is walked
    (visit) and then reported (walked(i)); the rays are set up kGroup at a time and their
    clear starts skipped together (SkipRayStarts), which is where most of a ray's set-up
-   time went. Stops early when stop() says so, checked every 4096 rays. */
+   time went. Stops early when stop() says so, checked every 4096 rays. Flattened: with
+   the set-up in here the compiler left the voxel store's block lookup out of line, a
+   call per block a ray enters. */
 template <class Visit, class Walked, class Stop>
-[[gnu::flatten]] void WalkRayRange(const SemanticMap& map, const GainQuery& query, const GainRays& rays, VoxelStore::Cursor& cursor,
-                  size_t first, size_t last, Visit&& visit, Walked&& walked, Stop&& stop) {
+[[gnu::flatten]] void WalkRayRange(const SemanticMap& map, const GainQuery& query, const GainRays& rays,
+                                  VoxelStore::Cursor& cursor, size_t first, size_t last, Visit&& visit,
+                                  Walked&& walked, Stop&& stop) {
   constexpr size_t kGroup = 4;
   GainRay group[kGroup];
   for (size_t i = first; i < last; i += kGroup) {
