@@ -246,8 +246,8 @@ template <class Visit, class Walked, class Stop>
   for (size_t i = first; i < last; i += kGroup) {
     if (i > first && ((i - first) & 4095) == 0 && stop()) break;
     const size_t n = std::min(kGroup, last - i);
-    RayDda* skipping[kGroup] = {nullptr, nullptr, nullptr, nullptr};
-    bool reaches[kGroup] = {false, false, false, false};
+    RayDda* skipping[kGroup] = {};
+    bool reaches[kGroup] = {};
     for (size_t j = 0; j < n; ++j) {
       reaches[j] = PrepareRay(map, query, rays, rays.directions[i + j], &group[j]);
       if (reaches[j]) skipping[j] = &group[j].dda;

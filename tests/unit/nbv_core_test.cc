@@ -521,6 +521,30 @@ LabelledCloud FaceCloud(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, co
   return cloud;
 }
 
+/* A map whose floor z = 0 has been seen free from x = x_lo to x_hi voxels (y -3 to 3 m). */
+void RestoreSeenFloor(SemanticMap* map, int x_lo, int x_hi) {
+  const uint16_t k0 = 32768;
+  for (int x = x_lo; x <= x_hi; ++x) {
+    for (int y = -60; y <= 60; ++y) map->RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);
+  }
+  map->FinishRestore(0);
+}
+
+/* The four sides of crate `id` in [lo, hi], each seen from 1.2 m off the crate's centre
+   along its normal, 0.6 m up; the error of the first capture that fails, else "". */
+std::string SeeAllFourSides(SemanticMap* map, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, uint32_t id) {
+  const Eigen::Vector2d centre = 0.5 * (lo + hi).head<2>();
+  IntegrationResult result;
+  std::string error;
+  size_t bad = 0;
+  for (const Eigen::Vector2d& normal : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1),
+                                       Eigen::Vector2d(0, -1)}) {
+    const Eigen::Vector2d camera = centre + 1.2 * normal;
+    if (!map->Integrate(FaceCloud(lo, hi, normal, {camera.x(), camera.y(), 0.6}, id), &result, &error, &bad)) return error;
+  }
+  return "";
+}
+
 /* s-ave-plus weighs the three nearest objects: crate 1, 1.2 m behind the robot and seen on
    all four sides, has less left to show per second of travel than crate 2, 1.8 m ahead and
    seen from the front only. The answer views crate 2, the nearest stays open, and the
@@ -528,19 +552,12 @@ LabelledCloud FaceCloud(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, co
    alone). The paper's strategies, weighing one, answer the nearest. */
 TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNearestOnly) {
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
-  const uint16_t k0 = 32768;
-  for (int x = -60; x <= 100; ++x) {
-    for (int y = -60; y <= 60; ++y) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);   // seen floor
-  }
-  map.FinishRestore(0);
+  RestoreSeenFloor(&map, -60, 100);
+  const Eigen::Vector3d a_lo(-1.4, -0.2, 0.05), a_hi(-1.0, 0.2, 0.4), b_lo(1.8, -0.2, 0.05), b_hi(2.2, 0.2, 0.4);
+  ASSERT_EQ(SeeAllFourSides(&map, a_lo, a_hi, 1), "");
   IntegrationResult result;
   std::string error;
   size_t bad = 0;
-  const Eigen::Vector3d a_lo(-1.4, -0.2, 0.05), a_hi(-1.0, 0.2, 0.4), b_lo(1.8, -0.2, 0.05), b_hi(2.2, 0.2, 0.4);
-  for (const auto& [normal, camera] : std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>>{
-           {{1, 0}, {0.0, 0.0, 0.6}}, {{-1, 0}, {-2.4, 0.0, 0.6}}, {{0, 1}, {-1.2, 1.2, 0.6}}, {{0, -1}, {-1.2, -1.2, 0.6}}}) {
-    ASSERT_TRUE(map.Integrate(FaceCloud(a_lo, a_hi, normal, camera, 1), &result, &error, &bad)) << error;
-  }
   ASSERT_TRUE(map.Integrate(FaceCloud(b_lo, b_hi, {-1, 0}, {0.0, 0.0, 0.6}, 2), &result, &error, &bad)) << error;
   const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
   NbvRequest request;
@@ -580,19 +597,8 @@ TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNe
    processed as saturated. */
 TEST(NextBestViewTest, SavePlusGivesAnObjectAViewOfItsOwnBeforeItSaturates) {
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
-  const uint16_t k0 = 32768;
-  for (int x = -80; x <= 40; ++x) {
-    for (int y = -60; y <= 60; ++y) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);   // seen floor
-  }
-  map.FinishRestore(0);
-  IntegrationResult result;
-  std::string error;
-  size_t bad = 0;
-  const Eigen::Vector3d lo(-1.4, -0.2, 0.05), hi(-1.0, 0.2, 0.4);
-  for (const auto& [normal, camera] : std::vector<std::pair<Eigen::Vector2d, Eigen::Vector3d>>{
-           {{1, 0}, {0.0, 0.0, 0.6}}, {{-1, 0}, {-2.4, 0.0, 0.6}}, {{0, 1}, {-1.2, 1.2, 0.6}}, {{0, -1}, {-1.2, -1.2, 0.6}}}) {
-    ASSERT_TRUE(map.Integrate(FaceCloud(lo, hi, normal, camera, 1), &result, &error, &bad)) << error;
-  }
+  RestoreSeenFloor(&map, -80, 40);
+  ASSERT_EQ(SeeAllFourSides(&map, {-1.4, -0.2, 0.05}, {-1.0, 0.2, 0.4}, 1), "");
   const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
   NbvRequest request;
   request.strategy = FindStrategy("s-ave-plus");
