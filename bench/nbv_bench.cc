@@ -169,7 +169,14 @@ double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const Ga
       tree.computeRayKeys(origin, octomap::point3d(end.x(), end.y(), end.z()), ray);
       for (const octomap::OcTreeKey& k : ray) {
         const octomap::OcTreeNode* node = tree.search(k);
-        if (!scorer.Visit({k[0], k[1], k[2]}, node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN())) break;
+        float log_odds = node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN();
+        // The metric's rule for an occupied voxel the ray passes beside its hits (their box
+        // is the planner map's: an OctoMap tree has no such record).
+        if (MetricScorer<Metric>::kPassesBesideHits && log_odds >= map.occupied_log_odds() &&
+            PassesBesideHits(map, o, d, {k[0], k[1], k[2]})) {
+          log_odds = kBesideHitsLogOdds;
+        }
+        if (!scorer.Visit({k[0], k[1], k[2]}, log_odds)) break;
       }
     }
     scorer.EndRay();

@@ -43,6 +43,10 @@ v1::SemanticLayer ToSemanticLayer(const SemanticMap& map) {
     label->set_key_y(k.y);
     label->set_key_z(k.z);
     label->set_total_hits(votes.total);
+    if (votes.HasHitBox()) {
+      for (const float v : votes.hits_lo) label->add_hit_box(v);
+      for (const float v : votes.hits_hi) label->add_hit_box(v);
+    }
     for (int i = 0; i < LabelVotes::kSlots; ++i) {
       if (votes.counts[i] == 0) continue;
       v1::SemanticLayer::Vote* vote = label->add_votes();
@@ -75,6 +79,24 @@ bool RestoreSemanticLayer(const v1::SemanticLayer& layer, SemanticMap* map, std:
       votes.counts[i] = label.votes(i).hits();
     }
     votes.total = label.total_hits();
+    if (!label.hit_box().empty()) {
+      const VoxelKey k{static_cast<uint16_t>(label.key_x()), static_cast<uint16_t>(label.key_y()),
+                       static_cast<uint16_t>(label.key_z())};
+      const double centre[3] = {map->keys().ToCoord(k.x), map->keys().ToCoord(k.y), map->keys().ToCoord(k.z)};
+      // Inside the voxel, within a micrometre: a point on a face belongs to one of the two.
+      const double reach = 0.5 * map->resolution() + 1e-6;
+      bool valid = label.hit_box_size() == 6;
+      for (int a = 0; valid && a < 3; ++a) {
+        const float lo = label.hit_box(a), hi = label.hit_box(3 + a);
+        valid = std::isfinite(lo) && std::isfinite(hi) && lo <= hi && lo >= centre[a] - reach && hi <= centre[a] + reach;
+        votes.hits_lo[a] = lo;
+        votes.hits_hi[a] = hi;
+      }
+      if (!valid) {
+        *error = "a voxel label's hit_box must hold 6 finite values, min x, y, z then max x, y, z, inside its voxel";
+        return false;
+      }
+    }
     map->RestoreVotes({static_cast<uint16_t>(label.key_x()), static_cast<uint16_t>(label.key_y()),
                        static_cast<uint16_t>(label.key_z())},
                       votes);

@@ -19,6 +19,7 @@
 // Thread-safety: none; a session holds its map under its own mutex.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -56,16 +57,32 @@ struct ObjectRecord {
   Eigen::Vector3d Centroid() const { return point_count ? Eigen::Vector3d(point_sum / double(point_count)) : Eigen::Vector3d::Zero(); }
 };
 
-/* Label evidence of one voxel: the hits of up to kSlots instance ids (0 = background). A
-   fifth id replaces the weakest when it outnumbers it. */
+/* The evidence of the points that ended in one voxel: the hits of up to kSlots instance
+   ids (0 = background; a fifth id replaces the weakest when it outnumbers it), and the
+   box of the points themselves, in W. The box says where in the voxel its surface was
+   seen: a desk top's underside leaves a flat box at the top's height, an apron a box
+   down to the apron's lower edge, and the gain walk of visible-surface lets a ray pass a
+   voxel it crosses beside that box (PassesBesideHits, info_gain.h). */
 struct LabelVotes {
   static constexpr int kSlots = 4;
   uint32_t ids[kSlots] = {};
   uint32_t counts[kSlots] = {};
   uint32_t total = 0;
+  // The box of the hits; empty (lo > hi) when none were recorded (a map restored from an
+  // export that had no boxes).
+  float hits_lo[3] = {1e30f, 1e30f, 1e30f};
+  float hits_hi[3] = {-1e30f, -1e30f, -1e30f};
   void Add(uint32_t id, uint32_t n);
   /* The id with most hits (ties: the smaller id); 0 when none. */
   uint32_t Majority(uint32_t* votes = nullptr) const;
+  bool HasHitBox() const { return hits_lo[0] <= hits_hi[0]; }
+  /* Grows the hit box to hold the box [lo, hi]. */
+  void AddHitBox(const float lo[3], const float hi[3]) {
+    for (int a = 0; a < 3; ++a) {
+      hits_lo[a] = std::min(hits_lo[a], lo[a]);
+      hits_hi[a] = std::max(hits_hi[a], hi[a]);
+    }
+  }
 };
 
 struct IntegrationResult {
@@ -143,7 +160,7 @@ class SemanticMap {
 
   uint64_t scans_integrated() const { return scans_; }
   /* Order-independent hash of every voxel's key and log-odds bits, every label vote and
-     every object record: equal maps give equal checksums. */
+     hit box, and every object record: equal maps give equal checksums. */
   uint64_t Checksum() const;
   void CountStates(uint64_t* occupied, uint64_t* free) const;
   size_t memory_bytes() const;

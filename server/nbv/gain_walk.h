@@ -8,6 +8,8 @@
 // and optionally
 //   bool RayDone() const;   // true once nothing further along the ray can change its score
 //                           // (EndRay then sees the outcome up to the voxel it said so at)
+//   static constexpr bool kPassesBesideHits = true;   // an occupied voxel the ray crosses
+//                           // beside its hits reaches it as empty space (PassesBesideHits)
 // MetricScorer<Metric> runs the part every metric shares (the in-box test, p and H(p),
 // the visibility product, where a ray ends) and calls the metric's members directly:
 // the metric is chosen once per query, when ComputeGain picks its compute function, so
@@ -66,6 +68,12 @@ struct EndsRaysEarly : std::false_type {};
 template <class M>
 struct EndsRaysEarly<M, std::void_t<decltype(std::declval<const M&>().RayDone())>> : std::true_type {};
 
+/* A metric's kPassesBesideHits, false when it has none. */
+template <class M, class = void>
+struct PassesBesideHitsOf : std::false_type {};
+template <class M>
+struct PassesBesideHitsOf<M, std::void_t<decltype(M::kPassesBesideHits)>> : std::bool_constant<M::kPassesBesideHits> {};
+
 /* Whether k lies in the box of keys [lo, hi] (inclusive). */
 inline bool InKeyBox(const VoxelKey& k, const VoxelKey& lo, const VoxelKey& hi) {
   return k.x >= lo.x && k.x <= hi.x && k.y >= lo.y && k.y <= hi.y && k.z >= lo.z && k.z <= hi.z;
@@ -77,6 +85,8 @@ bool NextToOccupied(const SemanticMap& map, const VoxelKey& k);
 template <class Metric>
 class MetricScorer final : public RayScorer {
  public:
+  static constexpr bool kPassesBesideHits = PassesBesideHitsOf<Metric>::value;
+
   MetricScorer(const SemanticMap& map, const GainQuery& query)
       : RayScorer(&rays_), map_(map), rays_(map, query), occupied_log_odds_(map.occupied_log_odds()) {}
 
@@ -215,11 +225,14 @@ inline bool PrepareRay(const SemanticMap& map, const GainQuery& query, const Gai
 
 /* The second half: the prepared ray's voxels (its skip applied) passed to visit(key,
    log_odds) in order until one returns false, the ray leaves the box again, or it is past
-   the box. */
-template <class Visit>
-void WalkPreparedRay(const GainRays& rays, VoxelStore::Cursor& cursor, const GainRay& ray, Visit&& visit) {
+   the box. With kBesideHits, an occupied voxel the ray (along `direction`) crosses beside
+   its hits is passed as kBesideHitsLogOdds. */
+template <bool kBesideHits, class Visit>
+void WalkPreparedRay(const SemanticMap& map, const GainRays& rays, const Eigen::Vector3d& direction,
+                     VoxelStore::Cursor& cursor, const GainRay& ray, Visit&& visit) {
   size_t steps = 0;
   bool entered = false;
+  const float occupied = map.occupied_log_odds();
   WalkRayDda(ray.dda, [&](const VoxelKey& k) {
     if (++steps > ray.max_steps) return false;
     // A ray's voxels cross the box's keys in one run: once out of it again, nothing
@@ -227,7 +240,11 @@ void WalkPreparedRay(const GainRays& rays, VoxelStore::Cursor& cursor, const Gai
     const bool in_box = InKeyBox(k, rays.box_lo, rays.box_hi);
     if (!in_box && entered) return false;
     entered = entered || in_box;
-    return visit(k, cursor.Get(k));
+    float log_odds = cursor.Get(k);
+    if constexpr (kBesideHits) {
+      if (log_odds >= occupied && PassesBesideHits(map, rays.origin, direction, k)) log_odds = kBesideHitsLogOdds;
+    }
+    return visit(k, log_odds);
   });
 }
 
@@ -237,7 +254,7 @@ void WalkPreparedRay(const GainRays& rays, VoxelStore::Cursor& cursor, const Gai
    time went. Stops early when stop() says so, checked every 4096 rays. Flattened: with
    the set-up in here the compiler left the voxel store's block lookup out of line, a
    call per block a ray enters. */
-template <class Visit, class Walked, class Stop>
+template <bool kBesideHits, class Visit, class Walked, class Stop>
 [[gnu::flatten]] void WalkRayRange(const SemanticMap& map, const GainQuery& query, const GainRays& rays,
                                   VoxelStore::Cursor& cursor, size_t first, size_t last, Visit&& visit,
                                   Walked&& walked, Stop&& stop) {
@@ -255,7 +272,7 @@ template <class Visit, class Walked, class Stop>
     SkipRayStarts(skipping);
     for (size_t j = 0; j < n; ++j) {
       if (!reaches[j]) continue;
-      WalkPreparedRay(rays, cursor, group[j], visit);
+      WalkPreparedRay<kBesideHits>(map, rays, rays.directions[i + j], cursor, group[j], visit);
       walked(i + j);
     }
   }
@@ -281,7 +298,7 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
   const double kept_per_ray = 1.7321 * (rays.box_max_W - rays.box_min_W).norm() / map.resolution() + 3.0;
   if (query.threads <= 1 || n <= kChunkRays || static_cast<double>(n) * kept_per_ray > kMaxKeptVoxels) {
     VoxelStore::Cursor cursor(map.store());
-    WalkRayRange(
+    WalkRayRange<Scorer::kPassesBesideHits>(
         map, query, rays, cursor, 0, n, [&](const VoxelKey& k, float log_odds) { return scorer.Visit(k, log_odds); },
         [&](size_t) { scorer.EndRay(); }, [&] { return query.stop && query.stop(); });
     return scorer.Result();
@@ -314,7 +331,7 @@ double WalkRays(const SemanticMap& map, const GainQuery& query) {
     const size_t first = c * kChunkRays, last = std::min(n, first + kChunkRays);
     // Per ray where its voxels end, kNotWalked until it is walked.
     ends.assign(last - first, kNotWalked);
-    WalkRayRange(
+    WalkRayRange<Scorer::kPassesBesideHits>(
         map, query, rays, cursor, first, last,
         [&](const VoxelKey& k, float log_odds) {
           // What Visit() answers outside the box, and every voxel it may score inside.
@@ -386,7 +403,8 @@ GainMetricInfo GainMetricOf(std::string name, std::string description) {
   return {std::move(name), std::move(description), &WalkRays<MetricScorer<Metric>>,
           [](const SemanticMap& map, const GainQuery& query) -> std::unique_ptr<RayScorer> {
             return std::make_unique<MetricScorer<Metric>>(map, query);
-          }};
+          },
+          PassesBesideHitsOf<Metric>::value};
 }
 
 }  // namespace save::planner

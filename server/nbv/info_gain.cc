@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <mutex>
 
 #include "server/nbv/gain_walk.h"
@@ -17,6 +18,40 @@ bool NextToOccupied(const SemanticMap& map, const VoxelKey& k) {
     if (map.State(v) == VoxelState::kOccupied) return true;
   }
   return false;
+}
+
+bool PassesBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                      const VoxelKey& key) {
+  const auto it = map.labels().find(key.Pack());
+  if (it == map.labels().end() || !it->second.HasHitBox()) return false;
+  const LabelVotes& v = it->second;
+  const double half = 0.5 * map.resolution();
+  const double centre[3] = {map.keys().ToCoord(key.x), map.keys().ToCoord(key.y), map.keys().ToCoord(key.z)};
+  // The ray's stretch [t0, t1] inside the voxel and [u0, u1] inside the hit box (grown, and
+  // cut to the voxel): it meets the hits where the two overlap.
+  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+  double u0 = t0, u1 = t1;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = std::max(centre[a] - half, double(v.hits_lo[a]) - kHitBoxMarginM);
+    const double hi = std::min(centre[a] + half, double(v.hits_hi[a]) + kHitBoxMarginM);
+    if (std::abs(direction[a]) < 1e-12) {
+      // Parallel to this axis' faces: beside the hits when outside their slab.
+      if (origin[a] < lo || origin[a] > hi) return true;
+      continue;
+    }
+    double ta = (centre[a] - half - origin[a]) / direction[a], tb = (centre[a] + half - origin[a]) / direction[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    double ua = (lo - origin[a]) / direction[a], ub = (hi - origin[a]) / direction[a];
+    if (ua > ub) std::swap(ua, ub);
+    u0 = std::max(u0, ua);
+    u1 = std::min(u1, ub);
+  }
+  // The walk visited the voxel, so the ray crosses it; a stretch that rounding made empty
+  // (a ray through an edge) counts as meeting the hits.
+  if (!(t0 <= t1)) return false;
+  return std::max(t0, u0) > std::min(t1, u1);
 }
 
 double AreaFactor(double x, double alpha) {

@@ -4,7 +4,9 @@
 // centres of a gain_rays_h-wide image with the same focal geometry), from the candidate's
 // camera pose, up to the camera's range. Voxels are visited in OctoMap's order
 // (ray_keys.h). Every metric is object-centric: only the voxels inside the target's box
-// score, but any occupied voxel on the way (another object, a wall) ends the ray.
+// score, but any occupied voxel on the way (another object, a wall) ends the ray — in a
+// metric that passes beside hits (visible-surface), unless the ray crosses it beside the
+// box of the points that hit it (PassesBesideHits).
 // p is a voxel's occupancy probability (0.5 when never observed); the visibility of an
 // in-box voxel is P_v = prod over the in-box voxels before it on the ray of (1 - p) —
 // outside the box only occupied voxels occlude, since the unknown space between a
@@ -118,16 +120,43 @@ class RayScorer {
   const GainRays* rays_;
 };
 
+/* How far the box of a voxel's hits is grown when PassesBesideHits tests a ray against
+   it. The box of the points stops short of a surface that goes on past the voxel's faces
+   by up to the points' spacing (a 640-pixel row over 60 degrees puts them 1.6 mrad
+   apart: 2 mm at 1.25 m), and a ray through that sliver would pass a wall. Measured with
+   s-ave-plus on the five worlds (docs/algorithms.md): without the margin the episodes ran
+   1.2-1.6 times longer, with views into gaps that are not there; 5 mm saw less under the
+   desks of phd_office. */
+inline constexpr double kHitBoxMarginM = 0.002;
+
+/* Whether the ray from `origin` along unit `direction` crosses the occupied voxel `key`
+   without meeting the box of the points that hit it (LabelVotes, grown by
+   kHitBoxMarginM): the voxel's surface lies beside the ray, as a desk top's underside lies
+   above a ray that passes under it in the same voxel. False for a voxel without a
+   recorded box, and when the ray's stretch in the voxel cannot be computed. */
+bool PassesBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                      const VoxelKey& key);
+
+/* What a walk hands a metric that passes beside hits (GainMetricInfo::passes_beside_hits)
+   for an occupied voxel the ray crosses beside its hits: empty space, log-odds -infinity
+   (probability 0, free, visibility unchanged). */
+inline constexpr float kBesideHitsLogOdds = -std::numeric_limits<float>::infinity();
+
 /* A gain metric: a small scorer in its own file (server/nbv/gains/), registered by name. */
 struct GainMetricInfo {
   std::string name;          // as NextBestViewRequest.gain_metric takes it
   std::string description;   // one line
+
   /* The gain of a query: the fast walk (skipping rays that cannot reach the box and
      stopping each ray where it leaves it) with this metric's scorer chosen once, not per
      voxel. */
   double (*compute)(const SemanticMap& map, const GainQuery& query) = nullptr;
   /* The metric's scorer, for walks made elsewhere. */
   std::unique_ptr<RayScorer> (*make)(const SemanticMap& map, const GainQuery& query) = nullptr;
+  // Its walks hand it an occupied voxel the ray crosses beside the voxel's hits as empty
+  // space (PassesBesideHits, kBesideHitsLogOdds); a walk made elsewhere (make) must do
+  // the same. Set from the metric's kPassesBesideHits by GainMetricOf.
+  bool passes_beside_hits = false;
 };
 
 /* The planner's gain metrics (gains/builtin.cc adds the built-in ones; the first,

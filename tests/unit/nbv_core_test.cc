@@ -215,8 +215,57 @@ TEST(VisibleSurfaceGainTest, CountsTheUnknownVoxelsTheRaysMeetFirst) {
   }
   EXPECT_EQ(ComputeGain(map, q, surface), 16.0);
   // One voxel of the second layer occupied: the rays into it reveal nothing, 15.
-  map.RestoreVoxel(key(1.075, 0.025, 0.625), 2.0f);
+  const VoxelKey occupied = key(1.075, 0.025, 0.625);   // x [1.05, 1.10), z [0.60, 0.65)
+  map.RestoreVoxel(occupied, 2.0f);
   EXPECT_EQ(ComputeGain(map, q, surface), 15.0);
+  // Its hits all in its top 5 mm (a board's underside at 0.645 m): the rays that cross it
+  // lower, the camera's level ones, go on to the voxel behind it, 16. The paper's metric
+  // still stops at the voxel.
+  LabelVotes votes;
+  votes.Add(3, 10);
+  const float top_lo[3] = {1.05f, 0.0f, 0.645f}, top_hi[3] = {1.10f, 0.05f, 0.65f};
+  votes.AddHitBox(top_lo, top_hi);
+  map.RestoreVotes(occupied, votes);
+  EXPECT_EQ(ComputeGain(map, q, surface), 16.0);
+  const GainMetricInfo& paper = *FindGainMetric("unobserved-voxel");
+  EXPECT_TRUE(surface.passes_beside_hits);
+  EXPECT_FALSE(paper.passes_beside_hits);
+  // Hits over its whole height (a face across it): no ray passes, 15 again.
+  const float face_lo[3] = {1.05f, 0.0f, 0.60f};
+  votes.AddHitBox(face_lo, top_hi);
+  map.RestoreVotes(occupied, votes);
+  EXPECT_EQ(ComputeGain(map, q, surface), 15.0);
+}
+
+TEST(VisibleSurfaceGainTest, ARayPassesAnOccupiedVoxelBesideTheBoxOfItsHits) {
+  // The voxel x [0.50, 0.55), y [0, 0.05), z [0.70, 0.75), its hits on the plane z = 0.727
+  // (a desk top's underside) over x [0.51, 0.54].
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  KeyMath keys(0.05);
+  VoxelKey k;
+  keys.ToKey(0.525f, 0.025f, 0.725f, &k);
+  map.RestoreVoxel(k, 2.0f);
+  const Eigen::Vector3d origin(0.0, 0.025, 0.70);
+  const auto along = [](double dx, double dz) { return Eigen::Vector3d(dx, 0.0, dz).normalized(); };
+  // Without a recorded box the voxel is all surface.
+  EXPECT_FALSE(PassesBesideHits(map, origin, along(1.0, 0.02), k));
+  LabelVotes votes;
+  votes.Add(1, 4);
+  const float lo[3] = {0.51f, 0.0f, 0.727f}, hi[3] = {0.54f, 0.05f, 0.727f};
+  votes.AddHitBox(lo, hi);
+  map.RestoreVotes(k, votes);
+  // Rising 2 cm a metre, the ray crosses the voxel at z 0.710-0.711: below 0.727 - 0.002.
+  EXPECT_TRUE(PassesBesideHits(map, origin, along(1.0, 0.02), k));
+  // Rising 5 cm a metre, it is at z 0.7255-0.727 over x 0.51-0.54: within the margin.
+  EXPECT_FALSE(PassesBesideHits(map, origin, along(1.0, 0.05), k));
+  // Rising 4.7 cm a metre it leaves the grown box's x range (0.542) at z 0.7255 and enters
+  // its z range (0.725) at x 0.532: it meets it.
+  EXPECT_FALSE(PassesBesideHits(map, origin, along(1.0, 0.047), k));
+  // Rising 3.8 cm a metre it reaches z 0.725 only at x = 0.658, past the voxel: it passes.
+  EXPECT_TRUE(PassesBesideHits(map, origin, along(1.0, 0.038), k));
+  // Straight up through the voxel at x = 0.505, beside the box's x range [0.508, 0.542].
+  EXPECT_TRUE(PassesBesideHits(map, {0.505, 0.025, 0.0}, {0.0, 0.0, 1.0}, k));
+  EXPECT_FALSE(PassesBesideHits(map, {0.52, 0.025, 0.0}, {0.0, 0.0, 1.0}, k));
 }
 
 /* The gain of a query by the metric's scorer on a walk of every ray to the camera's range:
@@ -227,8 +276,13 @@ static double ReferenceGain(const SemanticMap& map, const GainQuery& q, const Ga
   const Eigen::Vector3f origin = rays.origin.cast<float>();
   for (const Eigen::Vector3d& d : rays.directions) {
     const Eigen::Vector3f end = rays.RayEnd(d);
-    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(),
-                  [&](const VoxelKey& k) { return reference->Visit(k, map.LogOdds(k)); });
+    ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(), [&](const VoxelKey& k) {
+      float log_odds = map.LogOdds(k);
+      if (m.passes_beside_hits && log_odds >= map.occupied_log_odds() && PassesBesideHits(map, rays.origin, d, k)) {
+        log_odds = kBesideHitsLogOdds;
+      }
+      return reference->Visit(k, log_odds);
+    });
     reference->EndRay();
   }
   return reference->Result();
@@ -248,6 +302,30 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       }
     }
   }
+  const GainMetricInfo& surface = *FindGainMetric("visible-surface");
+  GainQuery seen;
+  seen.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
+  seen.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  seen.rays_h = 64;
+  seen.rays_v = 48;
+  seen.box_min = {1.8, -0.6, 0.0};
+  seen.box_max = {2.6, 0.6, 1.2};
+  const double without_boxes = ComputeGain(map, seen, surface);
+  // The wall voxels' hits in their lower 3 cm, so that visible-surface's rays pass the
+  // upper part of each (PassesBesideHits), and the walks must agree on which.
+  for (double y = -1.0; y < 1.0; y += 0.05) {
+    for (double z = 0.0; z < 1.5; z += 0.05) {
+      if (std::fmod(std::abs(y) + 10.0, 0.4) >= 0.2) continue;
+      VoxelKey k;
+      keys.ToKey(float(1.025), float(y + 0.025), float(z + 0.025), &k);
+      LabelVotes votes;
+      votes.Add(0, 3);
+      const float lo[3] = {1.0f, float(y), float(z)}, hi[3] = {1.05f, float(y + 0.05), float(z + 0.03)};
+      votes.AddHitBox(lo, hi);
+      map.RestoreVotes(k, votes);
+    }
+  }
+  EXPECT_GT(ComputeGain(map, seen, surface), without_boxes);
   GainQuery q;
   q.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
   q.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();

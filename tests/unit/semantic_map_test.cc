@@ -111,6 +111,59 @@ TEST(SemanticMapTest, AVoxelHitByTwoObjectsTakesTheMajority) {
   EXPECT_EQ(objects.at(5).captures_seen, 1u);
 }
 
+TEST(SemanticMapTest, AVoxelsHitBoxHoldsWhereItsPointsEndedAndResumesOrIsRefused) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  const VoxelKey voxel{uint16_t(k0 + 10), k0, k0};   // x [0.50, 0.55), y and z [0, 0.05)
+  const Eigen::Vector3f p(0.51f, 0.01f, 0.01f), q(0.52f, 0.02f, 0.03f);
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {p, q, q}, {5, 7, 7}));
+  const LabelVotes& votes = map.labels().at(voxel.Pack());
+  ASSERT_TRUE(votes.HasHitBox());
+  EXPECT_EQ(votes.hits_lo[0], 0.51f);
+  EXPECT_EQ(votes.hits_lo[1], 0.01f);
+  EXPECT_EQ(votes.hits_lo[2], 0.01f);
+  EXPECT_EQ(votes.hits_hi[0], 0.52f);
+  EXPECT_EQ(votes.hits_hi[1], 0.02f);
+  EXPECT_EQ(votes.hits_hi[2], 0.03f);
+  // A later cloud grows it: a point at (0.545, 0.045, 0.002).
+  Integrate(map, Cloud({0.025, 0.025, 0.025}, {Eigen::Vector3f(0.545f, 0.045f, 0.002f)}, {7}));
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_lo[2], 0.002f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_hi[0], 0.545f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_hi[1], 0.045f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_lo[0], 0.51f);
+
+  // The semantic layer carries it; a box that is not 6 finite values inside the voxel is
+  // refused, with the field named.
+  const v1::SemanticLayer layer = ToSemanticLayer(map);
+  ASSERT_EQ(layer.voxels_size(), 1);
+  ASSERT_EQ(layer.voxels(0).hit_box_size(), 6);
+  EXPECT_EQ(layer.voxels(0).hit_box(3), 0.545f);
+  const auto restore = [](const v1::SemanticLayer& l, std::string* error) {
+    SemanticMap resumed(0.05, SensorModel{}, NavGridConfig{});
+    return RestoreSemanticLayer(l, &resumed, error);
+  };
+  std::string error;
+  EXPECT_TRUE(restore(layer, &error)) << error;
+  v1::SemanticLayer five = layer;
+  five.mutable_voxels(0)->mutable_hit_box()->RemoveLast();
+  v1::SemanticLayer outside = layer;
+  outside.mutable_voxels(0)->set_hit_box(3, 0.56f);   // past the voxel's x = 0.55 face
+  v1::SemanticLayer inverted = layer;
+  inverted.mutable_voxels(0)->set_hit_box(0, 0.549f);   // min x above max x (0.545)
+  v1::SemanticLayer nan = layer;
+  nan.mutable_voxels(0)->set_hit_box(1, std::numeric_limits<float>::quiet_NaN());
+  for (const v1::SemanticLayer* bad : {&five, &outside, &inverted, &nan}) {
+    error.clear();
+    EXPECT_FALSE(restore(*bad, &error));
+    EXPECT_NE(error.find("hit_box"), std::string::npos) << error;
+  }
+  // A layer without boxes (an older export) resumes, the voxels without one.
+  v1::SemanticLayer none = layer;
+  none.mutable_voxels(0)->clear_hit_box();
+  SemanticMap resumed(0.05, SensorModel{}, NavGridConfig{});
+  ASSERT_TRUE(RestoreSemanticLayer(none, &resumed, &error)) << error;
+  EXPECT_FALSE(resumed.labels().at(voxel.Pack()).HasHitBox());
+}
+
 TEST(SemanticMapTest, RegistryBoxesCentroidsAndTimes) {
   SemanticMap map(0.1, SensorModel{}, NavGridConfig{});
   // Object 4: points in voxels x 1.0-1.1 and 1.2-1.3 (at 10 cm), y and z in [0, 0.1).
