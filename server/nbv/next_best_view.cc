@@ -116,7 +116,8 @@ class Decision {
         camera_(config.camera),
         camera_W_(request.robot.x, request.robot.y, config.camera.height_m),
         context_{&ontology,     config.camera, camera_W_.head<2>(), p_.ave, p_.dmax_m,
-                 request.robot, config.robot,  config.resolution_m, TimeLeft(request.budget, counters)},
+                 request.robot, config.robot,  config.resolution_m, TimeLeft(request.budget, counters),
+                 [this](const Pose2D& goal) { return reacher_.GridPathLengthM(goal); }},
         pitches_(CandidatePitches(config.camera, p_)),
         reacher_(map, config.robot, request.robot, p_.unknown_is_obstacle) {}
 

@@ -71,6 +71,11 @@ struct StrategyContext {
   RobotModel robot_model;       // its footprint and speed limits
   double resolution_m = 0.05;   // the map's voxel edge
   double time_left_s = std::numeric_limits<double>::infinity();   // sim time the request's budget leaves
+  // The length of the robot's path to a base pose over the navigation grid, by the search
+  // behind the reachability checks (GoalReacher::GridPathLengthM); negative when the grid
+  // does not connect it. Empty when the caller has no grid (the straight line is then
+  // all there is).
+  std::function<double(const Pose2D&)> grid_path_m;
 };
 
 class Strategy {

@@ -53,6 +53,12 @@ Reach GoalReacher::Check(const Pose2D& goal, const std::vector<Pose2D>& failed_g
   return Reach::kUnchecked;
 }
 
+double GoalReacher::GridPathLengthM(const Pose2D& goal) {
+  const GridReach& known = known_grid();
+  if (known.Reachable(goal.x, goal.y)) return known.PathLengthM(goal.x, goal.y);
+  return grid_ != nullptr ? grid_->PathLengthM(goal.x, goal.y) : -1.0;
+}
+
 PlannedPath GoalReacher::Plan(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
                               const std::function<bool()>& cancelled) {
   const GridReach& known = known_grid();

@@ -1,5 +1,9 @@
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
 
 #include "server/reach/reachability.h"
 
@@ -108,6 +112,46 @@ bool GridReach::SegmentTraversable(double x0, double y0, double x1, double y1) c
     if (!Traversable(x0 + t * (x1 - x0), y0 + t * (y1 - y0))) return false;
   }
   return true;
+}
+
+double GridReach::PathLengthM(double x, double y) const {
+  const int end = Index(x, y);
+  if (end < 0 || parent_[static_cast<size_t>(end)] == kUnreached) return -1.0;
+  if (length_.empty()) ShortestLengths();
+  return length_[static_cast<size_t>(end)];
+}
+
+void GridReach::ShortestLengths() const {
+  // Dijkstra from the start over the cells the search reached (the connected ones), a
+  // voxel a straight step and sqrt(2) voxels a diagonal one; ties in the heap broken by
+  // the cell's index, so the order, and each float sum, is the same on every run.
+  const int32_t w = width_;
+  const int32_t offsets[8] = {-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
+  const int dxs[8] = {-1, 0, 1, -1, 1, -1, 0, 1}, dys[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+  const float res = static_cast<float>(map_.resolution());
+  const float diagonal = static_cast<float>(std::sqrt(2.0) * map_.resolution());
+  length_.assign(parent_.size(), std::numeric_limits<float>::infinity());
+  using Entry = std::pair<float, int32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  const int32_t first = (start_y_ - y0_) * w + (start_x_ - x0_);   // the search's start, parent -1
+  length_[static_cast<size_t>(first)] = 0.0f;
+  heap.push({0.0f, first});
+  while (!heap.empty()) {
+    const auto [d, at] = heap.top();
+    heap.pop();
+    if (d > length_[static_cast<size_t>(at)]) continue;   // reached shorter since
+    const int x = at % w, y = at / w;
+    for (int n = 0; n < 8; ++n) {
+      if (x + dxs[n] < 0 || y + dys[n] < 0 || x + dxs[n] >= w || y + dys[n] >= height_) continue;
+      const int32_t next = at + offsets[n];
+      if (parent_[static_cast<size_t>(next)] == kUnreached) continue;
+      const float through = d + (dxs[n] != 0 && dys[n] != 0 ? diagonal : res);
+      if (through < length_[static_cast<size_t>(next)]) {
+        length_[static_cast<size_t>(next)] = through;
+        heap.push({through, next});
+      }
+    }
+  }
 }
 
 std::vector<Pose2D> GridReach::GridPath(const Pose2D& goal) const {

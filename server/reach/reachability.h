@@ -55,6 +55,12 @@ class GridReach {
      skipping waypoints wherever the straight segment stays traversable; empty when
      unreachable. The first point is the robot's position, the last (x, y). */
   std::vector<Pose2D> GridPath(const Pose2D& goal) const;
+  /* The length of the shortest 8-connected path over the reached cells to (x, y)'s cell,
+     cell centre to cell centre (a voxel a straight step, sqrt(2) voxels a diagonal one);
+     -1 when unreached. What a drive round a row of desks costs, which the straight line
+     does not see. The first call computes every cell's (a Dijkstra over the window, about
+     a millisecond a 40,000 cells); not thread-safe. */
+  double PathLengthM(double x, double y) const;
 
  private:
   int Index(double x, double y) const;
@@ -64,6 +70,8 @@ class GridReach {
   static constexpr int32_t kUnreached = -2;
   std::vector<uint8_t> passable_;  // per cell of the window: NavGrid::Passable
   std::vector<int32_t> parent_;    // per cell: the cell it was reached from (-1 = the start; kUnreached)
+  void ShortestLengths() const;
+  mutable std::vector<float> length_;   // per reached cell: its shortest path's length (on first use)
   uint16_t start_x_ = 0, start_y_ = 0;
   double free_radius_m_ = 0.0;
   Pose2D start_;
@@ -102,6 +110,9 @@ class GoalReacher {
      `deadline`), else the grid's own. */
   PlannedPath Plan(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
                    const std::function<bool()>& cancelled);
+  /* The length of the grid path to a goal that passed Check (GridReach::PathLengthM, over
+     seen-free cells when they connect it, else over unknown ones too); -1 when none. */
+  double GridPathLengthM(const Pose2D& goal);
   /* The grid over seen-free cells (built on first use). */
   const GridReach& known_grid();
 

@@ -77,6 +77,37 @@ struct ReferenceSearch {
       }
     }
   }
+  /* The length of the shortest 8-connected path from the start to cell i over the reached
+     cells, a voxel a straight step and sqrt(2) a diagonal one: Bellman-Ford, relaxing every
+     cell until nothing changes. */
+  double Shortest(int i) const {
+    if (lengths.empty()) {
+      lengths.assign(parent.size(), 1e18);
+      for (size_t c = 0; c < parent.size(); ++c) {
+        if (parent[c] == -1) lengths[c] = 0.0;
+      }
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (int c = 0; c < w * h; ++c) {
+          if (parent[size_t(c)] == -2) continue;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int nx = c % w + dx, ny = c / w + dy;
+              if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h || parent[size_t(ny * w + nx)] == -2) continue;
+              const double through = lengths[size_t(ny * w + nx)] + (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * kRes;
+              if (through < lengths[size_t(c)] - 1e-12) {
+                lengths[size_t(c)] = through;
+                changed = true;
+              }
+            }
+          }
+        }
+      }
+    }
+    return lengths[size_t(i)];
+  }
+  mutable std::vector<double> lengths;
+
   /* The cells from the start to cell i. */
   std::vector<int> Cells(int i) const {
     std::vector<int> cells;
@@ -109,6 +140,8 @@ TEST(GridReachTest, ReachesTheCellsOfABreadthFirstSearchByTheSameParents) {
       const std::vector<Pose2D> path = reach.GridPath({cx, cy, 0.0});
       const std::vector<int> cells = reference.Cells(i);
       ASSERT_FALSE(path.empty());
+      // The path length is the reference's shortest one over the same cells.
+      ASSERT_NEAR(reach.PathLengthM(cx, cy), reference.Shortest(i), 1e-4) << room << ": " << cx << ", " << cy;
       size_t at = 0;
       for (size_t p = 1; p + 1 < path.size(); ++p) {
         uint16_t kx = 0, ky = 0;
@@ -122,6 +155,33 @@ TEST(GridReachTest, ReachesTheCellsOfABreadthFirstSearchByTheSameParents) {
     // The room is open enough that most of it is reached.
     EXPECT_GT(reached, unknown_is_obstacle ? 2000u : 4000u) << room;
   }
+}
+
+TEST(GridReachTest, ThePathLengthCountsAVoxelAStepAndTheDetourRoundAWall) {
+  // A 4 x 3 m room of seen floor with a wall across x = 2.0-2.05 m from y = 0 to 2.5 m.
+  SemanticMap map(kRes, SensorModel{}, NavGridConfig{});
+  for (int x = 0; x < 80; ++x) {
+    for (int y = 0; y < 60; ++y) {
+      map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), k0}, 2.0f);
+      if (x == 40 && y < 50) map.RestoreVoxel({uint16_t(k0 + x), uint16_t(k0 + y), uint16_t(k0 + 5)}, 2.0f);
+    }
+  }
+  map.FinishRestore(0);
+  const GridReach reach(map, {0.525, 0.525, 0.0}, true);
+  EXPECT_NEAR(reach.PathLengthM(0.525, 0.525), 0.0, 1e-6);
+  // Ten cells east: ten straight steps, 0.5 m; ten east and ten north: ten diagonal ones.
+  EXPECT_NEAR(reach.PathLengthM(1.025, 0.525), 0.5, 1e-5);
+  EXPECT_NEAR(reach.PathLengthM(1.025, 1.025), 10 * std::sqrt(2.0) * kRes, 1e-5);
+  // Beyond the wall, 2.0 m east: round its end cell (2.025, 2.475), whose neighbours within
+  // the robot's 0.25 m are blocked, so the path passes a cell centre at y >= 2.775. The
+  // octile length by (2.025, 2.775), 30 diagonal steps and 15 straight up to it, 10 and 35
+  // down, is 5.328 m, and the blocked cells beside the wall make it a little longer. Not
+  // the 2 m across.
+  const double beyond = reach.PathLengthM(2.525, 0.525);
+  EXPECT_GT(beyond, (40 * std::sqrt(2.0) + 50) * kRes - 1e-5);
+  EXPECT_LT(beyond, 5.6);
+  // A cell inside the wall is not reached.
+  EXPECT_EQ(reach.PathLengthM(2.025, 0.525), -1.0);
 }
 
 TEST(FootprintCheckerTest, TouchesWhereTheGeometrySaysTheBodyMeetsAnOccupiedVoxel) {

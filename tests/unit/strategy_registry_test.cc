@@ -1,5 +1,7 @@
 // The strategy registry, the decision's parameter table and the rules the core's options
 // check themselves.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "server/session/session.h"
@@ -227,6 +229,16 @@ TEST(SavePlusTest, UtilityIsTheShareOfThePredictedSurfacePerSecondOfTravelPlusAM
   c.time_left_s = 42.0;
   EXPECT_EQ(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.0);
   c.time_left_s = 42.2;
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / 50.463648, 1e-9);
+  // With the navigation grid's path, 7 m round something (58.33 s at 0.12 m/s), the drive
+  // is the path's; a path shorter than the straight line (a grid cell's rounding) does
+  // not make it shorter.
+  c.time_left_s = std::numeric_limits<double>::infinity();
+  c.grid_path_m = [](const Pose2D&) { return 7.0; };
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / (7.0 / 0.12 + 0.463648 + 1.0 / 0.12), 1e-9);
+  c.grid_path_m = [](const Pose2D&) { return 4.9; };
+  EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / 50.463648, 1e-9);
+  c.grid_path_m = [](const Pose2D&) { return -1.0; };   // not connected by the grid: the line
   EXPECT_NEAR(plus->Utility(1000.0, {3, 4, heading}, target, c), 0.5 / 50.463648, 1e-9);
   // The default ranks by gain alone.
   EXPECT_DOUBLE_EQ(FindStrategy("s-ave")->Utility(1000.0, {3, 4, heading}, target, c), 1000.0);

@@ -120,12 +120,15 @@ class SavePlus final : public Strategy {
   int TargetsWeighed() const override { return kTargetsWeighed; }
 
   /* The share of the target's predicted surface the view adds, per second of travel: ORI
-     averages objects, so a monitor's 50 new voxels count as much as a wardrobe's 500. A
-     view the budget's time left cannot reach (at the speed limits, in a straight line:
-     the least it can take) adds nothing. */
+     averages objects, so a monitor's 50 new voxels count as much as a wardrobe's 500. The
+     drive is the grid path's length where the grid has one (a view on the far side of a
+     row of desks is a drive round the row, not the metre across it), never less than the
+     straight line. A view the budget's time left cannot reach (at the speed limits: the
+     least it can take) adds nothing. */
   double Utility(double gain, const Pose2D& view, const ViewCircle& target, const StrategyContext& c) const override {
     const RobotModel& r = c.robot_model;
-    const double distance = std::hypot(view.x - c.robot.x, view.y - c.robot.y);
+    double distance = std::hypot(view.x - c.robot.x, view.y - c.robot.y);
+    if (c.grid_path_m) distance = std::max(distance, c.grid_path_m(view));
     const double heading = distance > 1e-6 ? std::atan2(view.y - c.robot.y, view.x - c.robot.x) : c.robot.yaw;
     const double turns = std::abs(WrapAngle(heading - c.robot.yaw)) + std::abs(WrapAngle(view.yaw - heading));
     const double drive = distance / r.max_linear_speed_mps + turns / r.max_angular_speed_radps;
