@@ -190,7 +190,9 @@ TEST(SavePlusTest, ViewsBesideEachSideAndCornerOnThreeLines) {
   const std::vector<Pose2D> views = plus->ViewsBeside(box, c);
   // Per line: ceil(1.0 / 0.3) = 4 views along each long side, ceil(0.5 / 0.3) = 2 along
   // each short one, and 4 corners: 16; lines at 0.25, 0.35 and 0.70 m from the box.
-  ASSERT_EQ(views.size(), 48u);
+  // Then, along each of the 4 sides, 7 steps of 0.35 m out to Dmax (2.5 m) before its
+  // start and past its end.
+  ASSERT_EQ(views.size(), 48u + 4 * 7 * 2);
   // The first line starts along the south side (y = -0.25 - 0.25), facing north, at the
   // quarter points' centres x = -0.375, -0.125, 0.125, 0.375.
   for (int i = 0; i < 4; ++i) {
@@ -208,6 +210,18 @@ TEST(SavePlusTest, ViewsBesideEachSideAndCornerOnThreeLines) {
   EXPECT_NEAR(std::abs(views[5].yaw), M_PI, 1e-12);
   // The third line's first view: 0.70 m south of the box.
   EXPECT_NEAR(views[32].y, -0.25 - 0.70, 1e-12);
+  // Along the south side, a voxel south of it: 0.35 m before its west end facing east,
+  // and 0.35 m past its east end facing west.
+  EXPECT_NEAR(views[48].x, -0.85, 1e-12);
+  EXPECT_NEAR(views[48].y, -0.30, 1e-12);
+  EXPECT_NEAR(views[48].yaw, 0.0, 1e-12);
+  EXPECT_NEAR(views[49].x, 0.85, 1e-12);
+  EXPECT_NEAR(views[49].y, -0.30, 1e-12);
+  EXPECT_NEAR(std::abs(views[49].yaw), M_PI, 1e-12);
+  // The last: along the west side (x = -0.5 - 0.05), 2.45 m past its south end, facing north.
+  EXPECT_NEAR(views.back().x, -0.55, 1e-12);
+  EXPECT_NEAR(views.back().y, -0.25 - 2.45, 1e-12);
+  EXPECT_NEAR(views.back().yaw, M_PI / 2, 1e-12);
   // The baselines have none.
   EXPECT_TRUE(FindStrategy("s-ave")->ViewsBeside(box, c).empty());
 }

@@ -55,6 +55,11 @@ constexpr int kViewsPerObject = 6;
 // Spacing of the views along a side: at the second line's 0.35 m the camera's 60-degree
 // field covers 0.4 m of the side, so neighbouring views overlap a little.
 constexpr double kSideStepM = 0.3;
+// Views along each side, from beyond its ends out to Dmax, this far apart (a ring step: where
+// a chair or a wall stands on one, the next may be free), a voxel outside the side's plane
+// and facing along it: a side that stands close to a wall or to another object shows only
+// that way (a chest of drawers' back 9 cm from the wall, seen from a recess along the gap).
+constexpr double kAlongStepM = kRingStepM;
 // The nearest objects one decision weighs: the first view of a new object (hundreds of
 // voxels) then outranks the fifth of the one in front of the robot (tens), so the robot
 // sees the room before it refines it; each one more costs its gains every decision.
@@ -86,22 +91,22 @@ class SavePlus final : public Strategy {
   /* Views close to each side of the object's observed box, facing the side square on, and
      one off each corner facing the centre: what is under a desk top, on a shelf's boards
      or on a side next to a wall is seen from near, where no ring around the corrected
-     (square) box passes. */
+     (square) box passes. Then views along each side from beyond its ends (kAlongStepM). */
   std::vector<Pose2D> ViewsBeside(const ObservedObject& object, const StrategyContext& c) const override {
     const Eigen::Vector2d lo = object.box_min.head<2>(), hi = object.box_max.head<2>();
     const Eigen::Vector2d centre = 0.5 * (lo + hi);
     const double robot = c.robot_model.footprint.CircumscribedRadiusM();
+    // Each side: from corner `a` along `along` for `length`, outward normal `out`.
+    const struct { Eigen::Vector2d a, along, out; double length; } sides[] = {
+        {{lo.x(), lo.y()}, {1, 0}, {0, -1}, hi.x() - lo.x()},
+        {{hi.x(), lo.y()}, {0, 1}, {1, 0}, hi.y() - lo.y()},
+        {{hi.x(), hi.y()}, {-1, 0}, {0, 1}, hi.x() - lo.x()},
+        {{lo.x(), hi.y()}, {0, -1}, {-1, 0}, hi.y() - lo.y()},
+    };
     std::vector<Pose2D> views;
     const double past_inflation = 2.0 * c.resolution_m;
     for (const double line : {0.0, past_inflation, past_inflation + kRingStepM}) {
       const double offset = robot + line;
-      // Each side: from corner `a` along `along` for `length`, outward normal `out`.
-      const struct { Eigen::Vector2d a, along, out; double length; } sides[] = {
-          {{lo.x(), lo.y()}, {1, 0}, {0, -1}, hi.x() - lo.x()},
-          {{hi.x(), lo.y()}, {0, 1}, {1, 0}, hi.y() - lo.y()},
-          {{hi.x(), hi.y()}, {-1, 0}, {0, 1}, hi.x() - lo.x()},
-          {{lo.x(), hi.y()}, {0, -1}, {-1, 0}, hi.y() - lo.y()},
-      };
       for (const auto& side : sides) {
         const int n = std::max(1, static_cast<int>(std::ceil(side.length / kSideStepM)));
         const double facing = std::atan2(-side.out.y(), -side.out.x());
@@ -112,6 +117,19 @@ class SavePlus final : public Strategy {
         // Off the corner the side starts at, on the diagonal.
         const Eigen::Vector2d corner = side.a + offset * (side.out - side.along).normalized();
         views.push_back({corner.x(), corner.y(), std::atan2(centre.y() - corner.y(), centre.x() - corner.x())});
+      }
+    }
+    // Along each side, a voxel outside it: before its start facing along it, and past its
+    // end facing back, at every step out to Dmax.
+    for (const auto& side : sides) {
+      const Eigen::Vector2d end = side.a + side.along * side.length;
+      const double forward = std::atan2(side.along.y(), side.along.x());
+      const double back = std::atan2(-side.along.y(), -side.along.x());
+      for (int k = 1; k * kAlongStepM <= c.dmax_m + 1e-9; ++k) {
+        const Eigen::Vector2d before = side.a - side.along * (k * kAlongStepM) + side.out * c.resolution_m;
+        const Eigen::Vector2d past = end + side.along * (k * kAlongStepM) + side.out * c.resolution_m;
+        views.push_back({before.x(), before.y(), forward});
+        views.push_back({past.x(), past.y(), back});
       }
     }
     return views;
