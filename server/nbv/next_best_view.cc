@@ -154,6 +154,12 @@ class Decision {
         open.push_back(e);
       }
       if (OutOfTime()) continue;   // answered at the top of the loop
+      if (!frontier_first_tried_ && DefersToFrontiers(open)) {
+        frontier_first_tried_ = true;
+        const FrontierChoice f = ChooseFrontier();
+        if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
+        if (f.found) return AnswerFrontier(f);
+      }
       if (Answer(open)) return Done();
       if (OutOfTime()) continue;   // a path search the deadline cut short proves nothing
       // Every candidate of the nearest failed its path search: it is unreachable.
@@ -203,14 +209,19 @@ class Decision {
     return targets;
   }
 
-  /* The best-scoring reachable frontier as the goal, or why there is none. */
-  NbvDecision ExploreFrontier() {
+  FrontierChoice ChooseFrontier() {
     const auto t_frontier = std::chrono::steady_clock::now();
     FrontierParams params = request_.frontier;
     request_.strategy->FrontierStyle(context_, &params);
     const FrontierChoice f =
         ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, params, request_.deadline, request_.cancelled);
     decision_.reachability_ms += MsSince(t_frontier);
+    return f;
+  }
+
+  /* The best-scoring reachable frontier as the goal, or why there is none. */
+  NbvDecision ExploreFrontier() {
+    const FrontierChoice f = ChooseFrontier();
     if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
     if (!f.found) {
       decision_.frontiers_left = f.left;
@@ -224,6 +235,11 @@ class Decision {
       }
       return Finish(DoneReason::kNoReachableFrontier, f.detail);
     }
+    return AnswerFrontier(f);
+  }
+
+  /* A frontier goal that was found, as the answer. */
+  NbvDecision AnswerFrontier(const FrontierChoice& f) {
     decision_.frontier_goal = true;
     decision_.goal.x = f.goal.x;
     decision_.goal.y = f.goal.y;
@@ -354,6 +370,22 @@ class Decision {
     progress.reason = reason;
   }
 
+  /* Whether the view the open objects' ranking puts first is one the strategy would
+     rather explore before (Strategy::DefersToFrontiers). */
+  bool DefersToFrontiers(const std::vector<Evaluation*>& open) {
+    const Evaluation* best_e = nullptr;
+    const ScoredCandidate* best = nullptr;
+    for (const Evaluation* e : open) {
+      for (const ScoredCandidate& c : e->scored) {
+        if (c.reach != Reach::kUnchecked) continue;
+        if (best == nullptr || Ranks(c, *best)) best = &c, best_e = e;
+      }
+    }
+    if (best == nullptr) return false;
+    const ObjectProgress& progress = state_->objects[best_e->target->instance_id];
+    return request_.strategy->DefersToFrontiers(best->gain, progress.views_reached, best_e->circles.front(), context_);
+  }
+
   /* Paths for the open objects' candidates that passed the cheap checks, best utility
      first whichever object they view (then best gain); the first with a path is the
      answer. False when none has one. */
@@ -407,6 +439,7 @@ class Decision {
   const CameraModel& camera_;
   const Eigen::Vector3d camera_W_;
   const StrategyContext context_;
+  bool frontier_first_tried_ = false;
   const std::vector<double> pitches_;
   GoalReacher reacher_;
   std::unique_ptr<OcclusionGrid> occluders_;   // built before the first gain

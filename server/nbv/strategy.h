@@ -106,6 +106,14 @@ class Strategy {
      with the object as the decision's target. Default: below parameters.gain_threshold. */
   virtual bool Saturated(double best_gain, uint32_t views_reached, const ViewCircle& circle, const NbvParameters& p,
                          const StrategyContext& context, std::string* why) const;
+  /* Whether the decision should look for a frontier goal before answering this view (the
+     best the ranking found), which adds `gain` to an object that has had views_reached
+     views: a small refinement can wait while there are objects left to find. The view is
+     answered when no frontier goal is found. Default: never. */
+  virtual bool DefersToFrontiers(double /*gain*/, uint32_t /*views_reached*/, const ViewCircle& /*circle*/,
+                                 const StrategyContext& /*context*/) const {
+    return false;
+  }
   /* Its defaults for the request's tunables, applied before the request's own values. */
   virtual void SetDefaults(NbvParameters*) const {}
   /* The gain metric when the request names none ("" = the registry's first). */

@@ -698,5 +698,42 @@ TEST(NextBestViewTest, SavePlusGivesAnObjectAViewOfItsOwnBeforeItSaturates) {
   EXPECT_EQ(viewed.objects[1].reason.rfind("saturated: the best reachable view adds ", 0), 0u) << viewed.objects[1].reason;
 }
 
+/* A strategy that would rather explore before any view of an object it has viewed (AVE's
+   views otherwise), for the decision's side of Strategy::DefersToFrontiers. */
+class DefersRevisits final : public Strategy {
+ public:
+  bool DefersToFrontiers(double, uint32_t views_reached, const ViewCircle&, const StrategyContext&) const override {
+    return views_reached > 0;
+  }
+};
+
+/* When the strategy defers the best view, the decision answers a frontier goal if one is
+   reachable (the seen floor ends 2 m ahead: frontiers there); the object stays open. An
+   object's first view is not deferred. s-ave-plus's own rule (under a budget, under 5 % of the object) is
+   SavePlusTest.UnderABudgetASmallRefinementWaitsForTheFrontiers. */
+TEST(NextBestViewTest, AViewTheStrategyDefersWaitsForAReachableFrontier) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  RestoreSeenFloor(&map, -80, 40);
+  ASSERT_EQ(SeeAllFourSides(&map, {-1.4, -0.2, 0.05}, {-1.0, 0.2, 0.4}, 1), "");
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  const DefersRevisits strategy;
+  NbvRequest request;
+  request.strategy = &strategy;
+  request.metric = FindGainMetric("visible-surface");
+  request.parameters.gain_threshold = 1.0;   // not saturated
+  request.robot = {0.0, 0.0, 0.0};
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  ExplorationState first;
+  const NbvDecision own = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &first, request);
+  EXPECT_EQ(own.target_id, 1u) << own.done_detail;
+  EXPECT_FALSE(own.frontier_goal);
+  ExplorationState viewed;
+  viewed.objects[1].views_reached = 1;
+  const NbvDecision explore = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &viewed, request);
+  EXPECT_TRUE(explore.frontier_goal) << explore.done_detail;
+  EXPECT_EQ(explore.target_id, 0u);
+  EXPECT_FALSE(viewed.objects[1].processed);
+}
+
 }  // namespace
 }  // namespace save::planner

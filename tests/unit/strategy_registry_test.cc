@@ -261,6 +261,22 @@ TEST(SavePlusTest, UtilityIsTheShareOfThePredictedSurfacePerSecondOfTravelPlusAM
   EXPECT_EQ(FindStrategy("s-ave")->TargetsWeighed(), 1);
 }
 
+TEST(SavePlusTest, UnderABudgetASmallRefinementWaitsForTheFrontiers) {
+  const Strategy* plus = FindStrategy("s-ave-plus");
+  StrategyContext c;
+  ViewCircle target;   // 1 x 1 x 1 m: 2000 voxels of predicted surface, 5 % of it 100
+  target.box_min = {0, 0, 0};
+  target.box_max = {1, 1, 1};
+  // Without a budget nothing waits.
+  EXPECT_FALSE(plus->DefersToFrontiers(99.0, 1, target, c));
+  c.time_left_s = 120.0;
+  EXPECT_TRUE(plus->DefersToFrontiers(99.0, 1, target, c));
+  EXPECT_FALSE(plus->DefersToFrontiers(100.0, 1, target, c));
+  // An object's first view never waits.
+  EXPECT_FALSE(plus->DefersToFrontiers(99.0, 0, target, c));
+  EXPECT_FALSE(FindStrategy("s-ave")->DefersToFrontiers(1.0, 3, target, c));
+}
+
 TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {
   const Strategy* plus = FindStrategy("s-ave-plus");
   NbvParameters p;

@@ -64,6 +64,12 @@ constexpr double kAlongStepM = kRingStepM;
 // voxels) then outranks the fifth of the one in front of the robot (tens), so the robot
 // sees the room before it refines it; each one more costs its gains every decision.
 constexpr int kTargetsWeighed = 3;
+// Under a time budget, a view of an object already viewed that adds less than this share of
+// its predicted surface waits for the frontiers (DefersToFrontiers): a first view adds a
+// fifth to a quarter of an object (phd_office: a desk's 958 of 3540 predicted voxels, the
+// shelf's 933 of 5157), so such a refinement is worth under a quarter of finding one more. Measured under a 300 s budget (docs/algorithms.md): rococolab 0.438 -> 0.526, the
+// robot leaving the first room 100 s earlier.
+constexpr double kFineShare = 0.05;
 // Frontier viewpoints stand this far beyond where the camera starts to see the floor.
 constexpr double kFrontierViewMarginM = 0.5;
 
@@ -168,6 +174,16 @@ class SavePlus final : public Strategy {
            ShortNumberText(threshold) + " (" + ShortNumberText(p.coverage_share) + " of the predicted " +
            ShortNumberText(voxels) + ")";
     return true;
+  }
+
+  /* Under a time budget, a view that adds less than kFineShare of an object already viewed
+     waits while a frontier goal is left: the objects not found yet score nothing at the
+     budget's end. Without a budget the order only moves travel, and refining what is in
+     front of the robot saves coming back. */
+  bool DefersToFrontiers(double gain, uint32_t views_reached, const ViewCircle& circle,
+                         const StrategyContext& c) const override {
+    return std::isfinite(c.time_left_s) && views_reached > 0 &&
+           gain < kFineShare * PredictedSurfaceVoxels(circle, c.resolution_m);
   }
 
   void SetDefaults(NbvParameters* p) const override {
