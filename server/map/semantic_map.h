@@ -75,7 +75,7 @@ struct LabelVotes {
   void Add(uint32_t id, uint32_t n);
   /* The id with most hits (ties: the smaller id); 0 when none. */
   uint32_t Majority(uint32_t* votes = nullptr) const;
-  bool HasHitBox() const { return hits_lo[0] <= hits_hi[0]; }
+  bool HasHitBox() const { return hits_lo[0] <= hits_hi[0] && hits_lo[1] <= hits_hi[1] && hits_lo[2] <= hits_hi[2]; }
   /* Grows the hit box to hold the box [lo, hi]. */
   void AddHitBox(const float lo[3], const float hi[3]) {
     for (int a = 0; a < 3; ++a) {

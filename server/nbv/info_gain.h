@@ -123,10 +123,13 @@ class RayScorer {
 /* How far the box of a voxel's hits is grown when PassesBesideHits tests a ray against
    it. The box of the points stops short of a surface that goes on past the voxel's faces
    by up to the points' spacing (a 640-pixel row over 60 degrees puts them 1.6 mrad
-   apart: 2 mm at 1.25 m), and a ray through that sliver would pass a wall. Measured with
-   s-ave-plus on the five worlds (docs/algorithms.md): without the margin the episodes ran
-   1.2-1.6 times longer, with views into gaps that are not there; 5 mm saw less under the
-   desks of phd_office. */
+   apart: 2 mm at 1.25 m, 4 mm at Dmax's 2.5 m, more at grazing angles), and a ray through
+   that sliver would pass a wall. Measured with s-ave-plus on the five worlds
+   (docs/algorithms.md): without the margin the episodes ran 1.2-1.6 times longer, with
+   views into gaps that are not there; 5 mm saw less under the desks of phd_office. A
+   voxel hit by a few points has a small box, so rays pass it more often than its surface
+   would let them: an optimistic gain, which the view's capture then corrects (using the
+   box only from 4 hits on measured no better: phd_office 0.887 by 900 s). */
 inline constexpr double kHitBoxMarginM = 0.002;
 
 /* Whether the ray from `origin` along unit `direction` crosses the occupied voxel `key`

@@ -120,6 +120,9 @@ class Decision {
                  [this](const Pose2D& goal) { return reacher_.GridPathLengthM(goal); }},
         pitches_(CandidatePitches(config.camera, p_)),
         reacher_(map, config.robot, request.robot, p_.unknown_is_obstacle) {}
+  // context_ holds a function bound to this decision's reacher_: it never moves.
+  Decision(const Decision&) = delete;
+  Decision& operator=(const Decision&) = delete;
 
   NbvDecision Run() {
     if (const std::string spent = BudgetSpent(request_.budget, counters_); !spent.empty()) {
@@ -158,7 +161,7 @@ class Decision {
         frontier_first_tried_ = true;
         const FrontierChoice f = ChooseFrontier();
         if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
-        if (f.found) return AnswerFrontier(f);
+        if (f.found && DriveS(f.path) <= 0.5 * context_.time_left_s) return AnswerFrontier(f);
       }
       if (Answer(open)) return Done();
       if (OutOfTime()) continue;   // a path search the deadline cut short proves nothing
@@ -368,6 +371,13 @@ class Decision {
     ObjectProgress& progress = state_->objects[target.instance_id];
     progress.processed = true;
     progress.reason = reason;
+  }
+
+  /* The drive along a path's waypoints at the robot's top speed (the turns left out). */
+  double DriveS(const std::vector<Pose2D>& path) const {
+    double metres = 0.0;
+    for (size_t i = 1; i < path.size(); ++i) metres += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+    return metres / context_.robot_model.max_linear_speed_mps;
   }
 
   /* Whether the view the open objects' ranking puts first is one the strategy would

@@ -109,7 +109,9 @@ class Strategy {
   /* Whether the decision should look for a frontier goal before answering this view (the
      best the ranking found), which adds `gain` to an object that has had views_reached
      views: a small refinement can wait while there are objects left to find. The view is
-     answered when no frontier goal is found. Default: never. */
+     answered when no frontier goal is found, or when the drive to it (its path at the top
+     speed) would take more than half the budget's time left: what a frontier finds needs
+     time to be viewed. Default: never. */
   virtual bool DefersToFrontiers(double /*gain*/, uint32_t /*views_reached*/, const ViewCircle& /*circle*/,
                                  const StrategyContext& /*context*/) const {
     return false;

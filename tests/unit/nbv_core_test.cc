@@ -302,15 +302,15 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       }
     }
   }
+  GainQuery q;
+  q.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
+  q.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  q.rays_h = 64;
+  q.rays_v = 48;
+  q.box_min = {1.8, -0.6, 0.0};
+  q.box_max = {2.6, 0.6, 1.2};
   const GainMetricInfo& surface = *FindGainMetric("visible-surface");
-  GainQuery seen;
-  seen.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
-  seen.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  seen.rays_h = 64;
-  seen.rays_v = 48;
-  seen.box_min = {1.8, -0.6, 0.0};
-  seen.box_max = {2.6, 0.6, 1.2};
-  const double without_boxes = ComputeGain(map, seen, surface);
+  const double without_boxes = ComputeGain(map, q, surface);
   // The wall voxels' hits in their lower 3 cm, so that visible-surface's rays pass the
   // upper part of each (PassesBesideHits), and the walks must agree on which.
   for (double y = -1.0; y < 1.0; y += 0.05) {
@@ -325,14 +325,7 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       map.RestoreVotes(k, votes);
     }
   }
-  EXPECT_GT(ComputeGain(map, seen, surface), without_boxes);
-  GainQuery q;
-  q.X_WC.translation() = Eigen::Vector3d(-0.5, 0.1, 0.6);
-  q.X_WC.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  q.rays_h = 64;
-  q.rays_v = 48;
-  q.box_min = {1.8, -0.6, 0.0};
-  q.box_max = {2.6, 0.6, 1.2};
+  EXPECT_GT(ComputeGain(map, q, surface), without_boxes);
   // Every registered metric, through the interface a walk made elsewhere uses.
   ASSERT_EQ(GainMetrics().Names(), "unobserved-voxel, average-entropy, occlusion-aware, rear-side-voxel, "
                                    "rear-side-entropy, proximity-count, area-factor, visible-surface");
@@ -733,6 +726,21 @@ TEST(NextBestViewTest, AViewTheStrategyDefersWaitsForAReachableFrontier) {
   EXPECT_TRUE(explore.frontier_goal) << explore.done_detail;
   EXPECT_EQ(explore.target_id, 0u);
   EXPECT_FALSE(viewed.objects[1].processed);
+  // A budget with 300 s left leaves time for the drive; one with 10 s does not (the
+  // frontiers start 2 m ahead: at 0.12 m/s over 16 s, more than half of 10 s), and the
+  // view is answered after all.
+  const auto viewed_once = [] {
+    ExplorationState state;
+    state.objects[1].views_reached = 1;
+    return state;
+  };
+  ExplorationState with_time = viewed_once(), late_state = viewed_once();
+  request.budget.max_sim_time_s = 300.0;
+  EXPECT_TRUE(DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &with_time, request).frontier_goal);
+  request.budget.max_sim_time_s = 10.0;
+  const NbvDecision late = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &late_state, request);
+  EXPECT_FALSE(late.frontier_goal);
+  EXPECT_EQ(late.target_id, 1u) << late.done_detail;
 }
 
 }  // namespace

@@ -67,8 +67,10 @@ constexpr int kTargetsWeighed = 3;
 // Under a time budget, a view of an object already viewed that adds less than this share of
 // its predicted surface waits for the frontiers (DefersToFrontiers): a first view adds a
 // fifth to a quarter of an object (phd_office: a desk's 958 of 3540 predicted voxels, the
-// shelf's 933 of 5157), so such a refinement is worth under a quarter of finding one more. Measured under a 300 s budget (docs/algorithms.md): rococolab 0.438 -> 0.526, the
-// robot leaving the first room 100 s earlier.
+// shelf's 933 of 5157), so such a refinement is worth under a quarter of finding one more.
+// Measured under a 300 s budget (docs/algorithms.md): rococolab 0.438 -> 0.526, the robot
+// leaving the first room 100 s earlier; prof_office +0.004, phd_office -0.003,
+// test_apartment_2 -0.030, apartment_4 the same.
 constexpr double kFineShare = 0.05;
 // Frontier viewpoints stand this far beyond where the camera starts to see the floor.
 constexpr double kFrontierViewMarginM = 0.5;
@@ -226,10 +228,11 @@ StrategyInfo SavePlusStrategy() {
     if (f != "parameters.gain_threshold") fields.push_back(f);
   }
   return {"s-ave-plus", "S-AvE+",
-          "S-AvE's semantic views on rings out to Dmax and beside the object's sides, re-visited until each "
-          "object's visible surface saturates (coverage_share); the views of the three nearest objects ranked by the "
-          "share of the object's surface they add per second of travel; its defaults: 16 candidates per ring, 6 views "
-          "per object, 160 x 120 gain rays, gain metric visible-surface",
+          "S-AvE's semantic views on rings out to Dmax, beside the object's sides and along them, re-visited until "
+          "each object's visible surface saturates (coverage_share); the views of the three nearest objects ranked by "
+          "the share of the object's surface they add per second of travel along the grid path; under a time budget, "
+          "small refinements wait for the frontiers; its defaults: 16 candidates per ring, 6 views per object, "
+          "160 x 120 gain rays, gain metric visible-surface",
           std::move(fields), [] { return std::make_unique<SavePlus>(); }};
 }
 
