@@ -225,14 +225,11 @@ inline bool PrepareRay(const SemanticMap& map, const GainQuery& query, const Gai
 
 /* The second half: the prepared ray's voxels (its skip applied) passed to visit(key,
    log_odds) in order until one returns false, the ray leaves the box again, or it is past
-   the box. With kBesideHits, an occupied voxel the ray (along `direction`) crosses beside
-   its hits is passed as kBesideHitsLogOdds. */
-template <bool kBesideHits, class Visit>
-void WalkPreparedRay(const SemanticMap& map, const GainRays& rays, const Eigen::Vector3d& direction,
-                     VoxelStore::Cursor& cursor, const GainRay& ray, Visit&& visit) {
+   the box. `read(k)` gives a voxel's log-odds. */
+template <class Read, class Visit>
+void WalkPreparedRay(const GainRays& rays, const GainRay& ray, Read&& read, Visit&& visit) {
   size_t steps = 0;
   bool entered = false;
-  const float occupied = map.occupied_log_odds();
   WalkRayDda(ray.dda, [&](const VoxelKey& k) {
     if (++steps > ray.max_steps) return false;
     // A ray's voxels cross the box's keys in one run: once out of it again, nothing
@@ -240,11 +237,7 @@ void WalkPreparedRay(const SemanticMap& map, const GainRays& rays, const Eigen::
     const bool in_box = InKeyBox(k, rays.box_lo, rays.box_hi);
     if (!in_box && entered) return false;
     entered = entered || in_box;
-    float log_odds = cursor.Get(k);
-    if constexpr (kBesideHits) {
-      if (log_odds >= occupied && PassesBesideHits(map, rays.origin, direction, k)) log_odds = kBesideHitsLogOdds;
-    }
-    return visit(k, log_odds);
+    return visit(k, read(k));
   });
 }
 
@@ -272,7 +265,21 @@ template <bool kBesideHits, class Visit, class Walked, class Stop>
     SkipRayStarts(skipping);
     for (size_t j = 0; j < n; ++j) {
       if (!reaches[j]) continue;
-      WalkPreparedRay<kBesideHits>(map, rays, rays.directions[i + j], cursor, group[j], visit);
+      if constexpr (kBesideHits) {
+        // An occupied voxel the ray crosses beside its hits reaches the metric as empty.
+        const Eigen::Vector3d& direction = rays.directions[i + j];
+        const float occupied = map.occupied_log_odds();
+        WalkPreparedRay(
+            rays, group[j],
+            [&](const VoxelKey& k) {
+              const float log_odds = cursor.Get(k);
+              return log_odds >= occupied && PassesBesideHits(map, rays.origin, direction, k) ? kBesideHitsLogOdds
+                                                                                              : log_odds;
+            },
+            visit);
+      } else {
+        WalkPreparedRay(rays, group[j], [&](const VoxelKey& k) { return cursor.Get(k); }, visit);
+      }
       walked(i + j);
     }
   }
