@@ -172,10 +172,7 @@ double OctoMapGain(const SemanticMap& map, const octomap::OcTree& tree, const Ga
         float log_odds = node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN();
         // The metric's rule for an occupied voxel the ray passes beside its hits (their box
         // is the planner map's: an OctoMap tree has no such record).
-        if (MetricScorer<Metric>::kPassesBesideHits && log_odds >= map.occupied_log_odds() &&
-            PassesBesideHits(map, o, d, {k[0], k[1], k[2]})) {
-          log_odds = kBesideHitsLogOdds;
-        }
+        if (MetricScorer<Metric>::kPassesBesideHits) log_odds = LogOddsBesideHits(map, o, d, {k[0], k[1], k[2]}, log_odds);
         if (!scorer.Visit({k[0], k[1], k[2]}, log_odds)) break;
       }
     }

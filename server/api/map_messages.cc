@@ -43,9 +43,9 @@ v1::SemanticLayer ToSemanticLayer(const SemanticMap& map) {
     label->set_key_y(k.y);
     label->set_key_z(k.z);
     label->set_total_hits(votes.total);
-    if (votes.HasHitBox()) {
-      for (const float v : votes.hits_lo) label->add_hit_box(v);
-      for (const float v : votes.hits_hi) label->add_hit_box(v);
+    if (!votes.hits.empty()) {
+      for (const float v : votes.hits.lo) label->add_hit_box(v);
+      for (const float v : votes.hits.hi) label->add_hit_box(v);
     }
     for (int i = 0; i < LabelVotes::kSlots; ++i) {
       if (votes.counts[i] == 0) continue;
@@ -89,8 +89,8 @@ bool RestoreSemanticLayer(const v1::SemanticLayer& layer, SemanticMap* map, std:
       for (int a = 0; valid && a < 3; ++a) {
         const float lo = label.hit_box(a), hi = label.hit_box(3 + a);
         valid = std::isfinite(lo) && std::isfinite(hi) && lo <= hi && lo >= centre[a] - reach && hi <= centre[a] + reach;
-        votes.hits_lo[a] = lo;
-        votes.hits_hi[a] = hi;
+        votes.hits.lo[a] = lo;
+        votes.hits.hi[a] = hi;
       }
       if (!valid) {
         *error = "a voxel label's hit_box must hold 6 finite values, min x, y, z then max x, y, z, inside its voxel";

@@ -80,7 +80,7 @@ struct Scratch {
   std::vector<uint32_t> point_slot;         // per point: its unique endpoint, or kNoSlot
   std::vector<uint32_t> slot_id, slot_hits; // per unique endpoint: its first label and that label's hits
   std::vector<Eigen::Vector3d> slot_sum;    // ... and the sum of those points
-  std::vector<float> slot_box;              // per unique endpoint: the box of all its points (lo xyz, hi xyz)
+  std::vector<HitBox> slot_box;             // per unique endpoint: the box of all its points
   std::vector<std::pair<uint32_t, uint32_t>> extra_votes;   // (slot, id) of points whose label differs
 };
 
@@ -455,11 +455,7 @@ std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> SemanticMap::VoteLabels
   s.slot_id.assign(m, 0);
   s.slot_hits.assign(m, 0);
   s.slot_sum.assign(m, Eigen::Vector3d::Zero());
-  s.slot_box.resize(6 * m);
-  for (size_t j = 0; j < m; ++j) {
-    std::fill_n(&s.slot_box[6 * j], 3, 1e30f);
-    std::fill_n(&s.slot_box[6 * j + 3], 3, -1e30f);
-  }
+  s.slot_box.assign(m, HitBox{});
   s.extra_votes.clear();
   std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> seen;   // per object: point sum and count
   for (size_t i = 0; i < n; ++i) {
@@ -467,11 +463,7 @@ std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> SemanticMap::VoteLabels
     if (slot == kNoSlot || !s.has_endpoint[slot]) continue;
     const uint32_t id = cloud.instance_ids[i];
     const Eigen::Vector3d p(cloud.xyz_W[3 * i], cloud.xyz_W[3 * i + 1], cloud.xyz_W[3 * i + 2]);
-    float* box = &s.slot_box[6 * slot];
-    for (int a = 0; a < 3; ++a) {
-      box[a] = std::min(box[a], cloud.xyz_W[3 * i + a]);
-      box[3 + a] = std::max(box[3 + a], cloud.xyz_W[3 * i + a]);
-    }
+    s.slot_box[slot].Add(&cloud.xyz_W[3 * i]);
     if (s.slot_hits[slot] == 0 || s.slot_id[slot] == id) {
       s.slot_id[slot] = id;
       ++s.slot_hits[slot];
@@ -489,7 +481,7 @@ std::map<uint32_t, std::pair<Eigen::Vector3d, uint64_t>> SemanticMap::VoteLabels
     if (s.slot_hits[j] == 0) continue;
     LabelVotes& votes = votes_[s.unique_endpoints[j].Pack()];
     votes.Add(s.slot_id[j], s.slot_hits[j]);
-    votes.AddHitBox(&s.slot_box[6 * j], &s.slot_box[6 * j + 3]);
+    votes.hits.Add(s.slot_box[j]);
     if (s.slot_id[j] != 0) {
       auto& [sum, count] = seen.try_emplace(s.slot_id[j], Eigen::Vector3d::Zero(), 0).first->second;
       sum += s.slot_sum[j];
@@ -609,7 +601,7 @@ uint64_t SemanticMap::Checksum() const {
   for (const auto& [packed, v] : votes_) {
     uint64_t h = Mix(packed ^ 0xabcdefull);
     for (int i = 0; i < LabelVotes::kSlots; ++i) h = Mix(h ^ (uint64_t{v.ids[i]} << 32 | v.counts[i]));
-    for (int a = 0; a < 3; ++a) h = Mix(h ^ (Bits(v.hits_lo[a]) << 32 | Bits(v.hits_hi[a])));
+    for (int a = 0; a < 3; ++a) h = Mix(h ^ (Bits(v.hits.lo[a]) << 32 | Bits(v.hits.hi[a])));
     sum += h;
   }
   for (const auto& [id, o] : objects()) {

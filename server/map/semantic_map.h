@@ -57,6 +57,27 @@ struct ObjectRecord {
   Eigen::Vector3d Centroid() const { return point_count ? Eigen::Vector3d(point_sum / double(point_count)) : Eigen::Vector3d::Zero(); }
 };
 
+/* An axis-aligned box of points in W; empty (lo > hi) until one is added. */
+struct HitBox {
+  float lo[3] = {1e30f, 1e30f, 1e30f};
+  float hi[3] = {-1e30f, -1e30f, -1e30f};
+  bool empty() const { return !(lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]); }
+  /* Grows it to hold the point p (x, y, z). */
+  void Add(const float* p) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  }
+  /* Grows it to hold the box b. */
+  void Add(const HitBox& b) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], b.lo[a]);
+      hi[a] = std::max(hi[a], b.hi[a]);
+    }
+  }
+};
+
 /* The evidence of the points that ended in one voxel: the hits of up to kSlots instance
    ids (0 = background; a fifth id replaces the weakest when it outnumbers it), and the
    box of the points themselves, in W. The box says where in the voxel its surface was
@@ -68,21 +89,12 @@ struct LabelVotes {
   uint32_t ids[kSlots] = {};
   uint32_t counts[kSlots] = {};
   uint32_t total = 0;
-  // The box of the hits; empty (lo > hi) when none were recorded (a map restored from an
-  // export that had no boxes).
-  float hits_lo[3] = {1e30f, 1e30f, 1e30f};
-  float hits_hi[3] = {-1e30f, -1e30f, -1e30f};
+  // The box of the hits; empty when none were recorded (a map restored from an export
+  // that had no boxes).
+  HitBox hits;
   void Add(uint32_t id, uint32_t n);
   /* The id with most hits (ties: the smaller id); 0 when none. */
   uint32_t Majority(uint32_t* votes = nullptr) const;
-  bool HasHitBox() const { return hits_lo[0] <= hits_hi[0] && hits_lo[1] <= hits_hi[1] && hits_lo[2] <= hits_hi[2]; }
-  /* Grows the hit box to hold the box [lo, hi]. */
-  void AddHitBox(const float lo[3], const float hi[3]) {
-    for (int a = 0; a < 3; ++a) {
-      hits_lo[a] = std::min(hits_lo[a], lo[a]);
-      hits_hi[a] = std::max(hits_hi[a], hi[a]);
-    }
-  }
 };
 
 struct IntegrationResult {

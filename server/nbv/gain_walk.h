@@ -268,15 +268,9 @@ template <bool kBesideHits, class Visit, class Walked, class Stop>
       if constexpr (kBesideHits) {
         // An occupied voxel the ray crosses beside its hits reaches the metric as empty.
         const Eigen::Vector3d& direction = rays.directions[i + j];
-        const float occupied = map.occupied_log_odds();
         WalkPreparedRay(
             rays, group[j],
-            [&](const VoxelKey& k) {
-              const float log_odds = cursor.Get(k);
-              return log_odds >= occupied && PassesBesideHits(map, rays.origin, direction, k) ? kBesideHitsLogOdds
-                                                                                              : log_odds;
-            },
-            visit);
+            [&](const VoxelKey& k) { return LogOddsBesideHits(map, rays.origin, direction, k, cursor.Get(k)); }, visit);
       } else {
         WalkPreparedRay(rays, group[j], [&](const VoxelKey& k) { return cursor.Get(k); }, visit);
       }

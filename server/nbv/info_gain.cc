@@ -23,7 +23,7 @@ bool NextToOccupied(const SemanticMap& map, const VoxelKey& k) {
 bool PassesBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                       const VoxelKey& key) {
   const auto it = map.labels().find(key.Pack());
-  if (it == map.labels().end() || !it->second.HasHitBox()) return false;
+  if (it == map.labels().end() || it->second.hits.empty()) return false;
   const LabelVotes& v = it->second;
   const double half = 0.5 * map.resolution();
   const double centre[3] = {map.keys().ToCoord(key.x), map.keys().ToCoord(key.y), map.keys().ToCoord(key.z)};
@@ -32,8 +32,8 @@ bool PassesBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, con
   double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
   double u0 = t0, u1 = t1;
   for (int a = 0; a < 3; ++a) {
-    const double lo = std::max(centre[a] - half, double(v.hits_lo[a]) - kHitBoxMarginM);
-    const double hi = std::min(centre[a] + half, double(v.hits_hi[a]) + kHitBoxMarginM);
+    const double lo = std::max(centre[a] - half, double(v.hits.lo[a]) - kHitBoxMarginM);
+    const double hi = std::min(centre[a] + half, double(v.hits.hi[a]) + kHitBoxMarginM);
     if (std::abs(direction[a]) < 1e-12) {
       // Parallel to this axis' faces: beside the hits when outside their slab.
       if (origin[a] < lo || origin[a] > hi) return true;

@@ -145,6 +145,15 @@ bool PassesBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, con
    (probability 0, free, visibility unchanged). */
 inline constexpr float kBesideHitsLogOdds = -std::numeric_limits<float>::infinity();
 
+/* What such a walk hands the metric for voxel `key` of the ray (origin, direction), whose
+   log-odds is `log_odds`: kBesideHitsLogOdds when the voxel is occupied and the ray passes
+   beside its hits, else the log-odds itself. */
+inline float LogOddsBesideHits(const SemanticMap& map, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                               const VoxelKey& key, float log_odds) {
+  return log_odds >= map.occupied_log_odds() && PassesBesideHits(map, origin, direction, key) ? kBesideHitsLogOdds
+                                                                                              : log_odds;
+}
+
 /* A gain metric: a small scorer in its own file (server/nbv/gains/), registered by name. */
 struct GainMetricInfo {
   std::string name;          // as NextBestViewRequest.gain_metric takes it

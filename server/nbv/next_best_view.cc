@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -157,9 +158,8 @@ class Decision {
         open.push_back(e);
       }
       if (OutOfTime()) continue;   // answered at the top of the loop
-      if (!frontier_first_tried_ && DefersToFrontiers(open)) {
-        frontier_first_tried_ = true;
-        const FrontierChoice f = ChooseFrontier();
+      if (DefersToFrontiers(open)) {
+        const FrontierChoice& f = ChooseFrontier();
         if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
         if (f.found && DriveS(f.path) <= 0.5 * context_.time_left_s) return AnswerFrontier(f);
       }
@@ -212,19 +212,23 @@ class Decision {
     return targets;
   }
 
-  FrontierChoice ChooseFrontier() {
-    const auto t_frontier = std::chrono::steady_clock::now();
-    FrontierParams params = request_.frontier;
-    request_.strategy->FrontierStyle(context_, &params);
-    const FrontierChoice f =
-        ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, params, request_.deadline, request_.cancelled);
-    decision_.reachability_ms += MsSince(t_frontier);
-    return f;
+  /* The frontier goal search, run once per decision (the map does not change during one):
+     a deferred view's look and the frontier answer share it. */
+  const FrontierChoice& ChooseFrontier() {
+    if (!frontier_) {
+      const auto t_frontier = std::chrono::steady_clock::now();
+      FrontierParams params = request_.frontier;
+      request_.strategy->FrontierStyle(context_, &params);
+      frontier_ =
+          ChooseFrontierGoal(map_, &reacher_, request_.robot, *state_, params, request_.deadline, request_.cancelled);
+      decision_.reachability_ms += MsSince(t_frontier);
+    }
+    return *frontier_;
   }
 
   /* The best-scoring reachable frontier as the goal, or why there is none. */
   NbvDecision ExploreFrontier() {
-    const FrontierChoice f = ChooseFrontier();
+    const FrontierChoice& f = ChooseFrontier();
     if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
     if (!f.found) {
       decision_.frontiers_left = f.left;
@@ -449,7 +453,7 @@ class Decision {
   const CameraModel& camera_;
   const Eigen::Vector3d camera_W_;
   const StrategyContext context_;
-  bool frontier_first_tried_ = false;
+  std::optional<FrontierChoice> frontier_;   // ChooseFrontier's, once searched
   const std::vector<double> pitches_;
   GoalReacher reacher_;
   std::unique_ptr<OcclusionGrid> occluders_;   // built before the first gain

@@ -53,16 +53,19 @@ Reach GoalReacher::Check(const Pose2D& goal, const std::vector<Pose2D>& failed_g
   return Reach::kUnchecked;
 }
 
-double GoalReacher::GridPathLengthM(const Pose2D& goal) {
+const GridReach* GoalReacher::RouteTo(const Pose2D& goal) {
   const GridReach& known = known_grid();
-  if (known.Reachable(goal.x, goal.y)) return known.PathLengthM(goal.x, goal.y);
-  return grid_ != nullptr ? grid_->PathLengthM(goal.x, goal.y) : -1.0;
+  return known.Reachable(goal.x, goal.y) ? &known : grid_.get();
+}
+
+double GoalReacher::GridPathLengthM(const Pose2D& goal) {
+  const GridReach* route = RouteTo(goal);
+  return route != nullptr ? route->PathLengthM(goal.x, goal.y) : -1.0;
 }
 
 PlannedPath GoalReacher::Plan(const Pose2D& goal, std::chrono::steady_clock::time_point deadline,
                               const std::function<bool()>& cancelled) {
-  const GridReach& known = known_grid();
-  const GridReach* route = known.Reachable(goal.x, goal.y) ? &known : grid_.get();
+  const GridReach* route = RouteTo(goal);
   if (route == nullptr) return {false, {}, "not connected to the robot on the navigation grid"};
   // OMPL plans the path; the grid search already proved one exists, so when RRT-Connect
   // does not find it within its iterations, the grid's own path is used.

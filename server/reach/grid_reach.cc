@@ -8,6 +8,13 @@
 #include "server/reach/reachability.h"
 
 namespace save::planner {
+namespace {
+
+// A cell's 8 neighbours, in rows from below: the steps along x and y.
+constexpr int kDx[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+constexpr int kDy[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+
+}  // namespace
 
 GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_is_obstacle, double margin_m)
     : map_(map), unknown_is_obstacle_(unknown_is_obstacle), start_(start) {
@@ -57,7 +64,6 @@ GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_i
   // 8 neighbours in rows from below; a reached cell is closed in `open`.
   const int32_t w = width_;
   const int32_t offsets[8] = {-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
-  const int dxs[8] = {-1, 0, 1, -1, 1, -1, 0, 1}, dys[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
   std::vector<int32_t> queue;
   queue.reserve(std::min<size_t>(passable_.size(), 1 << 20));
   const int32_t first = (start_y_ - y0_) * w + (start_x_ - x0_);
@@ -69,7 +75,7 @@ GridReach::GridReach(const SemanticMap& map, const Pose2D& start, bool unknown_i
     const int x = at % w, y = at / w;
     const bool inside = x > 0 && y > 0 && x < w - 1 && y < height_ - 1;   // all 8 neighbours in the window
     for (int n = 0; n < 8; ++n) {
-      if (!inside && (x + dxs[n] < 0 || y + dys[n] < 0 || x + dxs[n] >= w || y + dys[n] >= height_)) continue;
+      if (!inside && (x + kDx[n] < 0 || y + kDy[n] < 0 || x + kDx[n] >= w || y + kDy[n] >= height_)) continue;
       const int32_t index = at + offsets[n];
       if (!open[static_cast<size_t>(index)]) continue;
       open[static_cast<size_t>(index)] = 0;
@@ -127,7 +133,6 @@ void GridReach::ShortestLengths() const {
   // the cell's index, so the order, and each float sum, is the same on every run.
   const int32_t w = width_;
   const int32_t offsets[8] = {-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
-  const int dxs[8] = {-1, 0, 1, -1, 1, -1, 0, 1}, dys[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
   const float res = static_cast<float>(map_.resolution());
   const float diagonal = static_cast<float>(std::sqrt(2.0) * map_.resolution());
   length_.assign(parent_.size(), std::numeric_limits<float>::infinity());
@@ -142,10 +147,10 @@ void GridReach::ShortestLengths() const {
     if (d > length_[static_cast<size_t>(at)]) continue;   // reached shorter since
     const int x = at % w, y = at / w;
     for (int n = 0; n < 8; ++n) {
-      if (x + dxs[n] < 0 || y + dys[n] < 0 || x + dxs[n] >= w || y + dys[n] >= height_) continue;
+      if (x + kDx[n] < 0 || y + kDy[n] < 0 || x + kDx[n] >= w || y + kDy[n] >= height_) continue;
       const int32_t next = at + offsets[n];
       if (parent_[static_cast<size_t>(next)] == kUnreached) continue;
-      const float through = d + (dxs[n] != 0 && dys[n] != 0 ? diagonal : res);
+      const float through = d + (kDx[n] != 0 && kDy[n] != 0 ? diagonal : res);
       if (through < length_[static_cast<size_t>(next)]) {
         length_[static_cast<size_t>(next)] = through;
         heap.push({through, next});

@@ -58,8 +58,8 @@ class GridReach {
   /* The length of the shortest 8-connected path over the reached cells to (x, y)'s cell,
      cell centre to cell centre (a voxel a straight step, sqrt(2) voxels a diagonal one);
      -1 when unreached. What a drive round a row of desks costs, which the straight line
-     does not see. The first call computes every cell's (a Dijkstra over the window, about
-     a millisecond a 40,000 cells); not thread-safe. */
+     does not see. The first call computes every cell's (a Dijkstra over the search's
+     window); not thread-safe. */
   double PathLengthM(double x, double y) const;
 
  private:
@@ -121,6 +121,9 @@ class GoalReacher {
   FootprintChecker footprint_;
   Pose2D start_;
   bool unknown_is_obstacle_;
+  /* The grid a goal's path goes over: seen-free cells when they connect it, else unknown
+     ones too (null when unknown_is_obstacle). */
+  const GridReach* RouteTo(const Pose2D& goal);
   std::unique_ptr<GridReach> known_grid_, grid_;   // seen-free cells only; unknown ones too
 };
 

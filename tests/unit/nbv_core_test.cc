@@ -223,16 +223,14 @@ TEST(VisibleSurfaceGainTest, CountsTheUnknownVoxelsTheRaysMeetFirst) {
   // still stops at the voxel.
   LabelVotes votes;
   votes.Add(3, 10);
-  const float top_lo[3] = {1.05f, 0.0f, 0.645f}, top_hi[3] = {1.10f, 0.05f, 0.65f};
-  votes.AddHitBox(top_lo, top_hi);
+  votes.hits = HitBox{{1.05f, 0.0f, 0.645f}, {1.10f, 0.05f, 0.65f}};
   map.RestoreVotes(occupied, votes);
   EXPECT_EQ(ComputeGain(map, q, surface), 16.0);
   const GainMetricInfo& paper = *FindGainMetric("unobserved-voxel");
   EXPECT_TRUE(surface.passes_beside_hits);
   EXPECT_FALSE(paper.passes_beside_hits);
   // Hits over its whole height (a face across it): no ray passes, 15 again.
-  const float face_lo[3] = {1.05f, 0.0f, 0.60f};
-  votes.AddHitBox(face_lo, top_hi);
+  votes.hits.Add(HitBox{{1.05f, 0.0f, 0.60f}, {1.10f, 0.05f, 0.60f}});
   map.RestoreVotes(occupied, votes);
   EXPECT_EQ(ComputeGain(map, q, surface), 15.0);
 }
@@ -251,8 +249,7 @@ TEST(VisibleSurfaceGainTest, ARayPassesAnOccupiedVoxelBesideTheBoxOfItsHits) {
   EXPECT_FALSE(PassesBesideHits(map, origin, along(1.0, 0.02), k));
   LabelVotes votes;
   votes.Add(1, 4);
-  const float lo[3] = {0.51f, 0.0f, 0.727f}, hi[3] = {0.54f, 0.05f, 0.727f};
-  votes.AddHitBox(lo, hi);
+  votes.hits = HitBox{{0.51f, 0.0f, 0.727f}, {0.54f, 0.05f, 0.727f}};
   map.RestoreVotes(k, votes);
   // Rising 2 cm a metre, the ray crosses the voxel at z 0.710-0.711: below 0.727 - 0.002.
   EXPECT_TRUE(PassesBesideHits(map, origin, along(1.0, 0.02), k));
@@ -277,11 +274,8 @@ static double ReferenceGain(const SemanticMap& map, const GainQuery& q, const Ga
   for (const Eigen::Vector3d& d : rays.directions) {
     const Eigen::Vector3f end = rays.RayEnd(d);
     ForEachRayKey(map.keys(), origin.x(), origin.y(), origin.z(), end.x(), end.y(), end.z(), [&](const VoxelKey& k) {
-      float log_odds = map.LogOdds(k);
-      if (m.passes_beside_hits && log_odds >= map.occupied_log_odds() && PassesBesideHits(map, rays.origin, d, k)) {
-        log_odds = kBesideHitsLogOdds;
-      }
-      return reference->Visit(k, log_odds);
+      const float log_odds = map.LogOdds(k);
+      return reference->Visit(k, m.passes_beside_hits ? LogOddsBesideHits(map, rays.origin, d, k, log_odds) : log_odds);
     });
     reference->EndRay();
   }
@@ -320,8 +314,7 @@ TEST(GainReferenceTest, TheFastGainEqualsAWalkOfEveryRay) {
       keys.ToKey(float(1.025), float(y + 0.025), float(z + 0.025), &k);
       LabelVotes votes;
       votes.Add(0, 3);
-      const float lo[3] = {1.0f, float(y), float(z)}, hi[3] = {1.05f, float(y + 0.05), float(z + 0.03)};
-      votes.AddHitBox(lo, hi);
+      votes.hits = HitBox{{1.0f, float(y), float(z)}, {1.05f, float(y + 0.05), float(z + 0.03)}};
       map.RestoreVotes(k, votes);
     }
   }

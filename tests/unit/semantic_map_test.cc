@@ -117,19 +117,19 @@ TEST(SemanticMapTest, AVoxelsHitBoxHoldsWhereItsPointsEndedAndResumesOrIsRefused
   const Eigen::Vector3f p(0.51f, 0.01f, 0.01f), q(0.52f, 0.02f, 0.03f);
   Integrate(map, Cloud({0.025, 0.025, 0.025}, {p, q, q}, {5, 7, 7}));
   const LabelVotes& votes = map.labels().at(voxel.Pack());
-  ASSERT_TRUE(votes.HasHitBox());
-  EXPECT_EQ(votes.hits_lo[0], 0.51f);
-  EXPECT_EQ(votes.hits_lo[1], 0.01f);
-  EXPECT_EQ(votes.hits_lo[2], 0.01f);
-  EXPECT_EQ(votes.hits_hi[0], 0.52f);
-  EXPECT_EQ(votes.hits_hi[1], 0.02f);
-  EXPECT_EQ(votes.hits_hi[2], 0.03f);
+  ASSERT_FALSE(votes.hits.empty());
+  EXPECT_EQ(votes.hits.lo[0], 0.51f);
+  EXPECT_EQ(votes.hits.lo[1], 0.01f);
+  EXPECT_EQ(votes.hits.lo[2], 0.01f);
+  EXPECT_EQ(votes.hits.hi[0], 0.52f);
+  EXPECT_EQ(votes.hits.hi[1], 0.02f);
+  EXPECT_EQ(votes.hits.hi[2], 0.03f);
   // A later cloud grows it: a point at (0.545, 0.045, 0.002).
   Integrate(map, Cloud({0.025, 0.025, 0.025}, {Eigen::Vector3f(0.545f, 0.045f, 0.002f)}, {7}));
-  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_lo[2], 0.002f);
-  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_hi[0], 0.545f);
-  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_hi[1], 0.045f);
-  EXPECT_EQ(map.labels().at(voxel.Pack()).hits_lo[0], 0.51f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits.lo[2], 0.002f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits.hi[0], 0.545f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits.hi[1], 0.045f);
+  EXPECT_EQ(map.labels().at(voxel.Pack()).hits.lo[0], 0.51f);
 
   // The semantic layer carries it; a box that is not 6 finite values inside the voxel is
   // refused, with the field named.
@@ -161,7 +161,7 @@ TEST(SemanticMapTest, AVoxelsHitBoxHoldsWhereItsPointsEndedAndResumesOrIsRefused
   none.mutable_voxels(0)->clear_hit_box();
   SemanticMap resumed(0.05, SensorModel{}, NavGridConfig{});
   ASSERT_TRUE(RestoreSemanticLayer(none, &resumed, &error)) << error;
-  EXPECT_FALSE(resumed.labels().at(voxel.Pack()).HasHitBox());
+  EXPECT_TRUE(resumed.labels().at(voxel.Pack()).hits.empty());
 }
 
 TEST(SemanticMapTest, RegistryBoxesCentroidsAndTimes) {
