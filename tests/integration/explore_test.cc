@@ -131,8 +131,12 @@ TEST(ExploreCliUsageTest, AGazeboWorldRunsByItsPathAndConverts) {
 class ExploreCliTest : public testing::TwoServersTest {};
 
 /* One oracle cache for the tests of this file, in whichever process they run: entries are
-   written atomically and are the same whoever computes them. */
-std::string TestOracleCache() { return (std::filesystem::path(::testing::TempDir()) / "save_test_oracle_cache").string(); }
+   written atomically and are the same whoever computes them. Outside the process's scratch
+   directory (TempDir(), removed at its end) on purpose: it is what the processes share,
+   a few small files that later runs reuse. */
+std::string TestOracleCache() {
+  return (std::filesystem::temp_directory_path() / "save_test_oracle_cache").string();
+}
 
 TEST(ExploreCliUsageTest, ABudgetStopsTheEpisodeOnTime) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("explore_budget_" + std::to_string(::getpid()));

@@ -165,6 +165,10 @@ def main():
             check(label + " exits 0 on SIGTERM", code == 0, code)
 
     print("%d passed, %d failed" % (passed, failed))
+    if failed == 0:
+        shutil.rmtree(work_dir, ignore_errors=True)
+    else:
+        print("the test files are kept in " + work_dir)
     return 0 if failed == 0 else 1
 
 
