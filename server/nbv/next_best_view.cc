@@ -193,7 +193,9 @@ class Decision {
   }
 
   /* The `n` nearest objects not processed yet (camera to the centre of its box), nearest
-     first, or the requested one, once; empty when there is none. */
+     first, and after them the nearest without a view of its own when none of them is
+     without and the strategy asks for it (WeighsNearestUnviewed); or the requested one,
+     once; empty when there is none. */
   std::vector<const ObjectRecord*> ChooseTargets(size_t n) {
     if (!request_.strategy->ViewsObjects()) return {};
     std::vector<std::pair<double, const ObjectRecord*>> open;
@@ -208,7 +210,19 @@ class Decision {
     // Nearest first; ties keep the map's order (by instance id), as the single choice did.
     std::stable_sort(open.begin(), open.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<const ObjectRecord*> targets;
-    for (size_t i = 0; i < open.size() && i < n; ++i) targets.push_back(open[i].second);
+    bool unviewed = false;
+    for (size_t i = 0; i < open.size() && i < n; ++i) {
+      targets.push_back(open[i].second);
+      unviewed = unviewed || state_->objects[open[i].second->instance_id].views_reached == 0;
+    }
+    if (!unviewed && request_.strategy->WeighsNearestUnviewed(context_)) {
+      for (size_t i = n; i < open.size(); ++i) {
+        if (state_->objects[open[i].second->instance_id].views_reached == 0) {
+          targets.push_back(open[i].second);
+          break;
+        }
+      }
+    }
     return targets;
   }
 

@@ -97,6 +97,10 @@ class Strategy {
   /* How many of the nearest unprocessed objects one decision scores: the answer is the
      reachable view of best utility among them. Default 1: the nearest object alone. */
   virtual int TargetsWeighed() const { return 1; }
+  /* Whether a decision whose TargetsWeighed() nearest objects have all had views of their
+     own also weighs the nearest object that has had none (it is then one of the decision's
+     targets, though never the one judged). Default: never. */
+  virtual bool WeighsNearestUnviewed(const StrategyContext& /*context*/) const { return false; }
   /* The ranking score of a candidate that passed the cheap checks, from its gain, its base
      pose and the target's circle (whose box the gain looked into); candidates of the
      objects a decision weighs compete on it. Default: the gain itself. */

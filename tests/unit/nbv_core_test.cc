@@ -609,6 +609,17 @@ std::string SeeAllFourSides(SemanticMap* map, const Eigen::Vector3d& lo, const E
   return "";
 }
 
+/* An s-ave-plus request with its defaults, the robot at the origin facing +x, a minute to answer. */
+NbvRequest SavePlusRequest() {
+  NbvRequest request;
+  request.strategy = FindStrategy("s-ave-plus");
+  request.metric = FindGainMetric("visible-surface");
+  request.strategy->SetDefaults(&request.parameters);
+  request.robot = {0.0, 0.0, 0.0};
+  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  return request;
+}
+
 /* s-ave-plus weighs the three nearest objects: crate 1, 1.2 m behind the robot and seen on
    all four sides, has less left to show per second of travel than crate 2, 1.8 m ahead and
    seen from the front only. The answer views crate 2, the nearest stays open, and the
@@ -624,12 +635,7 @@ TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNe
   size_t bad = 0;
   ASSERT_TRUE(map.Integrate(FaceCloud(b_lo, b_hi, {-1, 0}, {0.0, 0.0, 0.6}, 2), &result, &error, &bad)) << error;
   const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
-  NbvRequest request;
-  request.strategy = FindStrategy("s-ave-plus");
-  request.metric = FindGainMetric("visible-surface");
-  request.strategy->SetDefaults(&request.parameters);
-  request.robot = {0.0, 0.0, 0.0};
-  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  NbvRequest request = SavePlusRequest();
   // Each crate alone: its best reachable candidate's utility.
   double best[3] = {0, 0, 0};
   for (const uint32_t id : {1u, 2u}) {
@@ -655,6 +661,53 @@ TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNe
   EXPECT_EQ(DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &paper, request).target_id, 1u);
 }
 
+/* Under a time budget s-ave-plus also weighs the nearest object not viewed yet: crates 1-3,
+   1.2 m behind, left and right of the robot, each seen on all four sides and viewed once,
+   are its three nearest; crate 4, 2.4 m ahead, is seen from the front only. Without a
+   budget the answer views one of the three; with 300 s left it is crate 4's best view,
+   which has the best utility of the four (each one's own best, asked for alone). */
+TEST(NextBestViewTest, SavePlusUnderABudgetAlsoWeighsTheNearestObjectNotViewedYet) {
+  SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
+  RestoreSeenFloor(&map, -60, 100);
+  ASSERT_EQ(SeeAllFourSides(&map, {-1.4, -0.2, 0.05}, {-1.0, 0.2, 0.4}, 1), "");
+  ASSERT_EQ(SeeAllFourSides(&map, {-0.2, 1.0, 0.05}, {0.2, 1.4, 0.4}, 2), "");
+  ASSERT_EQ(SeeAllFourSides(&map, {-0.2, -1.4, 0.05}, {0.2, -1.0, 0.4}, 3), "");
+  IntegrationResult result;
+  std::string error;
+  size_t bad = 0;
+  ASSERT_TRUE(map.Integrate(FaceCloud({2.2, -0.2, 0.05}, {2.6, 0.2, 0.4}, {-1, 0}, {0.0, 0.0, 0.6}, 4), &result, &error,
+                            &bad))
+      << error;
+  const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
+  NbvRequest request = SavePlusRequest();
+  request.budget.max_sim_time_s = 300.0;
+  const auto viewed_three = [] {
+    ExplorationState state;
+    for (const uint32_t id : {1u, 2u, 3u}) state.objects[id].views_reached = 1;
+    return state;
+  };
+  double best[5] = {0, 0, 0, 0, 0};
+  for (const uint32_t id : {1u, 2u, 3u, 4u}) {
+    ExplorationState alone = viewed_three();
+    request.target_id = id;
+    const NbvDecision d = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &alone, request);
+    ASSERT_EQ(d.target_id, id) << d.done_detail;
+    best[id] = d.candidates.front().utility;
+  }
+  for (const uint32_t id : {1u, 2u, 3u}) ASSERT_GT(best[4], best[id]) << id;   // the geometry above is meant to make it so
+  request.target_id = 0;
+  ExplorationState budgeted = viewed_three();
+  const NbvDecision d = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &budgeted, request);
+  EXPECT_EQ(d.target_id, 4u) << d.done_detail;
+  EXPECT_FALSE(d.frontier_goal);
+  EXPECT_DOUBLE_EQ(d.candidates.front().utility, best[4]);
+  for (const uint32_t id : {1u, 2u, 3u}) EXPECT_FALSE(budgeted.objects[id].processed) << id;
+  request.budget = {};
+  ExplorationState unbudgeted = viewed_three();
+  const NbvDecision near = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &unbudgeted, request);
+  EXPECT_TRUE(near.target_id >= 1u && near.target_id <= 3u) << near.target_id << " " << near.done_detail;
+}
+
 /* s-ave-plus judges an object saturated only once it has had a view of its own: crate 1
    seen on all four sides from 1.2 m, with so high a coverage_share that what is left of it
    is below its threshold, is viewed first; with one reached view the same map leaves it
@@ -664,13 +717,8 @@ TEST(NextBestViewTest, SavePlusGivesAnObjectAViewOfItsOwnBeforeItSaturates) {
   RestoreSeenFloor(&map, -80, 40);
   ASSERT_EQ(SeeAllFourSides(&map, {-1.4, -0.2, 0.05}, {-1.0, 0.2, 0.4}, 1), "");
   const Ontology ontology = Ontology::Load(std::string(SAVE_ONTOLOGY_FILE));
-  NbvRequest request;
-  request.strategy = FindStrategy("s-ave-plus");
-  request.metric = FindGainMetric("visible-surface");
-  request.strategy->SetDefaults(&request.parameters);
+  NbvRequest request = SavePlusRequest();
   request.parameters.coverage_share = 1.0;   // the whole predicted surface: nothing left reaches it
-  request.robot = {0.0, 0.0, 0.0};
-  request.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   ExplorationState state;
   const NbvDecision first = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &state, request);
   ASSERT_EQ(first.target_id, 1u) << first.done_detail;

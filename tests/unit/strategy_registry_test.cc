@@ -277,6 +277,14 @@ TEST(SavePlusTest, UnderABudgetASmallRefinementWaitsForTheFrontiers) {
   EXPECT_FALSE(FindStrategy("s-ave")->DefersToFrontiers(1.0, 3, target, c));
 }
 
+TEST(SavePlusTest, UnderABudgetTheNearestObjectNotViewedYetIsWeighedToo) {
+  StrategyContext c;
+  EXPECT_FALSE(FindStrategy("s-ave-plus")->WeighsNearestUnviewed(c));   // no budget
+  c.time_left_s = 120.0;
+  EXPECT_TRUE(FindStrategy("s-ave-plus")->WeighsNearestUnviewed(c));
+  for (const char* paper : {"s-ave", "ave", "frontier"}) EXPECT_FALSE(FindStrategy(paper)->WeighsNearestUnviewed(c)) << paper;
+}
+
 TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {
   const Strategy* plus = FindStrategy("s-ave-plus");
   NbvParameters p;

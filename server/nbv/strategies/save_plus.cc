@@ -13,7 +13,8 @@
 //     not before a view of its own while any view would add to it;
 //   - re-visits (up to 6 reached views per object);
 //   - views ranked by utility = (gain / the object's predicted surface) / (travel time +
-//     the time of a 1 m drive), over the three nearest unsaturated objects;
+//     the time of a 1 m drive), over the three nearest unsaturated objects (under a time
+//     budget, and the nearest not viewed yet);
 //   - frontier viewpoints set back from the frontier so the camera sees it, ranked by
 //     size per distance;
 //   - DONE_REASON_COVERAGE_SATURATED when every object is saturated and nothing is left.
@@ -145,6 +146,12 @@ class SavePlus final : public Strategy {
 
   int TargetsWeighed() const override { return kTargetsWeighed; }
 
+  /* Under a time budget the nearest object without a view of its own competes too: its
+     first view adds a fifth to a quarter of it, the three nearest's refinements a few per
+     cent, and an object never viewed scores least when the budget ends. Without a budget
+     the nearest three are refined first and the others come in turn. */
+  bool WeighsNearestUnviewed(const StrategyContext& c) const override { return std::isfinite(c.time_left_s); }
+
   /* The share of the target's predicted surface the view adds, per second of travel: ORI
      averages objects, so a monitor's 50 new voxels count as much as a wardrobe's 500. The
      drive is the grid path's length where the grid has one (a view on the far side of a
@@ -231,7 +238,7 @@ StrategyInfo SavePlusStrategy() {
           "S-AvE's semantic views on rings out to Dmax, beside the object's sides and along them, re-visited until "
           "each object's visible surface saturates (coverage_share); the views of the three nearest objects ranked by "
           "the share of the object's surface they add per second of travel along the grid path; under a time budget, "
-          "small refinements wait for the frontiers; its defaults: 16 candidates per ring, 6 views per object, "
+          "small refinements wait for the frontiers and the nearest object not viewed yet competes too; its defaults: 16 candidates per ring, 6 views per object, "
           "160 x 120 gain rays, gain metric visible-surface",
           std::move(fields), [] { return std::make_unique<SavePlus>(); }};
 }
