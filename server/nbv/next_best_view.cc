@@ -148,16 +148,20 @@ class Decision {
       // unreachable): the floor around the others may not be seen yet, so few of their
       // candidates pass today.
       std::vector<Evaluation*> open;
+      bool choose_again = false;
       for (const ObjectRecord* target : targets) {
         Evaluation* e = Evaluated(*target);
         if (e == nullptr || OutOfTime()) break;   // some gains are missing: judge no object on them
         if (!e->verdict.empty()) {
           if (target == targets.front()) Process(*target, e->verdict);
+          // The object without a view that was weighed besides the nearest has nothing to
+          // offer: the next one without a view takes its place (ChooseTargets passes it over).
+          choose_again = choose_again || (targets.size() > weighed && target == targets.back());
           continue;
         }
         open.push_back(e);
       }
-      if (OutOfTime()) continue;   // answered at the top of the loop
+      if (OutOfTime() || choose_again) continue;   // answered at the top of the loop, or chosen anew
       if (DefersToFrontiers(open)) {
         const FrontierChoice& f = ChooseFrontier();
         if (f.timed_out) return TimedOut("the planning time ran out while choosing a frontier goal");
@@ -217,13 +221,25 @@ class Decision {
     }
     if (!unviewed && request_.strategy->WeighsNearestUnviewed(context_)) {
       for (size_t i = n; i < open.size(); ++i) {
-        if (state_->objects[open[i].second->instance_id].views_reached == 0) {
-          targets.push_back(open[i].second);
-          break;
-        }
+        const uint32_t id = open[i].second->instance_id;
+        if (state_->objects[id].views_reached != 0 || NothingToTry(id)) continue;
+        targets.push_back(open[i].second);
+        break;
       }
     }
     return targets;
+  }
+
+  /* Whether this decision has evaluated the object and found nothing left to try in it: a
+     verdict, or no candidate whose path is still to be planned. */
+  bool NothingToTry(uint32_t instance_id) const {
+    const auto found = evaluated_.find(instance_id);
+    if (found == evaluated_.end()) return false;
+    if (!found->second.verdict.empty()) return true;
+    for (const ScoredCandidate& c : found->second.scored) {
+      if (c.reach == Reach::kUnchecked) return false;
+    }
+    return true;
   }
 
   /* The frontier goal search, run once per decision (the map does not change during one):

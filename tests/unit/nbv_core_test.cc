@@ -665,7 +665,8 @@ TEST(NextBestViewTest, SavePlusAnswersTheBestViewOfTheNearestThreeAndJudgesTheNe
    1.2 m behind, left and right of the robot, each seen on all four sides and viewed once,
    are its three nearest; crate 4, 2.4 m ahead, is seen from the front only. Without a
    budget the answer views one of the three; with 300 s left it is crate 4's best view,
-   which has the best utility of the four (each one's own best, asked for alone). */
+   which has the best utility of the four (each one's own best, asked for alone). An
+   object without a view whose views all fail gives way to the next without one. */
 TEST(NextBestViewTest, SavePlusUnderABudgetAlsoWeighsTheNearestObjectNotViewedYet) {
   SemanticMap map(0.05, SensorModel{}, NavGridConfig{});
   RestoreSeenFloor(&map, -60, 100);
@@ -706,6 +707,23 @@ TEST(NextBestViewTest, SavePlusUnderABudgetAlsoWeighsTheNearestObjectNotViewedYe
   ExplorationState unbudgeted = viewed_three();
   const NbvDecision near = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &unbudgeted, request);
   EXPECT_TRUE(near.target_id >= 1u && near.target_id <= 3u) << near.target_id << " " << near.done_detail;
+
+  // Crate 5, 2.3 m off to the left, seen from the front only, is now the nearest without a
+  // view. Once every one of its views has failed before, it has nothing to offer, and crate
+  // 4 is weighed in its place.
+  ASSERT_TRUE(map.Integrate(FaceCloud({1.3, 1.5, 0.05}, {1.7, 1.9, 0.4}, {-1, 0}, {0.0, 0.0, 0.6}, 5), &result, &error,
+                            &bad))
+      << error;
+  request.budget.max_sim_time_s = 300.0;
+  ExplorationState failed = viewed_three();
+  request.target_id = 5;
+  const NbvDecision of_five = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &failed, request);
+  ASSERT_EQ(of_five.target_id, 5u) << of_five.done_detail;
+  for (const ScoredCandidate& c : of_five.candidates) failed.objects[5].failed_goals.push_back({c.view.x, c.view.y, c.view.yaw});
+  request.target_id = 0;
+  const NbvDecision past_five = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &failed, request);
+  EXPECT_EQ(past_five.target_id, 4u) << past_five.done_detail;
+  EXPECT_FALSE(failed.objects[5].processed);   // not the nearest: not judged
 }
 
 /* s-ave-plus judges an object saturated only once it has had a view of its own: crate 1

@@ -146,7 +146,7 @@ class SavePlus final : public Strategy {
 
   int TargetsWeighed() const override { return kTargetsWeighed; }
 
-  /* Under a time budget the nearest object without a view of its own competes too: its
+  /* Under a sim-time budget the nearest object without a view of its own competes too: its
      first view adds a fifth to a quarter of it, the three nearest's refinements a few per
      cent, and an object never viewed scores least when the budget ends. Without a budget
      the nearest three are refined first and the others come in turn. */
