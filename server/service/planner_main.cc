@@ -67,6 +67,9 @@ int RunPlanner(int argc, char** argv) {
     }
     std::vector<std::shared_ptr<Session>> restored;
     if (!config.data_dir.path.empty()) {
+      // No session this planner kept can be larger (DataDir::Options::max_map_bytes).
+      const size_t session = config.limits.max_session_memory_bytes;
+      config.data_dir.max_map_bytes = session > (~size_t{0} >> 1) ? ~size_t{0} : 2 * session;
       settings.store = std::make_unique<DataDir>(config.data_dir);
       if (!settings.store->Open(error)) return false;
       const auto report = settings.store->Restore(&restored);

@@ -309,7 +309,7 @@ bool DataDir::RestoreOne(const std::string& dir, std::shared_ptr<Session>* sessi
                          << "'; trying an older one";
       continue;
     }
-    std::shared_ptr<Session> restored = SessionOf(snapshot, &problem);
+    std::shared_ptr<Session> restored = SessionOf(snapshot, options_.max_map_bytes, &problem);
     if (!restored) {
       *error = "'" + snapshot_path + "': " + problem;
       return false;

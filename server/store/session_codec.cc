@@ -213,7 +213,7 @@ store::v1::Snapshot SnapshotOf(const Session& session) {
   return snapshot;
 }
 
-std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, std::string* error) {
+std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t max_map_bytes, std::string* error) {
   SessionConfig config;
   const grpc::Status status = ResolveSessionConfig(snapshot.config(), &config);
   if (!status.ok()) {
@@ -224,10 +224,12 @@ std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, std::str
   SemanticMap& map = session->map_for_restore();
   v1::SemanticLayer layer;
   // The planner's own snapshot, checksummed: a session may hold more voxels than a resume
-  // from a client is allowed to bring.
-  ImportLimits unlimited;
-  unlimited.max_voxels = std::numeric_limits<double>::infinity();
-  if (!ImportOctree(snapshot.octree(), &map, error, unlimited)) {
+  // from a client is allowed to bring. Its blocks are bounded all the same, by the
+  // caller: what a session may grow to.
+  ImportLimits limits;
+  limits.max_voxels = std::numeric_limits<double>::infinity();
+  limits.max_bytes = max_map_bytes;
+  if (!ImportOctree(snapshot.octree(), &map, error, limits)) {
     *error = "its map: " + *error;
     return nullptr;
   }

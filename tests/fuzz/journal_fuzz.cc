@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       save::store::v1::Snapshot snapshot;
       if (!snapshot.ParseFromArray(rest.data(), static_cast<int>(rest.size()))) return 0;
       if (snapshot.octree().size() > (1 << 16)) return 0;   // maps kept small
-      SessionOf(snapshot, &error);
+      SessionOf(snapshot, size_t{256} << 20, &error);   // what a planner with 128 MiB sessions allows
       return 0;
     }
     default:

@@ -335,5 +335,50 @@ TEST(DataDirTest, ARemovedSessionStaysRemovedAndAnUnreadableOneIsSetAside) {
   EXPECT_TRUE(set_aside);
 }
 
+/* A snapshot's map is bounded by the bytes its voxel blocks would take, not trusted for
+   being the planner's own (a 4.6 KiB snapshot payload, found by the fuzzer, named 8 GiB
+   of them): SessionOf refuses one over its limit with a message that says so, and a data
+   dir with a limit below a session's map sets the session aside rather than restoring it. */
+TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
+  DataDir::Options options;
+  options.path = TempDir("map_limit");
+  options.snapshot_every = 1;   // the capture's map in a snapshot, not only in the journal
+  std::string error;
+  size_t map_bytes = 0;
+  {
+    DataDir dir(options);
+    ASSERT_TRUE(dir.Open(&error)) << error;
+    auto session = std::make_shared<Session>("robot", "", SessionConfig{});
+    ASSERT_TRUE(dir.AddSession(session.get(), &error)) << error;
+    Episode episode(session.get());
+    episode.Capture();
+    std::lock_guard<std::mutex> lock(session->mutex());
+    map_bytes = session->map().memory_bytes();
+    const store::v1::Snapshot snapshot = SnapshotOf(*session);
+    EXPECT_NE(SessionOf(snapshot, ~size_t{0}, &error), nullptr) << error;
+    EXPECT_EQ(SessionOf(snapshot, size_t{1} << 20, &error), nullptr);
+    EXPECT_NE(error.find("MiB of voxel blocks"), std::string::npos) << error;
+  }
+  ASSERT_GT(map_bytes, size_t{1} << 20);   // one capture fills more than 1 MiB of blocks
+  {
+    DataDir::Options roomy = options;
+    roomy.max_map_bytes = 2 * map_bytes;
+    DataDir dir(roomy);
+    ASSERT_TRUE(dir.Open(&error));
+    std::vector<std::shared_ptr<Session>> restored;
+    const auto report = dir.Restore(&restored);
+    EXPECT_EQ(restored.size(), 1u);
+    EXPECT_EQ(report.unreadable, 0u);
+  }
+  options.max_map_bytes = size_t{1} << 20;
+  DataDir dir(options);
+  ASSERT_TRUE(dir.Open(&error));
+  std::vector<std::shared_ptr<Session>> restored;
+  const auto report = dir.Restore(&restored);
+  EXPECT_TRUE(restored.empty());
+  EXPECT_EQ(report.unreadable, 1u);
+  EXPECT_FALSE(fs::exists(options.path + "/sessions/session-robot"));
+}
+
 }  // namespace
 }  // namespace save::planner
