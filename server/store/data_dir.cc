@@ -328,7 +328,7 @@ bool DataDir::RestoreOne(const std::string& dir, std::shared_ptr<Session>* sessi
     for (std::string_view bytes; readable && reader.Next(&bytes);) {
       store::v1::Record record;
       if (!record.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) ||
-          !Replay(record, restored.get(), &problem)) {
+          !Replay(record, restored.get(), options_.max_map_bytes, &problem)) {
         // A record that passed its checksum but does not apply was never written by a
         // planner that applied it: stop there, as at a torn tail.
         stop = "record " + std::to_string(replayed + 1) + " does not apply (" + problem + ")";

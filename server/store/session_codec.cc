@@ -266,11 +266,11 @@ std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t m
   return session;
 }
 
-bool Replay(const store::v1::Record& record, Session* session, std::string* error) {
+bool Replay(const store::v1::Record& record, Session* session, size_t max_map_bytes, std::string* error) {
   switch (record.change_case()) {
     case store::v1::Record::kScan: {
       const Session::ScanAnswer answer =
-          session->IntegrateScan(CloudOf(record.scan()), record.scan().scan_id(), std::numeric_limits<size_t>::max());
+          session->IntegrateScan(CloudOf(record.scan()), record.scan().scan_id(), max_map_bytes);
       const bool applied = answer.status == Session::ScanAnswer::Status::kIntegrated ||
                            answer.status == Session::ScanAnswer::Status::kAlreadyApplied;
       if (!applied) *error = "a scan does not apply: " + answer.error;

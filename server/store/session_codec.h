@@ -30,7 +30,8 @@ store::v1::Snapshot SnapshotOf(const Session& session);
 std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t max_map_bytes, std::string* error);
 
 /* Applies one journal record to a session (no log attached); false with `error` when the
-   record does not apply, which a journal the planner wrote never holds. */
-bool Replay(const store::v1::Record& record, Session* session, std::string* error);
+   record does not apply, which a journal the planner wrote never holds: a scan does not
+   apply either once the session's map holds `max_map_bytes` (as SessionOf's bound). */
+bool Replay(const store::v1::Record& record, Session* session, size_t max_map_bytes, std::string* error);
 
 }  // namespace save::planner

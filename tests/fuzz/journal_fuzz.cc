@@ -23,7 +23,7 @@ void ReplayAll(const std::vector<std::string_view>& records) {
     save::store::v1::Record record;
     if (!record.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) break;
     if (record.has_scan() && record.scan().instance_ids().size() > 4 * 20000) break;   // clouds kept small
-    if (!Replay(record, &session, &error)) break;
+    if (!Replay(record, &session, size_t{256} << 20, &error)) break;
   }
 }
 

@@ -106,7 +106,7 @@ TEST(SessionCodecTest, AScanRecordWithoutPointsReplaysAsAnEmptyCloud) {
   Session session("s", "", SessionConfig{});
   std::lock_guard<std::mutex> lock(session.mutex());
   std::string error;
-  EXPECT_TRUE(Replay(record, &session, &error)) << error;
+  EXPECT_TRUE(Replay(record, &session, ~size_t{0}, &error)) << error;
   EXPECT_EQ(session.counters().scans_integrated, 1u);
 }
 
@@ -378,6 +378,43 @@ TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
   EXPECT_TRUE(restored.empty());
   EXPECT_EQ(report.unreadable, 1u);
   EXPECT_FALSE(fs::exists(options.path + "/sessions/session-robot"));
+}
+
+/* The journal's scans are bounded the same way: once the restored map holds the limit, the
+   next scan does not apply and the replay ends there, as at a torn tail. Two captures in
+   the journal: both replay under a roomy limit, the first alone under 1 MiB. */
+TEST(DataDirTest, AJournalsScansStopApplyingOnceTheMapHoldsTheLimit) {
+  DataDir::Options options;
+  options.path = TempDir("replay_limit");
+  options.snapshot_every = 1000;   // both captures in the journal
+  std::string error;
+  {
+    DataDir dir(options);
+    ASSERT_TRUE(dir.Open(&error)) << error;
+    auto session = std::make_shared<Session>("robot", "", SessionConfig{});
+    ASSERT_TRUE(dir.AddSession(session.get(), &error)) << error;
+    Episode episode(session.get());
+    episode.Capture();
+    episode.Capture();
+  }
+  const auto restore = [&](size_t max_map_bytes, DataDir::RestoreReport* report) {
+    DataDir::Options with = options;
+    with.max_map_bytes = max_map_bytes;
+    DataDir dir(with);
+    std::string problem;
+    EXPECT_TRUE(dir.Open(&problem)) << problem;
+    std::vector<std::shared_ptr<Session>> restored;
+    *report = dir.Restore(&restored);
+    return restored.size() == 1 ? restored[0]->counters().scans_integrated : ~uint64_t{0};
+  };
+  DataDir::RestoreReport report;
+  EXPECT_EQ(restore(~size_t{0}, &report), 2u);
+  EXPECT_EQ(report.torn_tails, 0u);
+  // A restore that stops early writes a new generation from what it restored, so the
+  // tight one comes last.
+  EXPECT_EQ(restore(size_t{1} << 20, &report), 1u);
+  EXPECT_EQ(report.torn_tails, 1u);
+  EXPECT_EQ(report.records, 1u);
 }
 
 }  // namespace
