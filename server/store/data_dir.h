@@ -41,11 +41,12 @@ class DataDir {
     bool sync = true;                        // fdatasync each record before it is acknowledged
     uint32_t snapshot_every = 200;           // changes per generation
     uint64_t snapshot_bytes = 512ull << 20;  // or journal bytes per generation
-    // A snapshot whose map's voxel blocks would take more is not restored (the session is
-    // set aside), and a journal's scans stop applying once the map holds this much (the
-    // replay ends there, as at a torn tail): the planner sets twice its
-    // planner.max_session_memory_mib, which no session it wrote can have passed (it stops
-    // taking clouds at the budget, and one cloud overshoots it by far less).
+    // A snapshot whose map's voxel blocks would take more, and one cloud more
+    // (OneCloudBlockBytes), is not restored (the session is set aside), and a journal's
+    // scans stop applying once the map holds this much (the replay ends there, as at a
+    // torn tail): the planner sets twice its planner.max_session_memory_mib, which no
+    // session it wrote can have passed (it stops taking clouds at the budget; the snapshot
+    // after the last one holds at most that cloud more).
     size_t max_map_bytes = ~size_t{0};
   };
   explicit DataDir(Options options);

@@ -1,5 +1,6 @@
 #include "server/store/session_codec.h"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -213,6 +214,12 @@ store::v1::Snapshot SnapshotOf(const Session& session) {
   return snapshot;
 }
 
+double OneCloudBlockBytes(const SessionConfig& config) {
+  const double block_m = VoxelStore::kBlockSize * config.resolution_m;
+  const double per_axis = std::ceil(2.0 * config.sensor_model.max_range_m / block_m) + 2.0;
+  return per_axis * per_axis * per_axis * static_cast<double>(VoxelStore::kBytesPerBlock);
+}
+
 std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t max_map_bytes, std::string* error) {
   SessionConfig config;
   const grpc::Status status = ResolveSessionConfig(snapshot.config(), &config);
@@ -224,11 +231,13 @@ std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t m
   SemanticMap& map = session->map_for_restore();
   v1::SemanticLayer layer;
   // The planner's own snapshot, checksummed: a session may hold more voxels than a resume
-  // from a client is allowed to bring. Its blocks are bounded all the same, by the
-  // caller: what a session may grow to.
+  // from a client is allowed to bring. Its blocks are bounded all the same: by what the
+  // caller says a session may hold, and one cloud more, which the last scan before the
+  // snapshot may have added past it.
   ImportLimits limits;
   limits.max_voxels = std::numeric_limits<double>::infinity();
-  limits.max_bytes = max_map_bytes;
+  const double allowed = static_cast<double>(max_map_bytes) + OneCloudBlockBytes(config);
+  limits.max_bytes = allowed >= 1.8e19 ? ~size_t{0} : static_cast<size_t>(allowed);
   if (!ImportOctree(snapshot.octree(), &map, error, limits)) {
     *error = "its map: " + *error;
     return nullptr;

@@ -24,9 +24,13 @@ ExplorationState FromRecord(const store::v1::Exploration& record);
 
 /* Everything of a session (hold its mutex). */
 store::v1::Snapshot SnapshotOf(const Session& session);
+/* The most voxel-block bytes one cloud can add to a session's map: the blocks within its
+   rays' reach of the sensor (a cube twice the session's max_range_m across). */
+double OneCloudBlockBytes(const SessionConfig& config);
 /* The session a snapshot describes; null with `error` when it does not make one (a
    setting out of range, a map that does not import, or whose voxel blocks would take
-   more than `max_map_bytes`: a few bytes of octree can name gigabytes of them). */
+   more than `max_map_bytes` and one cloud more (OneCloudBlockBytes of its settings): a few
+   bytes of octree can name gigabytes of them). */
 std::shared_ptr<Session> SessionOf(const store::v1::Snapshot& snapshot, size_t max_map_bytes, std::string* error);
 
 /* Applies one journal record to a session (no log attached); false with `error` when the

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/map/voxel_store.h"
 #include "server/nbv/next_best_view.h"
 #include "server/ontology/ontology.h"
 #include "server/store/record_file.h"
@@ -337,14 +338,18 @@ TEST(DataDirTest, ARemovedSessionStaysRemovedAndAnUnreadableOneIsSetAside) {
 
 /* A snapshot's map is bounded by the bytes its voxel blocks would take, not trusted for
    being the planner's own (a 4.6 KiB snapshot payload, found by the fuzzer, named 8 GiB
-   of them): SessionOf refuses one over its limit with a message that says so, and a data
-   dir with a limit below a session's map sets the session aside rather than restoring it. */
+   of them): by the caller's limit and one cloud more (OneCloudBlockBytes: 1 MiB at a
+   0.5 m range, 55 MiB at the default 5 m). One capture's map (1.7 MB of blocks) under
+   0.5 m settings is refused at a 256 KiB limit with a message that says so, and under
+   its own 5 m settings passes it; a data dir whose limit the snapshot passes sets the
+   session aside. */
 TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
   DataDir::Options options;
   options.path = TempDir("map_limit");
   options.snapshot_every = 1;   // the capture's map in a snapshot, not only in the journal
   std::string error;
   size_t map_bytes = 0;
+  store::v1::Snapshot short_range;
   {
     DataDir dir(options);
     ASSERT_TRUE(dir.Open(&error)) << error;
@@ -353,13 +358,37 @@ TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
     Episode episode(session.get());
     episode.Capture();
     std::lock_guard<std::mutex> lock(session->mutex());
-    map_bytes = session->map().memory_bytes();
+    map_bytes = session->map().store().memory_bytes();   // the voxel blocks alone
     const store::v1::Snapshot snapshot = SnapshotOf(*session);
-    EXPECT_NE(SessionOf(snapshot, ~size_t{0}, &error), nullptr) << error;
-    EXPECT_EQ(SessionOf(snapshot, size_t{1} << 20, &error), nullptr);
+    short_range = snapshot;
+    short_range.mutable_config()->mutable_sensor_model()->set_max_range_m(0.5);
+    SessionConfig short_config;
+    short_config.sensor_model.max_range_m = 0.5;
+    EXPECT_NEAR(OneCloudBlockBytes(short_config), 64.0 * VoxelStore::kBytesPerBlock, 1e-6);   // 4 blocks an axis
+    ASSERT_GT(static_cast<double>(map_bytes), (256 << 10) + OneCloudBlockBytes(short_config)) << map_bytes;
+    EXPECT_NE(SessionOf(snapshot, size_t{256} << 10, &error), nullptr) << error;   // 5 m: within one cloud
+    EXPECT_NE(SessionOf(short_range, ~size_t{0}, &error), nullptr) << error;
+    EXPECT_EQ(SessionOf(short_range, size_t{256} << 10, &error), nullptr);
     EXPECT_NE(error.find("MiB of voxel blocks"), std::string::npos) << error;
   }
-  ASSERT_GT(map_bytes, size_t{1} << 20);   // one capture fills more than 1 MiB of blocks
+  // The newest snapshot on disk replaced by the short-range one, framed as the planner
+  // frames it.
+  const std::string session_dir = options.path + "/sessions/session-robot";
+  std::string newest;
+  for (const auto& f : fs::directory_iterator(session_dir)) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("snapshot-", 0) == 0 && (newest.empty() || name.size() > newest.size() ||
+                                            (name.size() == newest.size() && name > newest))) {
+      newest = name;
+    }
+  }
+  ASSERT_FALSE(newest.empty());
+  {
+    RecordFile file;
+    fs::remove(session_dir + "/" + newest);
+    ASSERT_TRUE(file.Create(session_dir + "/" + newest, "SAVESNP1", true, &error)) << error;
+    ASSERT_TRUE(file.Append(short_range.SerializeAsString(), &error)) << error;
+  }
   {
     DataDir::Options roomy = options;
     roomy.max_map_bytes = 2 * map_bytes;
@@ -370,14 +399,19 @@ TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
     EXPECT_EQ(restored.size(), 1u);
     EXPECT_EQ(report.unreadable, 0u);
   }
-  options.max_map_bytes = size_t{1} << 20;
+  options.max_map_bytes = size_t{256} << 10;
   DataDir dir(options);
   ASSERT_TRUE(dir.Open(&error));
   std::vector<std::shared_ptr<Session>> restored;
   const auto report = dir.Restore(&restored);
   EXPECT_TRUE(restored.empty());
   EXPECT_EQ(report.unreadable, 1u);
-  EXPECT_FALSE(fs::exists(options.path + "/sessions/session-robot"));
+  EXPECT_FALSE(fs::exists(session_dir));
+  bool set_aside = false;
+  for (const auto& f : fs::directory_iterator(options.path)) {
+    set_aside = set_aside || f.path().filename().string().rfind("unreadable-session-robot", 0) == 0;
+  }
+  EXPECT_TRUE(set_aside);
 }
 
 /* The journal's scans are bounded the same way: once the restored map holds the limit, the
@@ -411,10 +445,12 @@ TEST(DataDirTest, AJournalsScansStopApplyingOnceTheMapHoldsTheLimit) {
   EXPECT_EQ(restore(~size_t{0}, &report), 2u);
   EXPECT_EQ(report.torn_tails, 0u);
   // A restore that stops early writes a new generation from what it restored, so the
-  // tight one comes last.
+  // tight one comes last, and what it cut stays cut.
   EXPECT_EQ(restore(size_t{1} << 20, &report), 1u);
   EXPECT_EQ(report.torn_tails, 1u);
   EXPECT_EQ(report.records, 1u);
+  EXPECT_EQ(restore(~size_t{0}, &report), 1u);
+  EXPECT_EQ(report.torn_tails, 0u);
 }
 
 }  // namespace
