@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   buffer.push_back('\0');
   const char* scratch = ::mkdtemp(buffer.data());
   if (scratch == nullptr) {
-    std::perror(("cannot create a scratch directory " + pattern + ", the tests write to " + ::testing::TempDir()).c_str());
+    const std::string what = "cannot create a scratch directory " + pattern + ", the tests write to " + ::testing::TempDir();
+    std::perror(what.c_str());
     return RUN_ALL_TESTS();
   }
   ::setenv("TEST_TMPDIR", scratch, 1);

@@ -305,6 +305,35 @@ TEST(DataDirTest, ATornJournalTailIsDroppedAndTheJournalGoesOnAfterTheLastWholeR
   EXPECT_EQ(restored[0]->counters().scans_integrated, 2u);
 }
 
+/* What a data dir reopened on `options` with `max_map_bytes` restored: its report, the
+   sessions and the first one's scans. The sessions are dropped before the data dir, whose
+   options their journals refer to. */
+struct Restored {
+  DataDir::RestoreReport report;
+  size_t sessions = 0;
+  uint64_t scans = 0;
+};
+Restored RestoreWithLimit(DataDir::Options options, size_t max_map_bytes) {
+  options.max_map_bytes = max_map_bytes;
+  DataDir dir(options);
+  std::string error;
+  EXPECT_TRUE(dir.Open(&error)) << error;
+  std::vector<std::shared_ptr<Session>> sessions;
+  Restored out;
+  out.report = dir.Restore(&sessions);
+  out.sessions = sessions.size();
+  if (!sessions.empty()) out.scans = sessions[0]->counters().scans_integrated;
+  return out;
+}
+
+/* Whether the data dir at `path` set session `id` aside as unreadable. */
+bool SetAside(const std::string& path, const std::string& id) {
+  for (const auto& f : fs::directory_iterator(path)) {
+    if (f.path().filename().string().rfind("unreadable-session-" + id, 0) == 0) return true;
+  }
+  return false;
+}
+
 TEST(DataDirTest, ARemovedSessionStaysRemovedAndAnUnreadableOneIsSetAside) {
   DataDir::Options options;
   options.path = TempDir("remove");
@@ -329,11 +358,7 @@ TEST(DataDirTest, ARemovedSessionStaysRemovedAndAnUnreadableOneIsSetAside) {
   EXPECT_EQ(restored[0]->id(), "..");
   EXPECT_EQ(report.unreadable, 1u);
   EXPECT_FALSE(fs::exists(options.path + "/sessions/session-broken"));
-  bool set_aside = false;
-  for (const auto& f : fs::directory_iterator(options.path)) {
-    set_aside = set_aside || f.path().filename().string().rfind("unreadable-session-broken", 0) == 0;
-  }
-  EXPECT_TRUE(set_aside);
+  EXPECT_TRUE(SetAside(options.path, "broken"));
 }
 
 /* A snapshot's map is bounded by the bytes its voxel blocks would take, not trusted for
@@ -389,29 +414,14 @@ TEST(DataDirTest, ASnapshotWhoseMapWouldPassTheLimitIsRefusedAndSetAside) {
     ASSERT_TRUE(file.Create(session_dir + "/" + newest, "SAVESNP1", true, &error)) << error;
     ASSERT_TRUE(file.Append(short_range.SerializeAsString(), &error)) << error;
   }
-  {
-    DataDir::Options roomy = options;
-    roomy.max_map_bytes = 2 * map_bytes;
-    DataDir dir(roomy);
-    ASSERT_TRUE(dir.Open(&error));
-    std::vector<std::shared_ptr<Session>> restored;
-    const auto report = dir.Restore(&restored);
-    EXPECT_EQ(restored.size(), 1u);
-    EXPECT_EQ(report.unreadable, 0u);
-  }
-  options.max_map_bytes = size_t{256} << 10;
-  DataDir dir(options);
-  ASSERT_TRUE(dir.Open(&error));
-  std::vector<std::shared_ptr<Session>> restored;
-  const auto report = dir.Restore(&restored);
-  EXPECT_TRUE(restored.empty());
-  EXPECT_EQ(report.unreadable, 1u);
+  const Restored roomy = RestoreWithLimit(options, 2 * map_bytes);
+  EXPECT_EQ(roomy.sessions, 1u);
+  EXPECT_EQ(roomy.report.unreadable, 0u);
+  const Restored tight = RestoreWithLimit(options, size_t{256} << 10);
+  EXPECT_EQ(tight.sessions, 0u);
+  EXPECT_EQ(tight.report.unreadable, 1u);
   EXPECT_FALSE(fs::exists(session_dir));
-  bool set_aside = false;
-  for (const auto& f : fs::directory_iterator(options.path)) {
-    set_aside = set_aside || f.path().filename().string().rfind("unreadable-session-robot", 0) == 0;
-  }
-  EXPECT_TRUE(set_aside);
+  EXPECT_TRUE(SetAside(options.path, "robot"));
 }
 
 /* The journal's scans are bounded the same way: once the restored map holds the limit, the
@@ -431,26 +441,20 @@ TEST(DataDirTest, AJournalsScansStopApplyingOnceTheMapHoldsTheLimit) {
     episode.Capture();
     episode.Capture();
   }
-  const auto restore = [&](size_t max_map_bytes, DataDir::RestoreReport* report) {
-    DataDir::Options with = options;
-    with.max_map_bytes = max_map_bytes;
-    DataDir dir(with);
-    std::string problem;
-    EXPECT_TRUE(dir.Open(&problem)) << problem;
-    std::vector<std::shared_ptr<Session>> restored;
-    *report = dir.Restore(&restored);
-    return restored.size() == 1 ? restored[0]->counters().scans_integrated : ~uint64_t{0};
-  };
-  DataDir::RestoreReport report;
-  EXPECT_EQ(restore(~size_t{0}, &report), 2u);
-  EXPECT_EQ(report.torn_tails, 0u);
+  const Restored roomy = RestoreWithLimit(options, ~size_t{0});
+  EXPECT_EQ(roomy.sessions, 1u);
+  EXPECT_EQ(roomy.scans, 2u);
+  EXPECT_EQ(roomy.report.torn_tails, 0u);
   // A restore that stops early writes a new generation from what it restored, so the
   // tight one comes last, and what it cut stays cut.
-  EXPECT_EQ(restore(size_t{1} << 20, &report), 1u);
-  EXPECT_EQ(report.torn_tails, 1u);
-  EXPECT_EQ(report.records, 1u);
-  EXPECT_EQ(restore(~size_t{0}, &report), 1u);
-  EXPECT_EQ(report.torn_tails, 0u);
+  const Restored tight = RestoreWithLimit(options, size_t{1} << 20);
+  EXPECT_EQ(tight.sessions, 1u);
+  EXPECT_EQ(tight.scans, 1u);
+  EXPECT_EQ(tight.report.torn_tails, 1u);
+  EXPECT_EQ(tight.report.records, 1u);
+  const Restored after = RestoreWithLimit(options, ~size_t{0});
+  EXPECT_EQ(after.scans, 1u);
+  EXPECT_EQ(after.report.torn_tails, 0u);
 }
 
 }  // namespace

@@ -695,7 +695,8 @@ TEST(NextBestViewTest, SavePlusUnderABudgetAlsoWeighsTheNearestObjectNotViewedYe
     ASSERT_EQ(d.target_id, id) << d.done_detail;
     best[id] = d.candidates.front().utility;
   }
-  for (const uint32_t id : {1u, 2u, 3u}) ASSERT_GT(best[4], best[id]) << id;   // the geometry above is meant to make it so
+  // The geometry above is meant to make it so.
+  for (const uint32_t id : {1u, 2u, 3u}) ASSERT_GT(best[4], best[id]) << id;
   request.target_id = 0;
   ExplorationState budgeted = viewed_three();
   const NbvDecision d = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &budgeted, request);
@@ -719,7 +720,9 @@ TEST(NextBestViewTest, SavePlusUnderABudgetAlsoWeighsTheNearestObjectNotViewedYe
   request.target_id = 5;
   const NbvDecision of_five = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &failed, request);
   ASSERT_EQ(of_five.target_id, 5u) << of_five.done_detail;
-  for (const ScoredCandidate& c : of_five.candidates) failed.objects[5].failed_goals.push_back({c.view.x, c.view.y, c.view.yaw});
+  for (const ScoredCandidate& c : of_five.candidates) {
+    failed.objects[5].failed_goals.push_back({c.view.x, c.view.y, c.view.yaw});
+  }
   request.target_id = 0;
   const NbvDecision past_five = DecideNextBestView(map, SessionConfig{}, SessionCounters{}, ontology, &failed, request);
   EXPECT_EQ(past_five.target_id, 4u) << past_five.done_detail;

@@ -282,7 +282,9 @@ TEST(SavePlusTest, UnderABudgetTheNearestObjectNotViewedYetIsWeighedToo) {
   EXPECT_FALSE(FindStrategy("s-ave-plus")->WeighsNearestUnviewed(c));   // no budget
   c.time_left_s = 120.0;
   EXPECT_TRUE(FindStrategy("s-ave-plus")->WeighsNearestUnviewed(c));
-  for (const char* paper : {"s-ave", "ave", "frontier"}) EXPECT_FALSE(FindStrategy(paper)->WeighsNearestUnviewed(c)) << paper;
+  for (const char* paper : {"s-ave", "ave", "frontier"}) {
+    EXPECT_FALSE(FindStrategy(paper)->WeighsNearestUnviewed(c)) << paper;
+  }
 }
 
 TEST(SavePlusTest, AnObjectSaturatesBelowItsShareOfThePredictedSurface) {

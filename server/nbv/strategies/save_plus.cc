@@ -238,8 +238,8 @@ StrategyInfo SavePlusStrategy() {
           "S-AvE's semantic views on rings out to Dmax, beside the object's sides and along them, re-visited until "
           "each object's visible surface saturates (coverage_share); the views of the three nearest objects ranked by "
           "the share of the object's surface they add per second of travel along the grid path; under a time budget, "
-          "small refinements wait for the frontiers and the nearest object not viewed yet competes too; its defaults: 16 candidates per ring, 6 views per object, "
-          "160 x 120 gain rays, gain metric visible-surface",
+          "small refinements wait for the frontiers and the nearest object not viewed yet competes too; its defaults: "
+          "16 candidates per ring, 6 views per object, 160 x 120 gain rays, gain metric visible-surface",
           std::move(fields), [] { return std::make_unique<SavePlus>(); }};
 }
 
